@@ -1,0 +1,31 @@
+// The one place where the paper's units (mm, degrees, N, N·mm) meet SI (m, rad, N, N·m).
+// Six-vectors are (x y z rx ry rz); wrenches (fx fy fz tx ty tz).
+#pragma once
+
+#include "sim/types.h"
+
+namespace armmon::daemon {
+
+/// SI per paper unit, per axis, for offsets and velocities: mm -> m, deg -> rad (per second alike).
+Vector6 motion_unit();
+/// SI per paper unit, per axis, for wrenches: N -> N, N·mm -> N·m.
+Vector6 wrench_unit();
+
+Vector6 from_paper_offset(const Vector6& mm_deg);      ///< mm, deg -> m, rad (also mm/s, deg/s -> m/s, rad/s)
+Vector6 to_paper_offset(const Vector6& m_rad);
+Vector6 from_paper_wrench(const Vector6& n_nmm);       ///< N, N·mm -> N, N·m
+Vector6 to_paper_wrench(const Vector6& n_nm);
+/// An accommodation (gain) matrix from (mm/s)/N, (mm/s)/(N·mm), (deg/s)/N, (deg/s)/(N·mm) to SI:
+/// A_SI[i][j] = A_paper[i][j] * motion_unit[i] / wrench_unit[j].
+Matrix6 from_paper_accommodation(const Matrix6& paper);
+Matrix6 to_paper_accommodation(const Matrix6& si);
+/// A position in mm -> m.
+inline double from_mm(double mm) { return mm * 1e-3; }
+inline double to_mm(double m) { return m * 1e3; }
+inline double from_deg(double deg) { return deg * M_PI / 180.0; }
+inline double to_deg(double rad) { return rad * 180.0 / M_PI; }
+/// A pose whose translation is in mm (the Scheme face) to SI, and back.
+Pose pose_from_mm(const Pose& X_mm);
+Pose pose_to_mm(const Pose& X_m);
+
+}  // namespace armmon::daemon

@@ -1,0 +1,52 @@
+;;; (armmon core): the arm monitor's Scheme face, in the paper's units (mm, degrees, N, N·mm, s).
+;;; The C++ primitives live in (armmon primitives); this module adds the keyword interfaces and helpers.
+(define-module (armmon core)
+  #:use-module (armmon primitives)
+  #:use-module (ice-9 optargs)
+  #:re-export (puma-fk puma-ik make-pose pose* pose-inverse pose-position pose-angles pose-rotate-about-line
+               joint-angles tool-pose move-joints move-to move-straight move-relative set-speed!
+               read-force zero-sensor! set-sensor-frame! locate-hole hole-pose sim-time peg-in-hole
+               abort-motion! cell-info)
+  #:export (mcomply guarded-move with-trace completion-ref completion-reason
+            identity-pose translate-pose))
+
+(define* (mcomply gain bias threshold constraint
+                  #:key (timeout 60) (accommodation #f) (frame #f) (cumulative? #t) (max-speed #f))
+  "(mcomply GAIN BIAS THRESHOLD CONSTRAINT [#:timeout S] [#:accommodation M] [#:frame X] [#:cumulative? B]
+[#:max-speed V]): the paper's hybrid force-position command. Four 6-vectors (vectors or lists) in the compliance
+frame C (default: the centre of the peg's tip, tool axes). Every ALTER cycle the commanded speed is
+gain*force + bias, component by component (or ACCOMMODATION, a 6x6 matrix, times the force), and the offsets
+accumulate. It ends when |force_i| > threshold_i or |moved_i| > constraint_i on any axis (0: unlimited), or after
+TIMEOUT simulated seconds (0: none). Units: gain (mm/s)/N and (deg/s)/(N·mm); bias mm/s and deg/s; threshold
+N and N·mm; constraint mm and degrees. FRAME is C's pose in the tool frame (mm). With #:cumulative? #f each
+cycle's offset is (gain*force + bias) x 1 s from the nominal pose (a spring). Returns a completion alist."
+  (%mcomply gain bias threshold constraint timeout accommodation frame cumulative? max-speed))
+
+(define* (guarded-move pose thresholds #:key (frame #f) (timeout #f))
+  "(guarded-move X THRESHOLDS [#:frame X_TC] [#:timeout S]): a straight-line move of the tool to pose X (mm, W)
+that stops when any |force_i| exceeds THRESHOLDS_i (N and N·mm in the compliance frame; 0: unguarded). Returns a
+completion: reason `force` with the axis and the wrench, or `reached`."
+  (%guarded-move pose thresholds frame timeout))
+
+(define (with-trace file thunk)
+  "(with-trace FILE THUNK): runs THUNK while every controller cycle is written to the CSV trace FILE."
+  (dynamic-wind
+    (lambda () (%trace-start file))
+    thunk
+    (lambda () (%trace-stop))))
+
+(define (completion-ref completion key)
+  "(completion-ref C KEY): the value under KEY in a completion (or any alist), #f when absent."
+  (let ((entry (assq key completion)))
+    (and entry (cdr entry))))
+
+(define (completion-reason completion)
+  "(completion-reason C): why the motion ended: force, constraint, timeout, abort, protective-stop or reached."
+  (completion-ref completion 'reason))
+
+(define identity-pose
+  #(#(1 0 0 0) #(0 1 0 0) #(0 0 1 0) #(0 0 0 1)))
+
+(define (translate-pose pose dx dy dz)
+  "(translate-pose X DX DY DZ): X moved by (DX DY DZ) mm along its parent's axes."
+  (pose* (make-pose dx dy dz 0 0 0) pose))

@@ -1,0 +1,25 @@
+;;; (armmon shell): what the armmon command line needs around user code: one-line error messages and the REPL.
+(define-module (armmon shell)
+  #:use-module (armmon core)
+  #:use-module (ice-9 match)
+  #:use-module (system repl repl)
+  #:export (error->line armmon-repl))
+
+(define (error->line key args)
+  "A one-line description of a Guile error: its key, the procedure and the reason."
+  (match args
+    (((? (lambda (s) (or (not s) (symbol? s) (string? s))) subr) (? string? message) (? list? fargs) . _)
+     (format #f "error (~a) in ~a: ~a" key (or subr "?")
+             (catch #t (lambda () (apply simple-format #f message fargs)) (lambda _ message))))
+    (_ (format #f "error (~a): ~a" key (%bounded-write args)))))
+
+(define (armmon-repl)
+  "The interactive shell: readline when on a terminal; Ctrl-C stops the current motion and keeps the session."
+  (when (isatty? (current-input-port))
+    (catch #t
+      (lambda ()
+        ((module-ref (resolve-interface '(ice-9 readline)) 'activate-readline)))
+      (lambda _ #f)))
+  (sigaction SIGINT (lambda (signal) (abort-motion!) (throw 'user-interrupt "Ctrl-C: motion stopped")))
+  (display ";; armmon: the Sandia arm monitor on a simulated PUMA 560. ,q to leave; (help 'mcomply) for a procedure.\n")
+  (start-repl))

@@ -1,0 +1,284 @@
+#include "sim/cell.h"
+
+#include <cmath>
+#include <mutex>
+#include <stdexcept>
+
+#include <btBulletDynamicsCommon.h>
+#include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+
+#include "sim/spatial.h"
+
+extern btScalar gContactBreakingThreshold;
+
+namespace armmon::sim {
+namespace {
+
+// Bullet's contact-breaking threshold is process-wide (with the dispatcher's relative flag off). It is set once,
+// to a constant no larger than the tightest clearance we support, so cells in parallel threads agree (design §4).
+constexpr double kContactBreakingThreshold = 1.0e-5;  // m
+
+void configure_bullet_once() {
+  static std::once_flag once;
+  std::call_once(once, [] { gContactBreakingThreshold = kContactBreakingThreshold; });
+}
+
+btVector3 to_bt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
+Eigen::Vector3d from_bt(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
+
+btTransform to_bt(const Pose& X) {
+  const Eigen::Quaterniond q(X.rotation());
+  return btTransform(btQuaternion(q.x(), q.y(), q.z(), q.w()), to_bt(X.translation()));
+}
+
+Pose from_bt(const btTransform& X) {
+  const btQuaternion r = X.getRotation();
+  Pose pose(Eigen::Quaterniond(r.w(), r.x(), r.y(), r.z()));
+  pose.translation() = from_bt(X.getOrigin());
+  return pose;
+}
+
+Eigen::Vector3d rotation_vector(const Eigen::Matrix3d& R) {
+  const Eigen::AngleAxisd aa(R);
+  return aa.angle() * aa.axis();
+}
+
+double wrap_angle(double angle, double period) {
+  if (period <= 0) return 0;  // continuous symmetry: yaw is meaningless
+  angle = std::fmod(angle, period);
+  if (angle > period / 2) angle -= period;
+  if (angle <= -period / 2) angle += period;
+  return angle;
+}
+
+}  // namespace
+
+Cell::Cell(const CellSettings& settings)
+    : settings_(settings),
+      rng_(settings.seed),
+      peg_{Section::make(settings.peg_shape), settings.peg_length, settings.peg_tip_chamfer},
+      hole_{Section::make(settings.peg_shape), settings.clearance, settings.hole_depth, settings.hole_chamfer,
+            settings.block_half_width, settings.block_height} {
+  if (!(settings.physics_step > 0 && settings.physics_step <= 0.002)) {
+    throw std::invalid_argument("physics-step: must be in (0, 2 ms]");
+  }
+  if (!(settings.payload_mass > 0)) throw std::invalid_argument("payload-mass: must be positive");
+  if (!(settings.gripper_length >= 0)) throw std::invalid_argument("gripper-length: must not be negative");
+  if (!(settings.friction >= 0)) throw std::invalid_argument("friction: must not be negative");
+  if (!(settings.contact_margin > 0 && settings.contact_margin <= 0.1 * settings.clearance + 1e-12)) {
+    throw std::invalid_argument("contact-margin: must be positive and at most a tenth of the clearance");
+  }
+  for (int i = 0; i < 6; ++i) {
+    if (!(settings.compliance.stiffness[i] > 0)) throw std::invalid_argument("stiffness: must be positive");
+    if (!(settings.compliance.damping_ratio[i] >= 0)) throw std::invalid_argument("damping-ratio: must not be negative");
+  }
+  validate(peg_);
+  validate(hole_);
+  configure_bullet_once();
+
+  // Frames. T sits at the peg's tip with the flange's axes; E (the sensing element) at the flange.
+  X_FT_ = Pose(Eigen::Translation3d(0, 0, settings.gripper_length + settings.peg_length));
+  X_FE_ = Pose::Identity();
+  X_WK_ = Pose(Eigen::Translation3d(settings.hole_top_W)) * Eigen::AngleAxisd(settings.hole_yaw, Eigen::Vector3d::UnitZ());
+  X_WH_ = X_WK_ * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX());
+
+  // Start: tool over the true hole, vertical, start_height above the top face.
+  const Pose X_WT_start = X_WH_ * Eigen::Translation3d(0, 0, -settings.start_height);
+  const Pose X_0F = settings.arm.X_W0.inverse() * X_WT_start * X_FT_.inverse();
+  const auto config = parse_configuration(settings.arm_configuration);
+  if (!config) throw std::invalid_argument("arm-configuration: expected three letters l|r u|d n|f, e.g. \"lun\"");
+  const IkResult ik = puma_ik(X_0F, *config);
+  if (ik.status != IkStatus::ok) {
+    throw std::invalid_argument("hole-position: the start pose over the hole is not reachable in configuration " +
+                                settings.arm_configuration);
+  }
+  q_start_ = ik.q;
+
+  if (settings.random_sensor_phase) settings_.sensor.phase = rng_.uniform(0.0, settings_.sensor.period);
+  const double damping_mass[6] = {settings.payload_mass, settings.payload_mass, settings.payload_mass,
+                                  settings.payload_inertia.x(), settings.payload_inertia.y(),
+                                  settings.payload_inertia.z()};
+  for (int i = 0; i < 6; ++i) {
+    damping_[i] = 2.0 * settings.compliance.damping_ratio[i] * std::sqrt(settings.compliance.stiffness[i] * damping_mass[i]);
+  }
+  build_world();
+}
+
+Cell::~Cell() {
+  arm_.reset();
+  if (world_) {
+    world_->removeRigidBody(peg_body_.get());
+    world_->removeRigidBody(block_body_.get());
+    world_->removeRigidBody(table_body_.get());
+  }
+}
+
+void Cell::build_world() {
+  collision_configuration_ = std::make_unique<btDefaultCollisionConfiguration>();
+  dispatcher_ = std::make_unique<btCollisionDispatcher>(collision_configuration_.get());
+  dispatcher_->setDispatcherFlags(0);  // absolute contact-breaking threshold (design §4)
+  broadphase_ = std::make_unique<btDbvtBroadphase>();
+  solver_ = std::make_unique<btMultiBodyConstraintSolver>();
+  world_ = std::make_unique<btMultiBodyDynamicsWorld>(dispatcher_.get(), broadphase_.get(), solver_.get(),
+                                                      collision_configuration_.get());
+  world_->setGravity(to_bt(settings_.sensor.gravity_W));
+  world_->getSolverInfo().m_numIterations = 30;
+  world_->getSolverInfo().m_splitImpulse = true;
+
+  arm_ = std::make_unique<PumaArm>(*world_, settings_.arm, q_start_);
+
+  // The payload (gripper + peg) as one rigid body at its centre of mass, with the flange's axes.
+  const double payload_length = settings_.gripper_length + settings_.peg_length;
+  const Pose X_FB(Eigen::Translation3d(0, 0, 0.5 * payload_length));
+  X_BE_ = X_FB.inverse() * X_FE_;
+  X_BT_ = X_FB.inverse() * X_FT_;
+  btCompoundShape* peg_shape = build_peg_shape(peg_, to_bt(X_BT_), settings_.contact_margin, shapes_);
+  const Pose X_WF = settings_.arm.X_W0 * puma_fk(q_start_);
+  btRigidBody::btRigidBodyConstructionInfo peg_info(settings_.payload_mass, nullptr, peg_shape,
+                                                    to_bt(Eigen::Vector3d(settings_.payload_inertia)));
+  peg_info.m_startWorldTransform = to_bt(X_WF * X_FB);
+  peg_info.m_friction = settings_.friction;
+  peg_info.m_linearDamping = 0;
+  peg_info.m_angularDamping = 0;
+  peg_body_ = std::make_unique<btRigidBody>(peg_info);
+  peg_body_->setActivationState(DISABLE_DEACTIVATION);
+  world_->addRigidBody(peg_body_.get());
+
+  btCompoundShape* block_shape = build_block_shape(hole_, settings_.contact_margin, shapes_);
+  btRigidBody::btRigidBodyConstructionInfo block_info(0, nullptr, block_shape);
+  block_info.m_startWorldTransform = to_bt(X_WK_);
+  block_info.m_friction = settings_.friction;
+  block_body_ = std::make_unique<btRigidBody>(block_info);
+  block_body_->setActivationState(DISABLE_DEACTIVATION);
+  world_->addRigidBody(block_body_.get());
+
+  // The table under the block; the peg never reaches it, but a script that drives past the block would.
+  table_shape_ = std::make_unique<btBoxShape>(btVector3(0.4, 0.4, 0.02));
+  table_shape_->setMargin(settings_.contact_margin);
+  btRigidBody::btRigidBodyConstructionInfo table_info(0, nullptr, table_shape_.get());
+  table_info.m_startWorldTransform =
+      to_bt(Pose(Eigen::Translation3d(settings_.hole_top_W + Eigen::Vector3d(0, 0, -settings_.block_height - 0.02))));
+  table_body_ = std::make_unique<btRigidBody>(table_info);
+  world_->addRigidBody(table_body_.get());
+
+  WristSensorSettings sensor_settings = settings_.sensor;
+  sensor_settings.payload_mass = settings_.payload_mass;
+  sensor_settings.payload_com_E = (X_BE_.inverse() * Eigen::Vector3d::Zero());
+  settings_.sensor = sensor_settings;
+  sensor_ = std::make_unique<WristSensor>(sensor_settings);
+  // The spring is relaxed at the start, so the first sample reads the payload's weight, which compensation removes.
+  compute_compliance();
+  sensor_->update(time(), true_wrench_E_, (X_WF * X_FE_).rotation(), rng_);
+}
+
+void Cell::compute_compliance() {
+  const Pose X_WF = arm_->X_WF();
+  const Pose X_WE_flange = X_WF * X_FE_;
+  const Pose X_WB = from_bt(peg_body_->getWorldTransform());
+  const Pose X_WE_peg = X_WB * X_BE_;
+  const Eigen::Matrix3d R_WE = X_WE_flange.rotation();
+
+  // Spring: pulls the payload's attachment point towards the flange's. Error and rates in E's axes.
+  const Eigen::Vector3d position_error_E = R_WE.transpose() * (X_WE_flange.translation() - X_WE_peg.translation());
+  const Eigen::Vector3d rotation_error_E = R_WE.transpose() * rotation_vector(X_WE_flange.rotation() * X_WE_peg.rotation().transpose());
+  // Flange velocity from the joint rates through the arm's Jacobian (DH frame 0 -> W).
+  const Eigen::Matrix<double, 6, 1> twist_0 = puma_jacobian(arm_->joint_positions()) * arm_->joint_velocities();
+  const Eigen::Matrix3d R_W0 = settings_.arm.X_W0.rotation();
+  const Eigen::Vector3d v_flange_W = R_W0 * twist_0.head<3>();
+  const Eigen::Vector3d w_flange_W = R_W0 * twist_0.tail<3>();
+  const Eigen::Vector3d p_peg_com = X_WB.translation();
+  const Eigen::Vector3d v_peg_E_W = from_bt(peg_body_->getLinearVelocity()) +
+                                    from_bt(peg_body_->getAngularVelocity()).cross(X_WE_peg.translation() - p_peg_com);
+  const Eigen::Vector3d velocity_error_E = R_WE.transpose() * (v_flange_W - v_peg_E_W);
+  const Eigen::Vector3d rate_error_E = R_WE.transpose() * (w_flange_W - from_bt(peg_body_->getAngularVelocity()));
+
+  const auto& k = settings_.compliance.stiffness;
+  const Eigen::Vector3d force_E = k.head<3>().cwiseProduct(position_error_E) + damping_.head<3>().cwiseProduct(velocity_error_E);
+  const Eigen::Vector3d torque_E = k.tail<3>().cwiseProduct(rotation_error_E) + damping_.tail<3>().cwiseProduct(rate_error_E);
+  const Eigen::Vector3d force_W = R_WE * force_E;
+  const Eigen::Vector3d torque_W = R_WE * torque_E;
+
+  spring_force_W_ = force_W;
+  spring_torque_at_com_W_ = torque_W + (X_WE_peg.translation() - p_peg_com).cross(force_W);
+  spring_reaction_W_ << -force_W, -torque_W;
+  // The sensor's convention is the wrench the environment exerts on the peg: the reverse of the spring's pull.
+  true_wrench_E_ << -force_E, -torque_E;
+}
+
+void Cell::step() {
+  // The spring's wrench was computed for the present state at the end of the last step.
+  peg_body_->applyCentralForce(to_bt(spring_force_W_));
+  peg_body_->applyTorque(to_bt(spring_torque_at_com_W_));
+  arm_->apply_flange_wrench(spring_reaction_W_);
+  world_->stepSimulation(settings_.physics_step, 0, settings_.physics_step);
+  ++steps_;
+  update_contact();
+  compute_compliance();
+  const Pose X_WE = arm_->X_WF() * X_FE_;
+  sensor_->update(time(), true_wrench_E_, X_WE.rotation(), rng_);
+}
+
+void Cell::update_contact() {
+  contact_ = ContactSummary{};
+  const Pose X_WT = X_WT_peg();
+  const Eigen::Vector3d p_WT = X_WT.translation();
+  Eigen::Vector3d force_W = Eigen::Vector3d::Zero(), torque_W = Eigen::Vector3d::Zero();
+  const int manifolds = dispatcher_->getNumManifolds();
+  for (int m = 0; m < manifolds; ++m) {
+    btPersistentManifold* manifold = dispatcher_->getManifoldByIndexInternal(m);
+    const bool peg_first = manifold->getBody0() == peg_body_.get();
+    const bool peg_second = manifold->getBody1() == peg_body_.get();
+    if (!peg_first && !peg_second) continue;
+    for (int c = 0; c < manifold->getNumContacts(); ++c) {
+      const btManifoldPoint& point = manifold->getContactPoint(c);
+      if (point.getDistance() > 0) continue;
+      ++contact_.count;
+      // Bullet's normal points from body 1 to body 0.
+      const Eigen::Vector3d normal_on_peg = (peg_first ? 1.0 : -1.0) * from_bt(point.m_normalWorldOnB);
+      const Eigen::Vector3d impulse = normal_on_peg * point.getAppliedImpulse() +
+                                      (peg_first ? 1.0 : -1.0) * (from_bt(point.m_lateralFrictionDir1) * point.m_appliedImpulseLateral1 +
+                                                                  from_bt(point.m_lateralFrictionDir2) * point.m_appliedImpulseLateral2);
+      const Eigen::Vector3d force = impulse / settings_.physics_step;
+      const Eigen::Vector3d at = from_bt(peg_first ? point.getPositionWorldOnA() : point.getPositionWorldOnB());
+      force_W += force;
+      torque_W += (at - p_WT).cross(force);
+      const double penetration = -point.getDistance();
+      if (penetration >= contact_.deepest_penetration) {
+        contact_.deepest_penetration = penetration;
+        contact_.deepest_normal_W = normal_on_peg;
+      }
+    }
+  }
+  const Eigen::Matrix3d R_TW = X_WT.rotation().transpose();
+  contact_.wrench_T << R_TW * force_W, R_TW * torque_W;
+}
+
+Pose Cell::X_WT_arm() const { return arm_->X_WF() * X_FT_; }
+
+Pose Cell::X_WT_peg() const { return from_bt(peg_body_->getWorldTransform()) * X_BT_; }
+
+Pose Cell::locate_hole() {
+  // Uniform in a disc: the radius goes as the square root of a uniform draw.
+  const double radius = settings_.vision.position_error_radius * std::sqrt(rng_.uniform01());
+  const double direction = rng_.uniform(-M_PI, M_PI);
+  const double yaw = rng_.uniform(-settings_.vision.yaw_error, settings_.vision.yaw_error);
+  const Pose X_KK_estimate = Pose(Eigen::Translation3d(radius * std::cos(direction), radius * std::sin(direction), 0)) *
+                             Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ());
+  return X_WK_ * X_KK_estimate * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX());
+}
+
+PegInHole Cell::peg_in_hole() const {
+  const Pose X_HT = X_WH_.inverse() * X_WT_peg();
+  PegInHole truth;
+  truth.depth = X_HT.translation().z();
+  truth.lateral_H = X_HT.translation().head<2>();
+  truth.lateral = truth.lateral_H.norm();
+  const Eigen::Matrix3d R = X_HT.rotation();
+  truth.tilt = std::acos(std::clamp(R(2, 2), -1.0, 1.0));
+  // Yaw of the peg's x axis about the hole's axis, after removing the tilt.
+  truth.yaw = wrap_angle(std::atan2(R(1, 0) - R(0, 1), R(0, 0) + R(1, 1)), peg_.section.symmetry_angle());
+  return truth;
+}
+
+}  // namespace armmon::sim

@@ -1,0 +1,162 @@
+// The simulated Sandia cell: the PUMA 560, the wrist force sensor as a compliant element between the flange and
+// the gripper with its peg, the block with its hole on a table, and the vision system. One Bullet world per cell,
+// no globals: cells may live side by side (process-wide Bullet settings are fixed once, see cell.cc).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+
+#include "sim/collision_geometry.h"
+#include "sim/puma_arm.h"
+#include "sim/puma_kinematics.h"
+#include "sim/rng.h"
+#include "sim/shape.h"
+#include "sim/types.h"
+#include "sim/wrist_sensor.h"
+
+class btCollisionShape;
+class btDefaultCollisionConfiguration;
+class btCollisionDispatcher;
+class btBroadphaseInterface;
+class btMultiBodyConstraintSolver;
+class btMultiBodyDynamicsWorld;
+class btRigidBody;
+class btCompoundShape;
+
+namespace armmon::sim {
+
+/// The sensor and gripper as one 6-axis spring-damper at the sensing element E (on the flange, flange axes).
+/// It carries all of the arm + sensor + workpiece compliance that the peg tip sees (design §4, §4a).
+struct ComplianceSettings {
+  /// N/m along E's x y z, N·m/rad about them.
+  Vector6 stiffness = (Vector6() << 1.0e5, 1.0e5, 2.0e5, 1.0e3, 1.0e3, 5.0e2).finished();
+  /// Fraction of critical damping per axis (dimensionless), against the payload's mass and inertia.
+  Vector6 damping_ratio = (Vector6() << 0.3, 0.3, 0.3, 0.3, 0.3, 0.3).finished();
+};
+
+/// The vision system's error model: the paper's 1/4 inch and about 5 degrees.
+struct VisionSettings {
+  double position_error_radius = 6.35e-3;  ///< m: error uniform in a disc of this radius in the block's plane
+  double yaw_error = 5.0 * M_PI / 180.0;   ///< rad: error uniform in ±this about the hole's axis
+};
+
+struct CellSettings {
+  ShapeSpec peg_shape = Circle{0.025};
+  double peg_length = 0.080;        ///< m
+  double peg_tip_chamfer = 0.0015;  ///< m, 45°, horizontal width
+  double clearance = 0.25e-3;       ///< m, radial
+  double hole_depth = 0.025;        ///< m
+  double hole_chamfer = 0.002;      ///< m, 45°, horizontal width
+  double gripper_length = 0.050;    ///< m from the flange to the top of the peg
+  double payload_mass = 1.5;        ///< kg: gripper and peg below the sensor
+  Eigen::Vector3d payload_inertia{4.0e-3, 4.0e-3, 1.5e-3};  ///< kg m², principal, about the payload's centre of mass
+  /// Centre of the hole's opening on the block's top face, in W (m), and the hole's yaw about W's z (rad).
+  Eigen::Vector3d hole_top_W{0.55, -0.15, 0.50};
+  double hole_yaw = 0;
+  double block_half_width = 0.06;  ///< m
+  double block_height = 0.05;      ///< m
+  double start_height = 0.030;     ///< m from the block's top face to the peg's tip at the start
+  double physics_step = 0.001;     ///< s
+  double friction = 0.3;           ///< Coulomb coefficient between peg and block
+  double contact_margin = 1e-5;    ///< m, Bullet's collision margin on the peg and the block
+  ComplianceSettings compliance;
+  WristSensorSettings sensor;
+  bool random_sensor_phase = true;  ///< draw the sensor's phase from the cell's generator
+  VisionSettings vision;
+  PumaArmSettings arm;
+  std::string arm_configuration = "ruf";  ///< Corke's l/r, u/d, n/f: right arm, elbow up, wrist flipped (tool down, reaching forward)
+  std::uint64_t seed = 1;
+};
+
+/// What a contact between the peg and the block looked like in the last step (ground truth, not sensed).
+struct ContactSummary {
+  int count = 0;                                       ///< contact points with penetration or touching
+  double deepest_penetration = 0;                      ///< m, >= 0
+  Eigen::Vector3d deepest_normal_W = Eigen::Vector3d::Zero();  ///< unit, pushing the peg out of the block
+  Vector6 wrench_T = Vector6::Zero();  ///< N, N·m: the block's contact wrench on the peg, at T, in T
+};
+
+/// The peg relative to the hole's frame H (origin at the opening's centre on the top face, z into the hole).
+struct PegInHole {
+  double depth = 0;          ///< m from the top-face plane to the centre of the peg's tip, positive into the hole
+  double lateral = 0;        ///< m, distance of the tip centre from the hole's axis
+  Eigen::Vector2d lateral_H = Eigen::Vector2d::Zero();  ///< m, its x y in H
+  double tilt = 0;           ///< rad between the peg's axis and the hole's
+  double yaw = 0;            ///< rad about the hole's axis, wrapped into the shape's symmetry (-s/2, s/2]
+};
+
+class Cell {
+ public:
+  /// Throws ShapeError (bad shape or dimension, naming the parameter) or std::invalid_argument.
+  explicit Cell(const CellSettings& settings);
+  ~Cell();
+  Cell(const Cell&) = delete;
+  Cell& operator=(const Cell&) = delete;
+
+  /// One physics step: spring wrench, Bullet step, sensor clock. Allocation-free.
+  void step();
+  /// Simulated time, s; exact multiples of the physics step (integer step count inside).
+  double time() const { return static_cast<double>(steps_) * settings_.physics_step; }
+  std::int64_t steps() const { return steps_; }
+  double physics_step() const { return settings_.physics_step; }
+
+  PumaArm& arm() { return *arm_; }
+  const PumaArm& arm() const { return *arm_; }
+  WristSensor& sensor() { return *sensor_; }
+  const WristSensor& sensor() const { return *sensor_; }
+  Rng& rng() { return rng_; }
+  const CellSettings& settings() const { return settings_; }
+  const Section& peg_section() const { return peg_.section; }
+
+  /// The tool frame T in the flange frame: at the centre of the peg's tip, its z along the insertion.
+  const Pose& X_FT() const { return X_FT_; }
+  /// The tool pose the arm believes in: flange from the simulated joints, rigid tool (what VAL II knows).
+  Pose X_WT_arm() const;
+  /// Where the peg really is (ground truth, includes the spring's deflection).
+  Pose X_WT_peg() const;
+  /// True hole frame H in W.
+  const Pose& X_WH() const { return X_WH_; }
+  /// The vision system: the hole's pose with an error drawn from the cell's generator.
+  Pose locate_hole();
+  PegInHole peg_in_hole() const;
+  const ContactSummary& contact() const { return contact_; }
+  /// The wrench the sensing element carries, in the sensor's convention (environment on the peg), at E in E.
+  const Vector6& true_wrench_E() const { return true_wrench_E_; }
+  /// Starting joint angles: tool vertical over the true hole, start_height above the top face.
+  const JointVector& q_start() const { return q_start_; }
+
+ private:
+  void build_world();
+  void compute_compliance();
+  void update_contact();
+
+  CellSettings settings_;
+  Rng rng_;
+  PegGeometry peg_;
+  HoleGeometry hole_;
+  Pose X_FT_, X_FE_, X_BE_, X_BT_, X_WH_, X_WK_;
+  JointVector q_start_;
+  std::int64_t steps_ = 0;
+
+  std::unique_ptr<btDefaultCollisionConfiguration> collision_configuration_;
+  std::unique_ptr<btCollisionDispatcher> dispatcher_;
+  std::unique_ptr<btBroadphaseInterface> broadphase_;
+  std::unique_ptr<btMultiBodyConstraintSolver> solver_;
+  std::unique_ptr<btMultiBodyDynamicsWorld> world_;
+  ShapeStore shapes_;
+  std::unique_ptr<btRigidBody> peg_body_;
+  std::unique_ptr<btRigidBody> block_body_;
+  std::unique_ptr<btCollisionShape> table_shape_;
+  std::unique_ptr<btRigidBody> table_body_;
+  std::unique_ptr<PumaArm> arm_;
+  std::unique_ptr<WristSensor> sensor_;
+  Vector6 damping_;  // N s/m, N·m s/rad
+  Vector6 true_wrench_E_ = Vector6::Zero();
+  Eigen::Vector3d spring_force_W_ = Eigen::Vector3d::Zero();         // on the payload, N
+  Eigen::Vector3d spring_torque_at_com_W_ = Eigen::Vector3d::Zero();  // on the payload about its centre of mass, N·m
+  Vector6 spring_reaction_W_ = Vector6::Zero();                        // on the flange, at its origin
+  ContactSummary contact_;
+};
+
+}  // namespace armmon::sim

@@ -1,0 +1,164 @@
+#include "sim/puma_arm.h"
+
+#include <btBulletDynamicsCommon.h>
+#include <BulletDynamics/Featherstone/btMultiBody.h>
+#include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
+#include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
+#include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
+
+#include "sim/puma_kinematics.h"
+
+namespace armmon::sim {
+namespace {
+
+struct LinkDynamics {
+  double mass;                 // kg
+  Eigen::Vector3d com_i;       // m, in DH frame i
+  Eigen::Vector3d inertia_i;   // kg m², principal, in DH frame i
+  double motor_inertia;        // kg m², Jm
+  double gear_ratio;           // G
+};
+
+// Corke's puma560 model (design §6).
+const std::array<LinkDynamics, 6>& puma560_dynamics() {
+  static const std::array<LinkDynamics, 6> links{{
+      {0.0, {0, 0, 0}, {0, 0.35, 0}, 200e-6, -62.61},
+      {17.4, {-0.3638, 0.006, 0.2275}, {0.13, 0.524, 0.539}, 200e-6, 107.8},
+      {4.8, {-0.0203, -0.0141, 0.070}, {0.066, 0.086, 0.0125}, 200e-6, -53.71},
+      {0.82, {0, 0.019, 0}, {1.8e-3, 1.3e-3, 1.8e-3}, 33e-6, 76.04},
+      {0.34, {0, 0, 0}, {0.3e-3, 0.4e-3, 0.3e-3}, 33e-6, 71.92},
+      {0.09, {0, 0, 0.032}, {0.15e-3, 0.15e-3, 0.04e-3}, 33e-6, 76.69},
+  }};
+  return links;
+}
+
+// The constant part of DH link i's transform, Tz(d) Tx(a) Rx(alpha): from its joint frame to DH frame i.
+Pose dh_constant(const DhParameters& p) {
+  return Pose(Eigen::Translation3d(0, 0, p.d)) * Eigen::Translation3d(p.a, 0, 0) *
+         Eigen::AngleAxisd(p.alpha, Eigen::Vector3d::UnitX());
+}
+
+btVector3 to_bt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
+Eigen::Vector3d from_bt(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
+
+// Link 1 is massless in Corke's model; Featherstone's recursion needs every link's inertia to be positive.
+constexpr double kMinimumLinkMass = 0.05;     // kg
+constexpr double kMinimumLinkInertia = 1e-4;  // kg m²
+
+}  // namespace
+
+PumaArm::PumaArm(btMultiBodyDynamicsWorld& world, const PumaArmSettings& settings, const JointVector& q_initial)
+    : world_(world), settings_(settings) {
+  const auto& dh = puma560_dh();
+  const auto& dyn = puma560_dynamics();
+  body_ = std::make_unique<btMultiBody>(6, 0.0, btVector3(0, 0, 0), /*fixedBase=*/true, /*canSleep=*/false);
+  const Eigen::Quaterniond q_W0(settings.X_W0.rotation());
+  body_->setBaseWorldTransform(btTransform(btQuaternion(q_W0.x(), q_W0.y(), q_W0.z(), q_W0.w()),
+                                           to_bt(settings.X_W0.translation())));
+  body_->setLinearDamping(0);
+  body_->setAngularDamping(0);
+  body_->setHasSelfCollision(false);
+  body_->setMaxCoordinateVelocity(20);  // rad/s, far above the PUMA's joint rates
+
+  Eigen::Vector3d parent_com = Eigen::Vector3d::Zero();  // base: its frame is DH frame 0
+  Pose parent_constant = Pose::Identity();                // from the parent's joint frame to DH frame i-1
+  for (int i = 0; i < 6; ++i) {
+    const Pose constant = dh_constant(dh[i]);
+    // The link's Bullet frame has the joint frame's axes (DH frame i-1 turned by q_i), at the centre of mass.
+    const Eigen::Matrix3d R_J_i = constant.rotation();
+    com_in_link_[i] = constant * dyn[i].com_i;
+    Eigen::Vector3d inertia = (R_J_i * dyn[i].inertia_i.asDiagonal() * R_J_i.transpose()).diagonal().cwiseAbs();
+    if (settings.reflected_inertia) {
+      inertia.z() += dyn[i].gear_ratio * dyn[i].gear_ratio * dyn[i].motor_inertia;
+    }
+    inertia = inertia.cwiseMax(kMinimumLinkInertia);
+    const double mass = std::max(dyn[i].mass, kMinimumLinkMass);
+    const Eigen::Quaterniond rot_this_to_parent(parent_constant.rotation());
+    const Eigen::Quaterniond rot_parent_to_this = rot_this_to_parent.conjugate();
+    const Eigen::Vector3d pivot_from_parent_com = parent_constant.translation() - parent_com;
+    body_->setupRevolute(i, mass, to_bt(inertia), i - 1,
+                         btQuaternion(rot_parent_to_this.x(), rot_parent_to_this.y(), rot_parent_to_this.z(),
+                                      rot_parent_to_this.w()),
+                         btVector3(0, 0, 1), to_bt(pivot_from_parent_com), to_bt(com_in_link_[i]), true);
+    parent_com = com_in_link_[i];
+    parent_constant = constant;
+  }
+  body_->finalizeMultiDof();
+  for (int i = 0; i < 6; ++i) {
+    body_->setJointPos(i, q_initial[i]);
+    body_->setJointVel(i, 0);
+  }
+  world_.addMultiBody(body_.get());
+
+  // Bullet solves a multibody's motors only on links that have a collider; these collide with nothing.
+  for (int i = 0; i < 6; ++i) {
+    collider_shapes_[i] = std::make_unique<btSphereShape>(0.02);
+    colliders_[i] = std::make_unique<btMultiBodyLinkCollider>(body_.get(), i);
+    colliders_[i]->setCollisionShape(collider_shapes_[i].get());
+    colliders_[i]->setActivationState(DISABLE_DEACTIVATION);
+    world_.addCollisionObject(colliders_[i].get(), 0, 0);
+    body_->getLink(i).m_collider = colliders_[i].get();
+  }
+  btAlignedObjectArray<btQuaternion> world_to_local;
+  btAlignedObjectArray<btVector3> local_origin;
+  body_->forwardKinematics(world_to_local, local_origin);
+  body_->updateCollisionObjectWorldTransforms(world_to_local, local_origin);
+
+  for (int i = 0; i < 6; ++i) {
+    motors_[i] = std::make_unique<btMultiBodyJointMotor>(body_.get(), i, 0.0, 1.0);
+    motors_[i]->setPositionTarget(q_initial[i], settings.servo_position_gain);
+    motors_[i]->setVelocityTarget(0, settings.servo_velocity_gain);
+    world_.addMultiBodyConstraint(motors_[i].get());
+  }
+}
+
+PumaArm::~PumaArm() {
+  for (auto& motor : motors_) world_.removeMultiBodyConstraint(motor.get());
+  for (auto& collider : colliders_) world_.removeCollisionObject(collider.get());
+  world_.removeMultiBody(body_.get());
+}
+
+JointVector PumaArm::joint_positions() const {
+  JointVector q;
+  for (int i = 0; i < 6; ++i) q[i] = body_->getJointPos(i);
+  return q;
+}
+
+JointVector PumaArm::joint_velocities() const {
+  JointVector qd;
+  for (int i = 0; i < 6; ++i) qd[i] = body_->getJointVel(i);
+  return qd;
+}
+
+void PumaArm::set_servo_target(const JointVector& q, const JointVector& qd, double dt) {
+  for (int i = 0; i < 6; ++i) {
+    motors_[i]->setPositionTarget(q[i], settings_.servo_position_gain);
+    motors_[i]->setVelocityTarget(qd[i], settings_.servo_velocity_gain);
+    motors_[i]->setMaxAppliedImpulse(settings_.torque_limit[i] * dt);
+  }
+}
+
+Pose PumaArm::X_WF() const {
+  const btTransform& X_WL = colliders_[5]->getWorldTransform();
+  const btQuaternion r = X_WL.getRotation();
+  Pose X_W6(Eigen::Quaterniond(r.w(), r.x(), r.y(), r.z()));
+  X_W6.translation() = from_bt(X_WL.getOrigin());
+  // DH frame 6 has the last link's axes; its origin lies the centre-of-mass offset back from the link frame.
+  return X_W6 * Eigen::Translation3d(-com_in_link_[5]);
+}
+
+void PumaArm::apply_flange_wrench(const Vector6& W_W) {
+  const Eigen::Vector3d force = W_W.head<3>();
+  const Eigen::Vector3d p_W_flange = X_WF().translation();
+  const Eigen::Vector3d p_W_com = from_bt(colliders_[5]->getWorldTransform().getOrigin());
+  body_->addLinkForce(5, to_bt(force));
+  body_->addLinkTorque(5, to_bt(W_W.tail<3>() + (p_W_flange - p_W_com).cross(force)));
+}
+
+JointVector PumaArm::motor_torques(double dt) const {
+  JointVector tau;
+  for (int i = 0; i < 6; ++i) tau[i] = motors_[i]->getAppliedImpulse(0) / dt;
+  return tau;
+}
+
+}  // namespace armmon::sim

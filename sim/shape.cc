@@ -1,0 +1,448 @@
+#include "sim/shape.h"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <string>
+
+#include <Eigen/Geometry>
+
+namespace armmon::sim {
+namespace {
+
+using Vec2 = Eigen::Vector2d;
+constexpr double kPi = 3.14159265358979323846;
+// Relative tolerances, in units of the polygon's size: repeated vertices, collinear corners, symmetry.
+constexpr double kRepeatTol = 1e-9;
+constexpr double kCollinearSinTol = 1e-9;
+constexpr double kSymmetryTol = 1e-6;
+
+double cross(const Vec2& a, const Vec2& b) { return a.x() * b.y() - a.y() * b.x(); }
+
+std::string num(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+
+[[noreturn]] void fail(const std::string& message) { throw ShapeError(message); }
+
+void require_positive(const char* name, double value) {
+  if (!std::isfinite(value) || value <= 0) fail(std::string(name) + " must be positive and finite (got " + num(value) + ")");
+}
+
+// Outward unit normal of the edge a -> b of a counter-clockwise polygon.
+Vec2 outward_normal(const Vec2& a, const Vec2& b) {
+  const Vec2 e = (b - a).normalized();
+  return {e.y(), -e.x()};
+}
+
+double polygon_size(const std::vector<Vec2>& v) {
+  Vec2 lo = v[0], hi = v[0];
+  for (const Vec2& p : v) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  return (hi - lo).norm();
+}
+
+// Throws unless v is a strictly convex, counter-clockwise, simple polygon. `who` prefixes the message.
+void check_polygon(const std::vector<Vec2>& v, const std::string& who) {
+  const int n = static_cast<int>(v.size());
+  if (n < 3) fail(who + ": needs at least 3 vertices (got " + std::to_string(n) + ")");
+  if (n > kMaxPolygonVertices)
+    fail(who + ": at most " + std::to_string(kMaxPolygonVertices) + " vertices (got " + std::to_string(n) + ")");
+  for (int i = 0; i < n; ++i)
+    if (!v[i].allFinite()) fail(who + ": vertex " + std::to_string(i) + " is not finite");
+  const double size = polygon_size(v);
+  if (!(size > 0)) fail(who + ": all vertices coincide (zero area)");
+  for (int i = 0; i < n; ++i) {
+    const int j = (i + 1) % n;
+    if ((v[j] - v[i]).norm() <= kRepeatTol * size)
+      fail(who + ": vertex " + std::to_string(j) + " repeats vertex " + std::to_string(i));
+  }
+  std::vector<double> sines(n);
+  double turning = 0;
+  int negative = 0;
+  for (int i = 0; i < n; ++i) {
+    const Vec2 in = v[i] - v[(i + n - 1) % n], out = v[(i + 1) % n] - v[i];
+    sines[i] = cross(in, out) / (in.norm() * out.norm());
+    if (std::abs(sines[i]) <= kCollinearSinTol)
+      fail(who + ": vertex " + std::to_string(i) + " is collinear with its neighbours (a straight or folded corner)");
+    if (sines[i] < 0) ++negative;
+    turning += std::atan2(cross(in, out), in.dot(out));
+  }
+  if (negative == n) fail(who + ": vertices run clockwise; give them counter-clockwise");
+  if (negative > 0) {
+    // Blame the first corner that turns against the majority.
+    const bool blame_negative = negative <= n / 2;
+    for (int i = 0; i < n; ++i)
+      if ((sines[i] < 0) == blame_negative) fail(who + ": vertex " + std::to_string(i) + " makes it non-convex");
+  }
+  if (std::abs(turning - 2 * kPi) > 1e-6) fail(who + ": it winds around more than once (self-intersecting)");
+}
+
+// Integrals over a counter-clockwise polygon about the origin: area, first and second moments.
+struct RawMoments {
+  double area = 0, x = 0, y = 0, xx = 0, yy = 0, xy = 0;
+};
+RawMoments polygon_moments(const std::vector<Vec2>& v) {
+  RawMoments m;
+  const std::size_t n = v.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2& a = v[i];
+    const Vec2& b = v[(i + 1) % n];
+    const double c = cross(a, b);
+    m.area += c / 2;
+    m.x += (a.x() + b.x()) * c / 6;
+    m.y += (a.y() + b.y()) * c / 6;
+    m.xx += (a.x() * a.x() + a.x() * b.x() + b.x() * b.x()) * c / 12;
+    m.yy += (a.y() * a.y() + a.y() * b.y() + b.y() * b.y()) * c / 12;
+    m.xy += (a.x() * b.y() + 2 * a.x() * a.y() + 2 * b.x() * b.y() + b.x() * a.y()) * c / 24;
+  }
+  return m;
+}
+
+Vec2 polygon_centroid(const std::vector<Vec2>& v) {
+  const RawMoments m = polygon_moments(v);
+  return {m.x / m.area, m.y / m.area};
+}
+
+// Each edge line of a counter-clockwise polygon moved outward by d, corners mitered.
+std::vector<Vec2> miter_offset(const std::vector<Vec2>& v, double d) {
+  const std::size_t n = v.size();
+  std::vector<Vec2> out(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 na = outward_normal(v[(i + n - 1) % n], v[i]);
+    const Vec2 nb = outward_normal(v[i], v[(i + 1) % n]);
+    // The point on both moved lines: x - v = k (na + nb) with k (1 + na.nb) = d.
+    out[i] = v[i] + d * (na + nb) / (1 + na.dot(nb));
+  }
+  return out;
+}
+
+// Sutherland-Hodgman: the part of a convex polygon with n.x <= h.
+std::vector<Vec2> clip(const std::vector<Vec2>& poly, const Vec2& n, double h) {
+  std::vector<Vec2> out;
+  const std::size_t k = poly.size();
+  for (std::size_t i = 0; i < k; ++i) {
+    const Vec2& a = poly[i];
+    const Vec2& b = poly[(i + 1) % k];
+    const double sa = n.dot(a) - h, sb = n.dot(b) - h;
+    if (sa <= 0) out.push_back(a);
+    if ((sa < 0 && sb > 0) || (sa > 0 && sb < 0)) out.push_back(a + (b - a) * (sa / (sa - sb)));
+  }
+  return out;
+}
+
+// Robust distance from (y0, y1), y0, y1 >= 0, to the ellipse with semi-axes e0 >= e1 > 0 (Eberly,
+// "Distance from a point to an ellipse", 2013): bisection on the Lagrange parameter.
+double ellipse_root(double r0, double z0, double z1, double g) {
+  const double n0 = r0 * z0;
+  double s0 = z1 - 1, s1 = g < 0 ? 0 : std::hypot(n0, z1) - 1, s = 0;
+  for (int i = 0; i < 2100; ++i) {
+    s = (s0 + s1) / 2;
+    if (s == s0 || s == s1) break;
+    const double ratio0 = n0 / (s + r0), ratio1 = z1 / (s + 1);
+    g = ratio0 * ratio0 + ratio1 * ratio1 - 1;
+    if (g > 0)
+      s0 = s;
+    else if (g < 0)
+      s1 = s;
+    else
+      break;
+  }
+  return s;
+}
+double ellipse_distance(double e0, double e1, double y0, double y1) {
+  if (y1 > 0) {
+    if (y0 > 0) {
+      const double z0 = y0 / e0, z1 = y1 / e1, g = z0 * z0 + z1 * z1 - 1;
+      if (g == 0) return 0;
+      const double r0 = (e0 / e1) * (e0 / e1);
+      const double s = ellipse_root(r0, z0, z1, g);
+      return std::hypot(r0 * y0 / (s + r0) - y0, y1 / (s + 1) - y1);
+    }
+    return std::abs(y1 - e1);
+  }
+  const double numer0 = e0 * y0, denom0 = e0 * e0 - e1 * e1;
+  if (numer0 < denom0) {
+    const double xde0 = numer0 / denom0;
+    return std::hypot(e0 * xde0 - y0, e1 * std::sqrt(1 - xde0 * xde0));
+  }
+  return std::abs(y0 - e0);
+}
+
+// Point and outward unit normal of the ellipse (semi-axes a, b) at parameter t.
+void ellipse_point(double a, double b, double t, Vec2* point, Vec2* normal) {
+  const double c = std::cos(t), s = std::sin(t);
+  *point = {a * c, b * s};
+  *normal = Vec2(b * c, a * s).normalized();
+}
+
+double ellipse_perimeter(double a, double b) {
+  // The trapezoid rule converges spectrally on a smooth periodic integrand.
+  constexpr int kSamples = 4096;
+  double sum = 0;
+  for (int k = 0; k < kSamples; ++k) {
+    const double t = 2 * kPi * k / kSamples;
+    sum += std::hypot(a * std::sin(t), b * std::cos(t));
+  }
+  return sum * 2 * kPi / kSamples;
+}
+
+// Intersection of the lines na.x = ha and nb.x = hb (not parallel).
+Vec2 intersect_lines(const Vec2& na, double ha, const Vec2& nb, double hb) {
+  const double det = cross(na, nb);
+  return {(ha * nb.y() - hb * na.y()) / det, (na.x() * hb - nb.x() * ha) / det};
+}
+
+}  // namespace
+
+Section Section::make(const ShapeSpec& spec) {
+  Section s;
+  s.spec_ = spec;
+  if (const auto* c = std::get_if<Circle>(&spec)) {
+    require_positive("circle.diameter", c->diameter);
+    s.kind_ = Kind::kCircle;
+    s.radius_ = c->diameter / 2;
+  } else if (const auto* e = std::get_if<Ellipse>(&spec)) {
+    require_positive("ellipse.major", e->major);
+    require_positive("ellipse.minor", e->minor);
+    if (e->minor > e->major)
+      fail("ellipse.minor (" + num(e->minor) + ") must not exceed ellipse.major (" + num(e->major) +
+           "): the major axis lies along x");
+    if (e->minor == e->major) {
+      s.kind_ = Kind::kCircle;
+      s.radius_ = e->major / 2;
+    } else {
+      s.kind_ = Kind::kEllipse;
+      s.semi_major_ = e->major / 2;
+      s.semi_minor_ = e->minor / 2;
+    }
+  } else if (const auto* r = std::get_if<Rectangle>(&spec)) {
+    require_positive("rectangle.width", r->width);
+    require_positive("rectangle.height", r->height);
+    const double x = r->width / 2, y = r->height / 2;
+    s.vertices_ = {{-x, -y}, {x, -y}, {x, y}, {-x, y}};
+  } else if (const auto* p = std::get_if<RegularPolygon>(&spec)) {
+    if (p->sides < 3) fail("regular_polygon.sides must be at least 3 (got " + std::to_string(p->sides) + ")");
+    if (p->sides > kMaxPolygonVertices)
+      fail("regular_polygon.sides must be at most " + std::to_string(kMaxPolygonVertices) + " (got " +
+           std::to_string(p->sides) + ")");
+    require_positive("regular_polygon.circumscribed_diameter", p->circumscribed_diameter);
+    const double radius = p->circumscribed_diameter / 2;
+    for (int k = 0; k < p->sides; ++k) {
+      const double a = 2 * kPi * k / p->sides;
+      s.vertices_.emplace_back(radius * std::cos(a), radius * std::sin(a));
+    }
+  } else {
+    const auto& poly = std::get<Polygon>(spec);
+    check_polygon(poly.vertices, "polygon");
+    s.centroid_ = polygon_centroid(poly.vertices);
+    for (const Vec2& v : poly.vertices) s.vertices_.push_back(v - s.centroid_);
+  }
+  return s;
+}
+
+std::vector<Eigen::Vector2d> Section::outline(int curve_segments) const {
+  if (kind_ == Kind::kPolygon) return vertices_;
+  if (curve_segments < 3) fail("outline: curve_segments must be at least 3 (got " + std::to_string(curve_segments) + ")");
+  std::vector<Vec2> out;
+  out.reserve(curve_segments);
+  for (int k = 0; k < curve_segments; ++k) {
+    const double t = 2 * kPi * k / curve_segments;
+    if (kind_ == Kind::kCircle) {
+      out.emplace_back(radius_ * std::cos(t), radius_ * std::sin(t));
+    } else {
+      Vec2 p, n;
+      ellipse_point(semi_major_, semi_minor_, t, &p, &n);
+      out.push_back(p + offset_ * n);
+    }
+  }
+  return out;
+}
+
+std::vector<Eigen::Vector2d> Section::circumscribed_outline(int curve_segments) const {
+  if (kind_ == Kind::kPolygon) return vertices_;
+  if (curve_segments < 3)
+    fail("circumscribed_outline: curve_segments must be at least 3 (got " + std::to_string(curve_segments) + ")");
+  // Tangent lines half a step either side of each vertex's parameter; vertex k is where two meet.
+  std::vector<Vec2> normals(curve_segments);
+  std::vector<double> heights(curve_segments);
+  for (int k = 0; k < curve_segments; ++k) {
+    const double t = 2 * kPi * (k + 0.5) / curve_segments;
+    Vec2 p, n;
+    if (kind_ == Kind::kCircle) {
+      n = {std::cos(t), std::sin(t)};
+      p = radius_ * n;
+    } else {
+      ellipse_point(semi_major_, semi_minor_, t, &p, &n);
+      p += offset_ * n;
+    }
+    normals[k] = n;
+    heights[k] = n.dot(p);
+  }
+  std::vector<Vec2> out(curve_segments);
+  for (int k = 0; k < curve_segments; ++k) {
+    const int before = (k + curve_segments - 1) % curve_segments;
+    out[k] = intersect_lines(normals[before], heights[before], normals[k], heights[k]);
+  }
+  return out;
+}
+
+Section Section::offset(double distance) const {
+  if (!std::isfinite(distance)) fail("offset: distance must be finite (got " + num(distance) + ")");
+  Section s = *this;
+  s.offset_ = offset_ + distance;
+  if (kind_ == Kind::kCircle) {
+    s.radius_ = radius_ + distance;
+    if (!(s.radius_ > 0))
+      fail("offset: shrinking the circle (radius " + num(radius_) + " m) by " + num(-distance) + " m leaves nothing");
+  } else if (kind_ == Kind::kEllipse) {
+    const double min_curvature_radius = semi_minor_ * semi_minor_ / semi_major_;
+    if (!(s.offset_ > -min_curvature_radius))
+      fail("offset: shrinking the ellipse by " + num(-s.offset_) + " m reaches its smallest radius of curvature (" +
+           num(min_curvature_radius) + " m); the parallel curve would have cusps");
+  } else {
+    std::vector<Vec2> moved = miter_offset(vertices_, distance);
+    const std::size_t n = moved.size();
+    const double size = polygon_size(vertices_);
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec2 along = (vertices_[(i + 1) % n] - vertices_[i]).normalized();
+      if (!((moved[(i + 1) % n] - moved[i]).dot(along) > kRepeatTol * size))
+        fail("offset: shrinking by " + num(-distance) + " m removes edge " + std::to_string(i) +
+             " (the section is too small for it)");
+    }
+    check_polygon(moved, "offset");
+    const Vec2 c = polygon_centroid(moved);
+    s.centroid_ = centroid_ + c;
+    for (Vec2& v : moved) v -= c;
+    s.vertices_ = std::move(moved);
+  }
+  return s;
+}
+
+double Section::inscribed_radius() const {
+  if (kind_ == Kind::kCircle) return radius_;
+  if (kind_ == Kind::kEllipse) return semi_minor_ + offset_;  // the ellipse's minor semi-axis, offset
+  // Bisection on d: the edges moved in by d still enclose something iff d < inscribed radius.
+  const std::size_t n = vertices_.size();
+  std::vector<Vec2> normals(n);
+  std::vector<double> heights(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    normals[i] = outward_normal(vertices_[i], vertices_[(i + 1) % n]);
+    heights[i] = normals[i].dot(vertices_[i]);
+  }
+  double lo = 0, hi = min_width() / 2 * (1 + 1e-9);
+  for (int iteration = 0; iteration < 200; ++iteration) {
+    const double mid = (lo + hi) / 2;
+    if (mid == lo || mid == hi) break;
+    std::vector<Vec2> region = vertices_;
+    for (std::size_t i = 0; i < n && !region.empty(); ++i) region = clip(region, normals[i], heights[i] - mid);
+    (region.empty() ? hi : lo) = mid;
+  }
+  return lo;
+}
+
+double Section::circumradius() const {
+  if (kind_ == Kind::kCircle) return radius_;
+  if (kind_ == Kind::kEllipse) return semi_major_ + offset_;
+  double r = 0;
+  for (const Vec2& v : vertices_) r = std::max(r, v.norm());
+  return r;
+}
+
+double Section::area() const {
+  if (kind_ == Kind::kCircle) return kPi * radius_ * radius_;
+  if (kind_ == Kind::kEllipse) {
+    // Steiner's formula for a parallel body: exact while the offset curve is smooth.
+    return kPi * semi_major_ * semi_minor_ + ellipse_perimeter(semi_major_, semi_minor_) * offset_ +
+           kPi * offset_ * offset_;
+  }
+  return polygon_moments(vertices_).area;
+}
+
+AreaMoments Section::area_moments() const {
+  AreaMoments m;
+  m.area = area();
+  if (kind_ == Kind::kCircle) {
+    m.xx = m.yy = kPi * std::pow(radius_, 4) / 4;
+  } else if (kind_ == Kind::kEllipse) {
+    // Inscribed polygons err by c/N^2 + O(1/N^4): Richardson extrapolation removes the leading term.
+    const RawMoments coarse = polygon_moments(outline(1024));
+    const RawMoments fine = polygon_moments(outline(2048));
+    m.xx = (4 * fine.xx - coarse.xx) / 3;
+    m.yy = (4 * fine.yy - coarse.yy) / 3;
+  } else {
+    const RawMoments raw = polygon_moments(vertices_);  // about the centroid: vertices are centred
+    m.xx = raw.xx;
+    m.yy = raw.yy;
+    m.xy = raw.xy;
+  }
+  return m;
+}
+
+double Section::min_width() const {
+  if (kind_ == Kind::kCircle) return 2 * radius_;
+  if (kind_ == Kind::kEllipse) return 2 * (semi_minor_ + offset_);
+  // A convex polygon's narrowest caliper has one jaw flush with an edge.
+  const std::size_t n = vertices_.size();
+  double width = INFINITY;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 normal = outward_normal(vertices_[i], vertices_[(i + 1) % n]);
+    double depth = 0;
+    for (const Vec2& v : vertices_) depth = std::max(depth, normal.dot(vertices_[i] - v));
+    width = std::min(width, depth);
+  }
+  return width;
+}
+
+double Section::symmetry_angle() const {
+  if (kind_ == Kind::kCircle) return 0;
+  if (kind_ == Kind::kEllipse) return kPi;
+  // A rotation by 2 pi / k maps vertex i to vertex i + n / k (it keeps the cyclic order).
+  const int n = static_cast<int>(vertices_.size());
+  const double tolerance = kSymmetryTol * polygon_size(vertices_);
+  for (int k = n; k >= 2; --k) {
+    if (n % k != 0) continue;
+    const Eigen::Rotation2Dd rotation(2 * kPi / k);
+    bool maps = true;
+    for (int i = 0; i < n && maps; ++i) maps = (rotation * vertices_[i] - vertices_[(i + n / k) % n]).norm() <= tolerance;
+    if (maps) return 2 * kPi / k;
+  }
+  return 2 * kPi;
+}
+
+bool Section::contains(const Eigen::Vector2d& p, double tolerance) const { return boundary_distance(p) <= tolerance; }
+
+double Section::boundary_distance(const Eigen::Vector2d& p) const {
+  if (kind_ == Kind::kCircle) return p.norm() - radius_;
+  if (kind_ == Kind::kEllipse) {
+    // A parallel body's signed distance is the ellipse's minus the offset (exact for both signs while
+    // the offset stays below the smallest radius of curvature).
+    const double x = std::abs(p.x()), y = std::abs(p.y());
+    const double a = semi_major_, b = semi_minor_;
+    const double d = ellipse_distance(a, b, x, y);
+    const bool inside = (x / a) * (x / a) + (y / b) * (y / b) < 1;
+    return (inside ? -d : d) - offset_;
+  }
+  const std::size_t n = vertices_.size();
+  double worst = -INFINITY;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 normal = outward_normal(vertices_[i], vertices_[(i + 1) % n]);
+    worst = std::max(worst, normal.dot(p - vertices_[i]));
+  }
+  if (worst <= 0) return worst;  // inside a convex polygon the nearest edge line is the nearest edge
+  double best = INFINITY;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2& a = vertices_[i];
+    const Vec2 e = vertices_[(i + 1) % n] - a;
+    const double t = std::clamp((p - a).dot(e) / e.squaredNorm(), 0.0, 1.0);
+    best = std::min(best, (p - a - t * e).norm());
+  }
+  return best;
+}
+
+}  // namespace armmon::sim

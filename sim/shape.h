@@ -1,0 +1,131 @@
+// Peg and hole cross-sections: a shape description, validated once, as a convex 2-D section.
+// SI units (m, rad). A section lives in its own 2-D frame: x, y in the plane perpendicular to the peg axis,
+// origin at the section's area centroid.
+#pragma once
+
+#include <stdexcept>
+#include <variant>
+#include <vector>
+
+#include <Eigen/Core>
+
+namespace armmon::sim {
+
+/// A circle of the given diameter (m), centred on the origin.
+struct Circle {
+  double diameter;
+};
+/// An ellipse with full axes (m), the major one along x, centred on the origin. major >= minor > 0.
+struct Ellipse {
+  double major, minor;
+};
+/// A rectangle (m), width along x, centred on the origin.
+struct Rectangle {
+  double width, height;
+};
+/// A regular polygon centred on the origin with a vertex on +x; circumscribed_diameter in m.
+struct RegularPolygon {
+  int sides;
+  double circumscribed_diameter;
+};
+/// A convex polygon, vertices counter-clockwise (m), at most kMaxPolygonVertices of them, in any position:
+/// the section is re-centred on its area centroid.
+struct Polygon {
+  std::vector<Eigen::Vector2d> vertices;
+};
+using ShapeSpec = std::variant<Circle, Ellipse, Rectangle, RegularPolygon, Polygon>;
+
+/// Bound on polygon vertex counts (the inscribed-circle search is cubic in it).
+inline constexpr int kMaxPolygonVertices = 512;
+
+/// Thrown for bad input; what() names the parameter and the reason, e.g. "polygon: vertex 3 makes it
+/// non-convex". Vertex numbers are indices into Polygon::vertices (from 0).
+class ShapeError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+/// Second moments of area of a section about its centroid, in its frame (m^4), with its area (m^2).
+struct AreaMoments {
+  double area = 0;
+  double xx = 0;  ///< integral of x^2 dA
+  double yy = 0;  ///< integral of y^2 dA
+  double xy = 0;  ///< integral of x*y dA
+};
+
+/// A validated convex cross-section, re-centred so its area centroid is the origin. Immutable; every
+/// instance is valid (there is no empty section), so it has no default constructor.
+///
+/// A section is the shape of spec() grown outward by offset_distance(): make() gives offset 0, offset()
+/// adds to it. Circles, ellipses and their offsets are smooth; everything else is a polygon held by its
+/// exact vertices.
+class Section {
+ public:
+  /// Validates spec; throws ShapeError for a non-positive or non-finite size, sides < 3, minor > major,
+  /// or a polygon that has < 3 vertices or is non-convex, clockwise, self-intersecting or degenerate
+  /// (collinear or repeated vertices, zero area).
+  static Section make(const ShapeSpec& spec);
+
+  /// The description this section came from, as given: not re-centred and not offset.
+  const ShapeSpec& spec() const { return spec_; }
+  /// How far (m) this section lies outside spec()'s shape: 0 from make(), the sum of offset() distances
+  /// after. For polygons each edge line lies this far outside the spec's; for circles the radius grew by it.
+  double offset_distance() const { return offset_; }
+  /// Where this section's centroid lies in spec()'s coordinates (m). Zero for everything but Polygon
+  /// specs (and their offsets: a mitered offset of an asymmetric polygon moves its centroid slightly).
+  Eigen::Vector2d centroid_offset() const { return centroid_; }
+
+  /// True for circles, ellipses and their offsets: no corners.
+  bool smooth() const { return kind_ != Kind::kPolygon; }
+  /// True for a circle (or an ellipse with equal axes) and its offsets.
+  bool is_circle() const { return kind_ == Kind::kCircle; }
+
+  /// The boundary, counter-clockwise, in this section's (centred) frame (m). Polygons: their exact
+  /// vertices, curve_segments ignored. Smooth sections: curve_segments points on the true curve, the
+  /// first on +x (the chords lie inside the curve). Throws ShapeError if curve_segments < 3.
+  std::vector<Eigen::Vector2d> outline(int curve_segments = 64) const;
+  /// Like outline() but for smooth sections a polygon whose edges are tangent to the true curve (so it
+  /// contains the section), with a vertex on +x. Polygons: their exact vertices.
+  std::vector<Eigen::Vector2d> circumscribed_outline(int curve_segments = 64) const;
+
+  /// The section grown outward by distance (m; negative shrinks). Polygons keep sharp (mitered) corners,
+  /// each edge line moved by distance; a circle's diameter grows by 2*distance; an ellipse becomes its
+  /// true parallel curve (still smooth). The result is re-centred (see centroid_offset()). Throws
+  /// ShapeError when shrinking removes an edge, empties the circle, or reaches an ellipse's smallest
+  /// radius of curvature minor^2/(2*major) (the parallel curve would grow cusps).
+  Section offset(double distance) const;
+
+  /// Radius (m) of the largest circle inside the section (its centre need not be the centroid).
+  double inscribed_radius() const;
+  /// Largest distance (m) from the centroid to the boundary: the smallest circle about the centroid
+  /// holding the section (for asymmetric polygons it can exceed the smallest enclosing circle).
+  double circumradius() const;
+  /// Area (m^2).
+  double area() const;
+  /// Second moments of area about the centroid (m^4).
+  AreaMoments area_moments() const;
+  /// Smallest caliper width (m): the narrowest slot the section passes through.
+  double min_width() const;
+  /// Smallest rotation (rad) about the centroid mapping the section onto itself: 0 for a circle
+  /// (continuous symmetry), pi for an ellipse or rectangle, pi/2 for a square, 2*pi/n for a regular
+  /// n-gon, computed for polygons (to 1e-6 of their size); 2*pi when there is none.
+  double symmetry_angle() const;
+  /// True when p (m, section frame) lies inside or within tolerance (m) outside the boundary.
+  bool contains(const Eigen::Vector2d& p, double tolerance = 0) const;
+  /// Signed Euclidean distance (m) from p (section frame) to the boundary, negative inside.
+  double boundary_distance(const Eigen::Vector2d& p) const;
+
+ private:
+  enum class Kind { kCircle, kEllipse, kPolygon };
+  Section() = default;
+
+  ShapeSpec spec_;
+  Kind kind_ = Kind::kPolygon;
+  Eigen::Vector2d centroid_ = Eigen::Vector2d::Zero();
+  double offset_ = 0;
+  double radius_ = 0;                         // circle: actual radius (m)
+  double semi_major_ = 0, semi_minor_ = 0;    // ellipse: spec's semi-axes (m); the curve is offset_ outside
+  std::vector<Eigen::Vector2d> vertices_;     // polygon: centred, counter-clockwise (m)
+};
+
+}  // namespace armmon::sim

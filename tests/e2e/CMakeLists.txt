@@ -1,0 +1,52 @@
+# End-to-end tests: the real armmon binary, its Guile shell and the simulated cell.
+set(ARMMON $<TARGET_FILE:armmon>)
+set(SCHEME_TESTS ${CMAKE_SOURCE_DIR}/tests/scheme)
+
+function(armmon_scheme_test name file label)
+  add_test(NAME scheme/${name} COMMAND ${ARMMON} run ${ARGN} ${SCHEME_TESTS}/${file})
+  set_tests_properties(scheme/${name} PROPERTIES LABELS "${label}" PASS_REGULAR_EXPRESSION " 0 failed"
+                       FAIL_REGULAR_EXPRESSION "FAIL:" ENVIRONMENT "GUILE_AUTO_COMPILE=0")
+endfunction()
+
+armmon_scheme_test(primitives test-primitives.scm quick)
+
+# The command line itself.
+add_test(NAME cli/help COMMAND ${ARMMON} --help)
+set_tests_properties(cli/help PROPERTIES LABELS quick PASS_REGULAR_EXPRESSION "usage: armmon COMMAND")
+add_test(NAME cli/eval-prints-with-write COMMAND ${ARMMON} eval "(list 1 \"two\" 'three 4.5)")
+set_tests_properties(cli/eval-prints-with-write PROPERTIES LABELS quick PASS_REGULAR_EXPRESSION "^\\(1 \"two\" three 4.5\\)")
+add_test(NAME cli/eval-fk COMMAND ${ARMMON} eval "(pose-position (puma-fk #(0 0 0 0 0 0)))")
+set_tests_properties(cli/eval-fk PROPERTIES LABELS quick PASS_REGULAR_EXPRESSION "#\\(452.1[0-9]* -150.05[0-9]* 431.8")
+
+# Bad input through the shell: a one-line message with the key and the procedure, exit 1, no crash.
+add_test(NAME cli/eval-error COMMAND ${CMAKE_COMMAND} -DARMMON=${ARMMON} -DEXPECT_STATUS=1
+         "-DEXPECT_STDERR=error \\(wrong-type-arg\\) in move-joints: argument 1 .*6 elements"
+         "-DARGS=eval;(move-joints #(1 2 3 4 5))" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect.cmake)
+add_test(NAME cli/eval-unbound COMMAND ${CMAKE_COMMAND} -DARMMON=${ARMMON} -DEXPECT_STATUS=1
+         "-DEXPECT_STDERR=error \\(unbound-variable\\)" "-DARGS=eval;(no-such-procedure 1)"
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/expect.cmake)
+add_test(NAME cli/eval-unreachable COMMAND ${CMAKE_COMMAND} -DARMMON=${ARMMON} -DEXPECT_STATUS=1
+         "-DEXPECT_STDERR=error \\(unreachable\\) in move-to" "-DARGS=eval;(move-to (make-pose 5000 0 0 0 0 0))"
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/expect.cmake)
+add_test(NAME cli/eval-deep-value COMMAND ${CMAKE_COMMAND} -DARMMON=${ARMMON} -DEXPECT_STATUS=0
+         "-DEXPECT_STDOUT=\\.\\.\\."
+         "-DARGS=eval;(let loop ((i 0) (x '())) (if (= i 100000) x (loop (+ i 1) (list x))))"
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/expect.cmake)
+add_test(NAME cli/bad-peg COMMAND ${CMAKE_COMMAND} -DARMMON=${ARMMON} -DEXPECT_STATUS=1
+         "-DEXPECT_STDERR=non-convex" "-DARGS=eval;--peg;(polygon (0 0) (40 0) (20 5) (40 40) (0 40));1"
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/expect.cmake)
+add_test(NAME cli/unknown-peg COMMAND ${CMAKE_COMMAND} -DARMMON=${ARMMON} -DEXPECT_STATUS=1
+         "-DEXPECT_STDERR=unknown peg 'banana'" "-DARGS=eval;--peg;banana;1"
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/expect.cmake)
+add_test(NAME cli/negative-clearance COMMAND ${CMAKE_COMMAND} -DARMMON=${ARMMON} -DEXPECT_STATUS=1
+         "-DEXPECT_STDERR=clearance" "-DARGS=eval;--clearance;-1;1"
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/expect.cmake)
+add_test(NAME cli/unknown-option COMMAND ${CMAKE_COMMAND} -DARMMON=${ARMMON} -DEXPECT_STATUS=2
+         "-DEXPECT_STDERR=unknown option --bogus" "-DARGS=eval;--bogus;1"
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/expect.cmake)
+add_test(NAME cli/script-error COMMAND ${CMAKE_COMMAND} -DARMMON=${ARMMON} -DEXPECT_STATUS=1
+         "-DEXPECT_STDERR=error \\(wrong-type-arg\\) in mcomply" "-DARGS=run;${SCHEME_TESTS}/bad-script.scm"
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/expect.cmake)
+set_tests_properties(cli/eval-error cli/eval-unbound cli/eval-unreachable cli/eval-deep-value cli/bad-peg
+                     cli/unknown-peg cli/negative-clearance cli/unknown-option cli/script-error
+                     PROPERTIES LABELS quick)

@@ -1,0 +1,89 @@
+;;; The shell's primitives: kinematics, the pose algebra, the robot's queries, and bad input.
+(add-to-load-path (dirname (cadr (command-line))))
+(use-modules (check))
+
+(define (vref v i) (vector-ref v i))
+(define (pose-x p) (vref (vref p 0) 3))
+(define (pose-z p) (vref (vref p 2) 3))
+
+;; Corke's named poses through puma-fk, in mm.
+(let ((p (puma-fk #(0 0 0 0 0 0))))
+  (check-close "fk qz x" 452.1 (pose-x p) 0.1)
+  (check-close "fk qz y" -150.05 (vref (vref p 1) 3) 0.1)
+  (check-close "fk qz z" 431.8 (pose-z p) 0.1))
+(let ((p (puma-fk '(0 90 -90 0 0 0))))
+  (check-close "fk qr z (list argument)" 863.6 (pose-z p) 0.1))
+
+;; IK round trip through Scheme.
+(let* ((q #(10 40 -170 20 -30 45))
+       (p (puma-fk q))
+       (back (puma-ik p "ruf"))
+       (again (puma-fk back)))
+  (check-close "ik round trip x" (pose-x p) (pose-x again) 1e-6)
+  (check-close "ik round trip z" (pose-z p) (pose-z again) 1e-6))
+(check-error "ik unreachable" 'unreachable (lambda () (puma-ik (make-pose 3000 0 0 0 0 0))) "reach")
+(check-error "ik bad configuration" 'wrong-type-arg (lambda () (puma-ik (puma-fk #(0 0 0 0 0 0)) "xyz")) "configuration")
+
+;; The pose algebra.
+(let* ((a (make-pose 10 20 30 0 0 90))
+       (b (make-pose 1 0 0 0 0 0))
+       (ab (pose* a b)))
+  (check-close "pose* rotates the second translation" 10 (pose-x ab) 1e-9)
+  (check-close "pose* y" 21 (vref (pose-position ab) 1) 1e-9)
+  (check-close "pose-inverse" 0 (pose-x (pose* a (pose-inverse a))) 1e-9)
+  (check-close "pose-angles rz" 90 (vref (pose-angles a) 2) 1e-9))
+(let ((angles (pose-angles (make-pose 0 0 0 10 20 30))))
+  (check-close "pose-angles rx" 10 (vref angles 0) 1e-9)
+  (check-close "pose-angles ry" 20 (vref angles 1) 1e-9)
+  (check-close "pose-angles rz" 30 (vref angles 2) 1e-9))
+(let ((turned (pose-rotate-about-line (make-pose 10 0 0 0 0 0) #(0 0 0) #(0 0 1) 90)))
+  (check-close "rotation about a line moves the point" 10 (vref (pose-position turned) 1) 1e-9))
+
+;; Queries of the cell.
+(check-close "sim-time starts at 0" 0 (sim-time) 1e-9)
+(let ((truth (peg-in-hole)))
+  (check-close "the peg starts 30 mm above the block" -30 (assq-ref truth 'depth) 0.5)
+  (check-close "over the hole's centre" 0 (assq-ref truth 'lateral) 0.1))
+(check-equal "read-force is a 6-vector" 6 (vector-length (read-force)))
+(check-equal "cell-info seed" 1 (assq-ref (cell-info) 'seed))
+
+;; Bad input: a clear Scheme error naming the procedure and the argument; nothing moves.
+(define q-before (joint-angles))
+(check-error "move-joints 5-vector" 'wrong-type-arg (lambda () (move-joints #(0 0 0 0 0))) "argument 1" "6 elements")
+(check-error "move-joints NaN" 'wrong-type-arg (lambda () (move-joints (vector 0 0 0 0 0 (/ 0. 0.)))) "finite")
+(check-error "move-joints string" 'wrong-type-arg (lambda () (move-joints "up")) "vector or a list")
+(check-error "move-joints beyond a limit" 'joint-limit (lambda () (move-joints #(0 0 0 0 0 300))) "joint 6")
+(check-error "move-to unreachable" 'unreachable (lambda () (move-to (make-pose 3000 0 500 180 0 0))) "reach")
+(check-error "move-straight not a pose" 'wrong-type-arg (lambda () (move-straight #(1 2 3))) "pose")
+(check-error "move-straight not rigid" 'wrong-type-arg
+             (lambda () (move-straight #(#(2 0 0 0) #(0 1 0 0) #(0 0 1 0) #(0 0 0 1)))) "rigid")
+(check-error "move-relative inf" 'wrong-type-arg (lambda () (move-relative 0 0 (/ 1. 0.) 0 0 0)) "argument 3")
+(check-error "set-speed! negative" 'wrong-type-arg (lambda () (set-speed! -5)) "positive")
+(check-error "mcomply wrong length" 'wrong-type-arg
+             (lambda () (mcomply #(1 1 1) #(0 0 10 0 0 0) #(0 0 30 0 0 0) #(0 0 0 0 0 0))) "argument 1" "6 elements")
+(check-error "mcomply NaN gain" 'wrong-type-arg
+             (lambda () (mcomply (vector 1 1 (/ 0. 0.) 0 0 0) #(0 0 10 0 0 0) #(0 0 30 0 0 0) #(0 0 0 0 0 0))) "finite")
+(check-error "mcomply negative threshold" 'wrong-type-arg
+             (lambda () (mcomply #(1 1 1 .01 .01 .01) #(0 0 10 0 0 0) #(0 0 -30 0 0 0) #(0 0 0 0 0 0))) "threshold" "negative")
+(check-error "mcomply negative constraint" 'wrong-type-arg
+             (lambda () (mcomply #(1 1 1 .01 .01 .01) #(0 0 10 0 0 0) #(0 0 30 0 0 0) #(0 0 -1 0 0 0))) "constraint" "negative")
+(check-error "mcomply non-number" 'wrong-type-arg
+             (lambda () (mcomply #(1 1 1 .01 .01 a) #(0 0 10 0 0 0) #(0 0 30 0 0 0) #(0 0 0 0 0 0))) "not a real")
+(check-error "mcomply 5x6 accommodation" 'wrong-type-arg
+             (lambda () (mcomply #f #(0 0 10 0 0 0) #(0 0 30 0 0 0) #(0 0 0 0 0 0)
+                                 #:accommodation #(#(1 0 0 0 0 0) #(0 1 0 0 0 0) #(0 0 1 0 0 0) #(0 0 0 1 0 0) #(0 0 0 0 1 0))))
+             "6x6")
+(check-error "mcomply wrong arity" 'wrong-number-of-args (lambda () (mcomply #(1 1 1 .01 .01 .01))))
+(check-error "guarded-move bad thresholds" 'wrong-type-arg (lambda () (guarded-move (tool-pose) #(1 2))) "thresholds")
+(check-equal "nothing moved after the bad calls" q-before (joint-angles))
+(check-close "no simulated time passed either" 0 (sim-time) 1e-9)
+
+;; Every primitive is documented.
+(for-each (lambda (name)
+            (check-true (format #f "~a has a docstring" name)
+                        (procedure-documentation (module-ref (resolve-interface '(armmon core)) name))))
+          '(mcomply guarded-move puma-fk puma-ik make-pose pose* move-joints move-to move-straight move-relative
+            set-speed! read-force zero-sensor! set-sensor-frame! locate-hole sim-time peg-in-hole tool-pose
+            joint-angles with-trace))
+
+(check-summary)
