@@ -183,8 +183,8 @@ class Writer {
     } else if (SCM_STRUCTP(v)) {
       print_struct(v, depth);
     } else if (scm_is_bytevector(v)) {
-      // Worst case "-128 " per byte (an s8 vector) plus the prefix.
-      print_flat_or(v, scm_c_bytevector_length(v) * 5 + 8, "#<bytevector>");
+      // At most 6 bytes of text per byte (s8 "-128 ", f32 "-3.4028234663852886e38 ") plus the prefix.
+      print_flat_or(v, scm_c_bytevector_length(v) * 6 + 8, "#<bytevector>");
     } else if (scm_is_bitvector(v)) {
       print_flat_or(v, scm_c_bitvector_length(v) + 2, "#<bitvector>");
     } else if (scm_is_true(scm_procedure_p(v)) || scm_is_true(scm_hash_table_p(v)) ||

@@ -225,12 +225,20 @@ ARMMON_DEFINE(set_sensor_frame, "set-sensor-frame!", 1, 0, 0, (SCM pose),
   });
 }
 
-ARMMON_DEFINE(locate_hole, "locate-hole", 0, 0, 0, (),
-              "(locate-hole): the vision system's estimate of the hole's frame H in W (mm): origin at the opening's "
-              "centre on the block's top face, z into the hole. Each call draws a new error from the cell's "
-              "seeded generator (default: within 6.35 mm and 5 degrees).") {
+ARMMON_DEFINE(locate_hole, "locate-hole", 0, 2, 0, (SCM radius, SCM yaw),
+              "(locate-hole [RADIUS-MM [YAW-DEG]]): the vision system's estimate of the hole's frame H in W (mm): "
+              "origin at the opening's centre on the block's top face, z into the hole. Each call draws a new "
+              "error from the cell's seeded generator: position uniform in a disc of RADIUS-MM, yaw uniform within "
+              "YAW-DEG (default: the cell's, 6.35 mm and 5 degrees).") {
   return guarded("locate-hole", [&] {
-    const Pose X = on_control_thread([](World& w) { return w.cell.locate_hole(); });
+    const double r = SCM_UNBNDP(radius) ? -1 : number_arg(radius, 1, "position error radius in mm");
+    const double y = SCM_UNBNDP(yaw) ? -1 : number_arg(yaw, 2, "yaw error in degrees");
+    if (!SCM_UNBNDP(radius) && r < 0) throw SchemeError("wrong-type-arg", "argument 1 (position error radius in mm): must not be negative");
+    if (!SCM_UNBNDP(yaw) && y < 0) throw SchemeError("wrong-type-arg", "argument 2 (yaw error in degrees): must not be negative");
+    const Pose X = on_control_thread([r, y](World& w) {
+      const auto& vision = w.cell.settings().vision;
+      return w.cell.locate_hole(r >= 0 ? from_mm(r) : vision.position_error_radius, y >= 0 ? from_deg(y) : vision.yaw_error);
+    });
     return pose_to_scm(pose_to_mm(X));
   });
 }

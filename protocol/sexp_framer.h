@@ -14,9 +14,14 @@
 // Rejected with "bad-syntax": every other # form (#. #! #{ #' #vu8( #x10 #nil ...), '|' '{' '}' in atoms,
 //   a misplaced '.', exponents Guile's string->number throws on (|e| > 308), unknown escapes and char names.
 //
+// This assumes Guile's default read options (square-brackets on; r6rs-hex-escapes, curly-infix, r7rs-symbols,
+// keyword prefixes off): the evaluator must read with them. A top-level atom ends at the delimiter after it, so
+// "status" alone is incomplete until a newline (or any delimiter) follows.
+//
 // Invariants: each byte is looked at once (linear time, no look-ahead, so chunking never changes the result); the
 // datum in progress never exceeds max_request_bytes; the nesting stack never exceeds max_depth. Complete data wait
-// in a queue until next() takes them, so call next() until it returns incomplete after every feed().
+// in a queue until next() takes them: call next() until it returns incomplete after every feed(), and memory stays
+// within max_request_bytes plus one chunk.
 #pragma once
 
 #include <cstddef>

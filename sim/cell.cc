@@ -258,11 +258,13 @@ Pose Cell::X_WT_arm() const { return arm_->X_WF() * X_FT_; }
 
 Pose Cell::X_WT_peg() const { return from_bt(peg_body_->getWorldTransform()) * X_BT_; }
 
-Pose Cell::locate_hole() {
+Pose Cell::locate_hole() { return locate_hole(settings_.vision.position_error_radius, settings_.vision.yaw_error); }
+
+Pose Cell::locate_hole(double position_error_radius, double yaw_error) {
   // Uniform in a disc: the radius goes as the square root of a uniform draw.
-  const double radius = settings_.vision.position_error_radius * std::sqrt(rng_.uniform01());
+  const double radius = position_error_radius * std::sqrt(rng_.uniform01());
   const double direction = rng_.uniform(-M_PI, M_PI);
-  const double yaw = rng_.uniform(-settings_.vision.yaw_error, settings_.vision.yaw_error);
+  const double yaw = rng_.uniform(-yaw_error, yaw_error);
   const Pose X_KK_estimate = Pose(Eigen::Translation3d(radius * std::cos(direction), radius * std::sin(direction), 0)) *
                              Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ());
   return X_WK_ * X_KK_estimate * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX());

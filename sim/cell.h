@@ -117,8 +117,10 @@ class Cell {
   Pose X_WT_peg() const;
   /// True hole frame H in W.
   const Pose& X_WH() const { return X_WH_; }
-  /// The vision system: the hole's pose with an error drawn from the cell's generator.
+  /// The vision system: the hole's pose with an error drawn from the cell's generator, within the settings' bounds.
   Pose locate_hole();
+  /// The same, within tighter bounds (m, rad): a better-placed camera, as in the paper's round-peg demonstration.
+  Pose locate_hole(double position_error_radius, double yaw_error);
   PegInHole peg_in_hole() const;
   const ContactSummary& contact() const { return contact_; }
   /// The wrench the sensing element carries, in the sensor's convention (environment on the peg), at E in E.

@@ -84,9 +84,10 @@ class ShapeStore {
 
 /// Segments of the polygon standing in for a round hole (design §4: 16 and 32 stalled on the chamfer).
 inline constexpr int kRoundHoleSegments = 64;
-/// Segments of the round peg's chamfer frustum; its chords lie inside the cone by
-/// r (1 - cos(pi / 128)), 3.8 µm at r = 12.5 mm.
-inline constexpr int kRoundPegChamferSegments = 128;
+/// Segments of the round peg's chamfer frustum (a hull: polytopes keep Bullet's GJK exact, and the
+/// hull's support loop is linear in its points). Its chords lie inside the cone by at most
+/// r (1 - cos(pi / 64)), 15 µm at r = 12.5 mm; the vertices are on it.
+inline constexpr int kRoundPegChamferSegments = 64;
 /// Segments of an elliptical peg's hull and of an elliptical hole's polygon.
 inline constexpr int kEllipseSegments = 64;
 

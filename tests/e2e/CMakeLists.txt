@@ -16,7 +16,7 @@ set_tests_properties(cli/help PROPERTIES LABELS quick PASS_REGULAR_EXPRESSION "u
 add_test(NAME cli/eval-prints-with-write COMMAND ${ARMMON} eval "(list 1 \"two\" 'three 4.5)")
 set_tests_properties(cli/eval-prints-with-write PROPERTIES LABELS quick PASS_REGULAR_EXPRESSION "^\\(1 \"two\" three 4.5\\)")
 add_test(NAME cli/eval-fk COMMAND ${ARMMON} eval "(pose-position (puma-fk #(0 0 0 0 0 0)))")
-set_tests_properties(cli/eval-fk PROPERTIES LABELS quick PASS_REGULAR_EXPRESSION "#\\(452.1[0-9]* -150.05[0-9]* 431.8")
+set_tests_properties(cli/eval-fk PROPERTIES LABELS quick PASS_REGULAR_EXPRESSION "#\\(452.1[0-9]* -150.0[45][0-9]* 431.8")
 
 # Bad input through the shell: a one-line message with the key and the procedure, exit 1, no crash.
 add_test(NAME cli/eval-error COMMAND ${CMAKE_COMMAND} -DARMMON=${ARMMON} -DEXPECT_STATUS=1

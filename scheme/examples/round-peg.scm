@@ -1,0 +1,23 @@
+;;; The paper's round peg (section III): the chamfered round peg is placed over its hole by the vision system,
+;;; then the arm is given exactly the paper's command. Run: armmon run scheme/examples/round-peg.scm
+;;;
+;;; The paper's vision placed the round peg within the chamfer's reach: here the estimate is within 1.5 mm and
+;;; 2 degrees, smaller than the cell's default error (6.35 mm, 5 degrees), which the oriented strategies handle.
+
+(define hole (locate-hole 1.5 2))
+
+;; Approach: the tool 30 mm above the estimated opening, vertical (H's z points into the hole; so does T's).
+(define above (pose* hole (make-pose 0 0 -30 0 0 0)))
+(move-straight above)
+(zero-sensor!)
+
+;; The paper's command: gains 1 (mm/s)/N and .01 (deg/s)/(N mm), 10 mm/s down, stop beyond 30 N on z.
+(define completion
+  (mcomply #(1 1 1 .01 .01 .01) #(0 0 10 0 0 0) #(0 0 30 0 0 0) #(0 0 0 0 0 0)))
+
+(define (show label alist)
+  (format #t "~a:\n" label)
+  (for-each (lambda (entry) (format #t "  ~a: ~a\n" (car entry) (cdr entry))) alist))
+
+(show "completion" completion)
+(show "ground truth" (peg-in-hole))

@@ -1,0 +1,555 @@
+// The peg and block collision shapes against their nominal geometry: Bullet ray casts and GJK probes
+// find the surfaces where the geometry says, no piece enters the hole, and a peg drops in.
+#include <catch2/catch.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <BulletCollision/NarrowPhaseCollision/btGjkEpaPenetrationDepthSolver.h>
+#include <BulletCollision/NarrowPhaseCollision/btGjkPairDetector.h>
+#include <BulletCollision/NarrowPhaseCollision/btPointCollector.h>
+#include <BulletCollision/NarrowPhaseCollision/btRaycastCallback.h>
+#include <BulletCollision/NarrowPhaseCollision/btVoronoiSimplexSolver.h>
+#include <Eigen/Eigenvalues>
+#include <btBulletDynamicsCommon.h>
+
+#include "sim/collision_geometry.h"
+
+using namespace armmon::sim;  // NOLINT: test file
+using Catch::Matchers::Contains;
+using Vec2 = Eigen::Vector2d;
+using Vec3 = Eigen::Vector3d;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kMargin = 1e-5;        // m, design §4's margin; a 25th of the default 0.25 mm clearance
+constexpr double kSurfaceTol = 2e-6;    // m, the brief's bound on where a ray finds a surface
+
+btVector3 bt(const Vec3& v) { return {v.x(), v.y(), v.z()}; }
+
+btTransform identity() {
+  btTransform t;
+  t.setIdentity();
+  return t;
+}
+
+// One static collision object in a btCollisionWorld, for ray casts.
+class RayScene {
+ public:
+  RayScene(btCollisionShape* shape, const btTransform& X_W) : dispatcher_(&config_), world_(&dispatcher_, &broadphase_, &config_) {
+    object_.setCollisionShape(shape);
+    object_.setWorldTransform(X_W);
+    world_.addCollisionObject(&object_);
+  }
+  ~RayScene() { world_.removeCollisionObject(&object_); }
+  RayScene(const RayScene&) = delete;
+  RayScene& operator=(const RayScene&) = delete;
+
+  // Distance (m) from `from` towards `to` to the first surface, or infinity. Uses the subsimplex cast:
+  // Bullet's default GJK cast stops within 1 mm of the surface (btGjkConvexCast's radius 0.001).
+  double cast(const btVector3& from, const btVector3& to) {
+    btCollisionWorld::ClosestRayResultCallback hit(from, to);
+    hit.m_flags = btTriangleRaycastCallback::kF_UseSubSimplexConvexCastRaytest;
+    world_.rayTest(from, to, hit);
+    return hit.hasHit() ? hit.m_closestHitFraction * (to - from).length() : INFINITY;
+  }
+
+ private:
+  btDefaultCollisionConfiguration config_;
+  btCollisionDispatcher dispatcher_;
+  btDbvtBroadphase broadphase_;
+  btCollisionWorld world_;
+  btCollisionObject object_;
+};
+
+// The parameters [t_in, t_out] where the line o + t d (|d| = 1) is inside a convex CCW polygon.
+std::pair<double, double> ray_polygon(const std::vector<Vec2>& poly, const Vec2& o, const Vec2& d) {
+  double t_in = -INFINITY, t_out = INFINITY;
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const Vec2 e = (poly[(i + 1) % poly.size()] - poly[i]).normalized();
+    const Vec2 n(e.y(), -e.x());
+    const double along = n.dot(d), gap = n.dot(poly[i] - o);
+    if (along > 0) t_out = std::min(t_out, gap / along);
+    if (along < 0) t_in = std::max(t_in, gap / along);
+  }
+  return {t_in, t_out};
+}
+
+// The polygon offset by d, in the same coordinates (each edge moved d outward, mitered corners).
+std::vector<Vec2> offset_polygon(const std::vector<Vec2>& poly, double d) {
+  const Section s = Section::make(Polygon{poly});
+  const Section o = s.offset(d);
+  std::vector<Vec2> out = o.outline();
+  for (Vec2& p : out) p += o.centroid_offset();
+  return out;
+}
+
+// Signed distance from p to a convex polygon given in absolute coordinates.
+double polygon_distance(const std::vector<Vec2>& poly, const Vec2& p) {
+  const Section s = Section::make(Polygon{poly});
+  return s.boundary_distance(p - s.centroid_offset());
+}
+
+// Distance (m) between a point and a convex shape at X, by GJK with a 0.1 µm sphere (negative inside).
+double probe_distance(const btConvexShape* shape, const btTransform& X, const btVector3& p) {
+  btSphereShape probe(1e-7);
+  btVoronoiSimplexSolver simplex;
+  btGjkEpaPenetrationDepthSolver epa;
+  btGjkPairDetector gjk(&probe, shape, &simplex, &epa);
+  btGjkPairDetector::ClosestPointInput input;
+  input.m_transformA = btTransform(btQuaternion::getIdentity(), p);
+  input.m_transformB = X;
+  btPointCollector out;
+  gjk.getClosestPoints(input, out, nullptr);
+  REQUIRE(out.m_hasResult);
+  return out.m_distance + 1e-7;
+}
+
+struct NamedSpec {
+  const char* name;
+  ShapeSpec spec;
+};
+std::vector<NamedSpec> sections() {
+  return {{"square 20 mm", Rectangle{0.02, 0.02}},
+          {"round 25 mm", Circle{0.025}},
+          {"rectangle 24 x 14 mm", Rectangle{0.024, 0.014}},
+          {"asymmetric triangle", Polygon{{{0, 0}, {0.03, 0}, {0.008, 0.024}}}},
+          {"hexagon", RegularPolygon{6, 0.024}},
+          {"ellipse 30 x 16 mm", Ellipse{0.03, 0.016}}};
+}
+
+// Expects f() to throw a ShapeError whose message contains `fragment`.
+template <class F>
+void expect_shape_error(F f, const std::string& fragment) {
+  try {
+    f();
+    FAIL("no ShapeError; expected one naming " << fragment);
+  } catch (const ShapeError& e) {
+    INFO(e.what());
+    CHECK_THAT(e.what(), Contains(fragment));
+  }
+}
+
+// Restores the process-wide contact breaking threshold.
+class BreakingThreshold {
+ public:
+  explicit BreakingThreshold(double value) : saved_(gContactBreakingThreshold) { gContactBreakingThreshold = value; }
+  ~BreakingThreshold() { gContactBreakingThreshold = saved_; }
+  BreakingThreshold(const BreakingThreshold&) = delete;
+  BreakingThreshold& operator=(const BreakingThreshold&) = delete;
+
+ private:
+  btScalar saved_;
+};
+
+}  // namespace
+
+TEST_CASE("Bullet keeps box and cylinder margins inside, hull margins outside", "[quick][geometry]") {
+  // The facts the shapes rely on, checked on the installed Bullet.
+  btBoxShape box(btVector3(0.01, 0.02, 0.03));
+  box.setMargin(kMargin);
+  CHECK(box.getMargin() == kMargin);
+  CHECK(box.getHalfExtentsWithMargin().x() == Approx(0.01).epsilon(1e-14));
+  CHECK(box.localGetSupportingVertex(btVector3(1, 1, 1)).z() == Approx(0.03).epsilon(1e-14));
+  btCylinderShapeZ cylinder(btVector3(0.0125, 0.0125, 0.04));
+  cylinder.setMargin(kMargin);
+  CHECK(cylinder.getRadius() == Approx(0.0125).epsilon(1e-14));
+  CHECK(cylinder.localGetSupportingVertex(btVector3(1, 0, 0)).x() == Approx(0.0125).epsilon(1e-14));
+  CHECK(cylinder.localGetSupportingVertex(btVector3(0, 0, 1)).z() == Approx(0.04).epsilon(1e-14));
+  btConvexHullShape hull;
+  for (int i = 0; i < 8; ++i) hull.addPoint(btVector3(i & 1 ? 0.01 : -0.01, i & 2 ? 0.01 : -0.01, i & 4 ? 0.01 : -0.01));
+  hull.setMargin(kMargin);
+  CHECK(hull.localGetSupportingVertex(btVector3(1, 0, 0)).x() == Approx(0.01 + kMargin).epsilon(1e-14));
+}
+
+TEST_CASE("every built shape carries the given margin", "[quick][geometry]") {
+  for (const auto& [name, spec] : sections()) {
+    INFO(name);
+    const Section s = Section::make(spec);
+    ShapeStore store;
+    const btCompoundShape* peg = build_peg_shape(PegGeometry{s}, identity(), kMargin, store);
+    const btCompoundShape* block = build_block_shape(HoleGeometry{s}, kMargin, store);
+    CHECK(peg->getNumChildShapes() == (s.is_circle() ? 2 : 1));
+    const std::size_t edges = hole_outline_K(HoleGeometry{s}).size();
+    CHECK(block->getNumChildShapes() == static_cast<int>(3 * edges + 5));  // walls, chamfer boxes, wedges, slab, frame
+    CHECK(store.size() == static_cast<std::size_t>(peg->getNumChildShapes() + block->getNumChildShapes() + 2));
+    for (const btCompoundShape* c : {peg, block}) {
+      CHECK(c->getMargin() == kMargin);
+      for (int i = 0; i < c->getNumChildShapes(); ++i) CHECK(c->getChildShape(i)->getMargin() == kMargin);
+    }
+  }
+  // A round hole is the 64-gon circumscribing the hole circle.
+  const auto round = hole_outline_K(HoleGeometry{Section::make(Circle{0.025})});
+  REQUIRE(round.size() == 64);
+  CHECK(((round[0] + round[1]) / 2).norm() == Approx(0.0125 + 0.25e-3).epsilon(1e-12));
+  // The store moves; its shapes stay where they are.
+  ShapeStore a;
+  btCompoundShape* peg = build_peg_shape(PegGeometry{Section::make(Circle{0.02})}, identity(), kMargin, a);
+  ShapeStore b = std::move(a);
+  CHECK(b.size() == 3);
+  CHECK(peg->getChildShape(0)->getMargin() == kMargin);
+}
+
+TEST_CASE("rays find the hole's walls, bottom, chamfer and top face", "[quick][geometry]") {
+  for (const auto& [name, spec] : sections()) {
+    INFO(name);
+    const HoleGeometry g{Section::make(spec)};
+    ShapeStore store;
+    RayScene scene(build_block_shape(g, kMargin, store), identity());
+    const std::vector<Vec2> inner = hole_outline_K(g);
+    const std::vector<Vec2> outer = offset_polygon(inner, g.chamfer);
+    double worst = 0;
+    auto expect_hit = [&](const Vec3& from, const Vec3& to, double expected) {
+      const double got = scene.cast(bt(from), bt(to));
+      INFO("ray from " << from.transpose() << " to " << to.transpose());
+      CHECK(got == Approx(expected).margin(kSurfaceTol));
+      if (std::isfinite(got)) worst = std::max(worst, std::abs(got - expected));
+    };
+    // Horizontal rays from the axis find the wall at the outline's distance, at several depths.
+    for (double z : {-g.chamfer - 1e-3, -g.depth / 2, -g.depth + 1e-3, -g.depth + 1e-4}) {
+      for (int j = 0; j < 29; ++j) {
+        const double a = 2 * kPi * j / 29 + 0.05;
+        const Vec2 d(std::cos(a), std::sin(a));
+        expect_hit({0, 0, z}, {0.1 * d.x(), 0.1 * d.y(), z}, ray_polygon(inner, {0, 0}, d).second);
+      }
+    }
+    // Rays down inside the outline find the flat bottom.
+    expect_hit({0, 0, 0.01}, {0, 0, -0.1}, 0.01 + g.depth);
+    for (std::size_t i = 0; i < inner.size(); i += std::max<std::size_t>(1, inner.size() / 12)) {
+      const Vec2 p = 0.95 * inner[i];
+      expect_hit({p.x(), p.y(), 0.01}, {p.x(), p.y(), -0.1}, 0.01 + g.depth);
+    }
+    // Rays down between the outlines find the 45° chamfer: at u outside the hole's edge, z = u - chamfer.
+    for (std::size_t i = 0; i < inner.size(); i += std::max<std::size_t>(1, inner.size() / 16)) {
+      const Vec2 e = (inner[(i + 1) % inner.size()] - inner[i]).normalized();
+      const Vec2 n(e.y(), -e.x());
+      const Vec2 mid = (inner[i] + inner[(i + 1) % inner.size()]) / 2;
+      for (double u : {0.1, 0.25, 0.5, 0.75, 0.9}) {
+        const Vec2 p = mid + u * g.chamfer * n;
+        expect_hit({p.x(), p.y(), 0.01}, {p.x(), p.y(), -0.1}, 0.01 - (u * g.chamfer - g.chamfer));
+      }
+    }
+    // Rays down outside the chamfer find the top face at z = 0, out to the block's edge.
+    for (std::size_t i = 0; i < outer.size(); i += std::max<std::size_t>(1, outer.size() / 12)) {
+      for (double s : {1.02, 1.3, 2.0}) {
+        const Vec2 p = s * outer[i];
+        if (p.cwiseAbs().maxCoeff() >= g.block_half_width) continue;
+        expect_hit({p.x(), p.y(), 0.01}, {p.x(), p.y(), -0.1}, 0.01);
+      }
+    }
+    const double w = g.block_half_width;
+    for (const Vec2& p : {Vec2(0.95 * w, 0.95 * w), Vec2(-0.99 * w, 0.2 * w), Vec2(0.5 * w, -0.97 * w)})
+      expect_hit({p.x(), p.y(), 0.01}, {p.x(), p.y(), -0.1}, 0.01);
+    // The outer faces and the underside.
+    for (double z : {-1e-4, -g.depth / 2, -g.depth - 1e-3, -g.block_height + 1e-4})
+      expect_hit({w + 0.01, 0.003, z}, {0, 0.003, z}, 0.01);
+    expect_hit({0.01, 0.02, -g.block_height - 0.01}, {0.01, 0.02, 0}, 0.01);
+    CAPTURE(worst);
+    CHECK(worst < kSurfaceTol);
+  }
+}
+
+TEST_CASE("no block piece intrudes into the hole", "[quick][geometry]") {
+  for (const auto& [name, spec] : sections()) {
+    INFO(name);
+    const HoleGeometry g{Section::make(spec)};
+    ShapeStore store;
+    const btCompoundShape* block = build_block_shape(g, kMargin, store);
+    const std::vector<Vec2> inner = hole_outline_K(g);
+    // Sample points in the hole and in the chamfer's funnel; each knows a lower bound on its distance
+    // to the nominal block (wall and bottom below the chamfer; the 45° face above it).
+    struct Sample {
+      Vec3 p;
+      double clearance;
+    };
+    std::vector<Sample> samples;
+    const std::size_t step = std::max<std::size_t>(1, inner.size() / 16);
+    for (double z : {-g.depth + 3e-6, -g.depth + 2e-4, -g.depth / 2, -g.chamfer - 3e-6}) {
+      for (std::size_t i = 0; i < inner.size(); i += step) {
+        const Vec2 corner = inner[i], mid = (inner[i] + inner[(i + 1) % inner.size()]) / 2;
+        for (const Vec2& v : {corner, mid})
+          for (double s : {0.0, 0.6, 0.99, 0.9998}) {
+            const Vec2 q = s * v;
+            samples.push_back({{q.x(), q.y(), z}, std::min(-polygon_distance(inner, q), z + g.depth)});
+          }
+      }
+    }
+    for (double z : {-g.chamfer + 3e-6, -g.chamfer / 2, -3e-6}) {
+      const std::vector<Vec2> funnel = offset_polygon(inner, z + g.chamfer);  // the chamfer's outline at z
+      for (std::size_t i = 0; i < funnel.size(); i += step)
+        for (double s : {0.99, 0.9998}) {
+          const Vec2 q = s * funnel[i];
+          samples.push_back({{q.x(), q.y(), z}, -polygon_distance(funnel, q) / std::sqrt(2.0)});
+        }
+    }
+    double tightest = INFINITY;
+    int probes = 0;
+    for (const Sample& sample : samples) {
+      REQUIRE(sample.clearance > 0);
+      for (int i = 0; i < block->getNumChildShapes(); ++i) {
+        const auto* child = static_cast<const btConvexShape*>(block->getChildShape(i));
+        const btTransform& X = block->getChildTransform(i);
+        btVector3 lo, hi;
+        child->getAabb(X, lo, hi);
+        const btVector3 p = bt(sample.p);
+        // Skip pieces whose bounding box is already farther than the bound.
+        const Vec3 below(std::max({lo.x() - p.x(), p.x() - hi.x(), 0.0}), std::max({lo.y() - p.y(), p.y() - hi.y(), 0.0}),
+                         std::max({lo.z() - p.z(), p.z() - hi.z(), 0.0}));
+        if (below.norm() > sample.clearance) continue;
+        const double d = probe_distance(child, X, p);
+        ++probes;
+        INFO("point " << sample.p.transpose() << " child " << i);
+        CHECK(d > 0);
+        CHECK(d >= sample.clearance - 1e-9);
+        tightest = std::min(tightest, d);
+      }
+    }
+    CAPTURE(probes, tightest);
+    CHECK(probes > 100);
+  }
+}
+
+TEST_CASE("rays find the peg's side, tip, chamfer and back face", "[quick][geometry]") {
+  for (const auto& [name, spec] : sections()) {
+    INFO(name);
+    const PegGeometry peg{Section::make(spec)};
+    const double L = peg.length, c = peg.tip_chamfer;
+    // A body frame B at the centre of mass and turned, to check the children are placed by X_BP.
+    const Vec3 com = peg_centroid_P(peg);
+    const btQuaternion turn(btVector3(1, 2, 3).normalized(), 0.4);
+    const btTransform X_BP = btTransform(turn) * btTransform(btQuaternion::getIdentity(), -bt(com));
+    ShapeStore store;
+    RayScene scene(build_peg_shape(peg, X_BP, kMargin, store), identity());
+    // Rays given in P, cast in B.
+    auto cast = [&](const Vec3& from_P, const Vec3& to_P) { return scene.cast(X_BP * bt(from_P), X_BP * bt(to_P)); };
+    double worst = 0;
+    auto expect_hit = [&](const Vec3& from, const Vec3& to, double expected) {
+      const double got = cast(from, to);
+      INFO("ray in P from " << from.transpose() << " to " << to.transpose());
+      CHECK(got == Approx(expected).margin(kSurfaceTol));
+      if (std::isfinite(got)) worst = std::max(worst, std::abs(got - expected));
+    };
+    const Section& s = peg.section;
+    // The nominal side: the exact outline (round: the circle; ellipse: its 64-segment polygon).
+    const std::vector<Vec2> side = s.outline(kEllipseSegments);
+    for (double z : {-L + 2e-3, -L / 2, -c - 3e-4}) {
+      for (int j = 0; j < 23; ++j) {
+        const double a = 2 * kPi * j / 23 + 0.05;
+        const Vec2 d(std::cos(a), std::sin(a));
+        const double expected = s.is_circle() ? 0.05 - s.inscribed_radius() : 0.05 + ray_polygon(side, {0, 0}, -d).first;
+        expect_hit({0.05 * d.x(), 0.05 * d.y(), z}, {0, 0, z}, expected);
+      }
+    }
+    // The tip face at z = 0 (P's +z points out of the tip) and the back face at z = -L.
+    const Section tip = s.offset(-c);
+    for (const Vec2& v : tip.outline(16)) {
+      const Vec2 p = 0.5 * (v + tip.centroid_offset() - s.centroid_offset());
+      expect_hit({p.x(), p.y(), 0.005}, {p.x(), p.y(), -0.01}, 0.005);
+      expect_hit({p.x(), p.y(), -L - 0.005}, {p.x(), p.y(), 0}, 0.005);
+    }
+    // The chamfer: at u inside the side, the 45° face is at z = u - c. Polygons: along each edge's
+    // midpoint normal; smooth sections: along the normals of the hull's vertex generators.
+    for (double u : {0.1, 0.3, 0.5, 0.7, 0.9}) {
+      std::vector<Vec2> points;
+      if (s.smooth()) {
+        const int segments = s.is_circle() ? kRoundPegChamferSegments : kEllipseSegments;
+        const std::vector<Vec2> on = s.outline(segments), in = s.offset(-u * c).outline(segments);
+        for (std::size_t k = 0; k < on.size(); k += 5) points.push_back(in[k]);
+      } else {
+        const std::vector<Vec2> v = s.outline();
+        for (std::size_t i = 0; i < v.size(); ++i) {
+          const Vec2 e = (v[(i + 1) % v.size()] - v[i]).normalized();
+          points.push_back((v[i] + v[(i + 1) % v.size()]) / 2 - u * c * Vec2(e.y(), -e.x()));
+        }
+      }
+      for (const Vec2& p : points) expect_hit({p.x(), p.y(), 0.005}, {p.x(), p.y(), -0.01}, 0.005 + c - u * c);
+    }
+    CAPTURE(worst);
+    CHECK(worst < kSurfaceTol);
+  }
+}
+
+TEST_CASE("peg volume, centre of mass and inertia match closed forms", "[quick][geometry]") {
+  const double L = 0.08, m = 1.5;
+  SECTION("square prism without chamfer") {
+    const double a = 0.02;
+    const PegGeometry peg{Section::make(Rectangle{a, a}), L, 0.0};
+    CHECK(peg_volume(peg) == Approx(a * a * L).epsilon(1e-12));
+    CHECK((peg_centroid_P(peg) - Vec3(0, 0, -L / 2)).norm() < 1e-15);
+    const Eigen::Matrix3d I = peg_inertia_about_centroid(peg, m);
+    CHECK(I(0, 0) == Approx(m * (a * a + L * L) / 12).epsilon(1e-12));
+    CHECK(I(1, 1) == Approx(m * (a * a + L * L) / 12).epsilon(1e-12));
+    CHECK(I(2, 2) == Approx(m * a * a / 6).epsilon(1e-12));
+    CHECK(std::abs(I(0, 1)) + std::abs(I(0, 2)) + std::abs(I(1, 2)) < 1e-15);
+  }
+  SECTION("round peg with its chamfer") {
+    const double r = 0.0125, c = 0.0015, r2 = r - c;
+    const PegGeometry peg{Section::make(Circle{2 * r}), L, c};
+    const double v_cyl = kPi * r * r * (L - c), v_cone = kPi * c / 3 * (r * r + r * r2 + r2 * r2);
+    CHECK(peg_volume(peg) == Approx(v_cyl + v_cone).epsilon(1e-12));
+    // A frustum's centroid above its big face: h (R^2 + 2 R r + 3 r^2) / (4 (R^2 + R r + r^2)).
+    const double z_cone = -c + c * (r * r + 2 * r * r2 + 3 * r2 * r2) / (4 * (r * r + r * r2 + r2 * r2));
+    const double z = (v_cyl * -(L + c) / 2 + v_cone * z_cone) / (v_cyl + v_cone);
+    CHECK(peg_centroid_P(peg).z() == Approx(z).epsilon(1e-12));
+    CHECK(std::abs(peg_centroid_P(peg).x()) < 1e-15);
+    // About the axis: cylinder m r^2 / 2; the frustum integrates pi rho^4 / 2 over its height.
+    const double rho = m / (v_cyl + v_cone);
+    const double frustum_zz = kPi / 2 * (std::pow(r, 5) - std::pow(r2, 5)) / 5;  // integral of rho(z)^4 dz
+    CHECK(peg_inertia_about_centroid(peg, m)(2, 2) == Approx(rho * (v_cyl * r * r / 2 + frustum_zz)).epsilon(1e-12));
+  }
+  SECTION("asymmetric triangle: products of inertia, exact for the prism") {
+    const Section s = Section::make(Polygon{{{0, 0}, {0.03, 0}, {0.008, 0.024}}});
+    const AreaMoments a = s.area_moments();
+    const PegGeometry prism{s, L, 0.0};
+    const Eigen::Matrix3d I = peg_inertia_about_centroid(prism, m);
+    const double rho = m / (a.area * L);
+    CHECK(I(0, 1) == Approx(-rho * L * a.xy).epsilon(1e-12));
+    CHECK(I(2, 2) == Approx(rho * L * (a.xx + a.yy)).epsilon(1e-12));
+    CHECK(I(0, 0) == Approx(rho * L * a.yy + m * L * L / 12).epsilon(1e-12));
+    // With the chamfer the slices' centroids move (mitered offsets of a scalene triangle), so the centre
+    // of mass leaves the axis a little; the tensor stays symmetric and positive definite.
+    const PegGeometry peg{s, L, 0.0015};
+    const Eigen::Matrix3d J = peg_inertia_about_centroid(peg, m);
+    CHECK((J - J.transpose()).norm() == 0);
+    CHECK(Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(J).eigenvalues().minCoeff() > 0);
+    CHECK(peg_centroid_P(peg).head<2>().norm() > 0);
+    CHECK(peg_centroid_P(peg).head<2>().norm() < 1e-4);
+    // Against 4000 midpoint slices of the chamfer.
+    double v = a.area * (L - 0.0015);
+    for (int k = 0; k < 4000; ++k) v += s.offset(-(k + 0.5) / 4000 * 0.0015).area() * 0.0015 / 4000;
+    CHECK(peg_volume(peg) == Approx(v).epsilon(1e-9));
+  }
+}
+
+TEST_CASE("peg and hole geometry validation names the parameter", "[quick][geometry]") {
+  const Section round = Section::make(Circle{0.025});
+  expect_shape_error([&] { validate(PegGeometry{round, 0.08, 0.0125}); }, "peg.tip_chamfer");
+  expect_shape_error([&] { validate(PegGeometry{round, 0.08, -1e-4}); }, "peg.tip_chamfer");
+  expect_shape_error([&] { validate(PegGeometry{round, 0.001, 0.0015}); }, "peg.length");
+  expect_shape_error([&] { validate(PegGeometry{Section::make(Ellipse{0.03, 0.01}), 0.08, 0.0018}); }, "peg.tip_chamfer");
+  CHECK_NOTHROW(validate(PegGeometry{round}));
+  CHECK_NOTHROW(validate(PegGeometry{round, 0.08, 0.0}));
+  HoleGeometry ok{round};
+  CHECK_NOTHROW(validate(ok));
+  auto with = [&](auto change) {
+    HoleGeometry g = ok;
+    change(g);
+    return g;
+  };
+  expect_shape_error([&] { validate(with([](HoleGeometry& g) { g.clearance = -1e-4; })); }, "hole.clearance");
+  expect_shape_error([&] { validate(with([](HoleGeometry& g) { g.clearance = 0.0125; })); }, "hole.clearance");
+  expect_shape_error([&] { validate(with([](HoleGeometry& g) { g.depth = 0; })); }, "hole.depth");
+  expect_shape_error([&] { validate(with([](HoleGeometry& g) { g.depth = 0.05; })); }, "hole.depth");
+  expect_shape_error([&] { validate(with([](HoleGeometry& g) { g.chamfer = -1e-3; })); }, "hole.chamfer");
+  expect_shape_error([&] { validate(with([](HoleGeometry& g) { g.chamfer = 0.03; })); }, "hole.chamfer");
+  expect_shape_error([&] { validate(with([](HoleGeometry& g) { g.block_half_width = 0.014; })); }, "hole.chamfer");
+  expect_shape_error([&] { validate(with([](HoleGeometry& g) { g.block_half_width = 0.012; g.chamfer = 0; })); },
+                     "hole.block_half_width");
+  expect_shape_error([&] { validate(with([](HoleGeometry& g) { g.block_height = -1; })); }, "hole.block_height");
+  ShapeStore store;
+  expect_shape_error([&] { build_block_shape(ok, 1e-4, store); }, "margin");  // above clearance / 10
+  expect_shape_error([&] { build_block_shape(ok, 0, store); }, "margin");
+  expect_shape_error([&] { build_peg_shape(PegGeometry{round}, identity(), -1e-5, store); }, "margin");
+  expect_shape_error([&] { build_peg_shape(PegGeometry{round}, identity(), 1e-3, store); }, "margin");
+  CHECK(store.size() == 0);
+}
+
+namespace {
+
+// What a drop of a peg into its hole did: the tip's final depth below the top face and penetrations
+// (m) as the contact points report them.
+struct DropResult {
+  double tip_z = 0;               // P's origin in K, at the end
+  double max_penetration = 0;     // over the whole run
+  double settled_penetration = 0; // over the last 0.1 s
+  double max_lateral = 0;         // largest distance of the tip from the hole's axis
+  int wall_contacts = 0;          // contact points not on the bottom (normal not vertical)
+};
+
+// Drops the peg, tip 1 mm above the top face, axis on the hole's. terminal_speed > 0 adds a viscous
+// drag that caps the fall at that speed (m/s); 0 is free fall.
+DropResult drop(const ShapeSpec& spec, double clearance, double margin, double dt, double seconds, double terminal_speed) {
+  const Section section = Section::make(spec);
+  const PegGeometry peg{section};
+  const HoleGeometry hole{section, clearance};
+  // Design §4: an absolute contact breaking threshold no larger than the clearance.
+  const BreakingThreshold threshold(clearance / 2);
+  ShapeStore store;
+  const Vec3 com = peg_centroid_P(peg);
+  const btTransform X_BP(btQuaternion::getIdentity(), -bt(com));
+  btCompoundShape* peg_shape = build_peg_shape(peg, X_BP, margin, store);
+  btCompoundShape* block_shape = build_block_shape(hole, margin, store);
+
+  btDefaultCollisionConfiguration config;
+  btCollisionDispatcher dispatcher(&config);
+  dispatcher.setDispatcherFlags(0);  // absolute gContactBreakingThreshold, not one relative to the shapes
+  btDbvtBroadphase broadphase;
+  btSequentialImpulseConstraintSolver solver;
+  btDiscreteDynamicsWorld world(&dispatcher, &broadphase, &solver, &config);
+  world.setGravity(btVector3(0, 0, -9.81));
+
+  btRigidBody block(0, nullptr, block_shape);  // static, K = W
+  block.setActivationState(DISABLE_DEACTIVATION);
+  world.addRigidBody(&block);
+  const double mass = 1.5;
+  const Eigen::Matrix3d I = peg_inertia_about_centroid(peg, mass);
+  btRigidBody::btRigidBodyConstructionInfo info(mass, nullptr, peg_shape, btVector3(I(0, 0), I(1, 1), I(2, 2)));
+  // P's +z (the insertion direction) points down, its origin (the tip) 1 mm above the hole.
+  const btTransform X_WP(btQuaternion(btVector3(1, 0, 0), kPi), btVector3(0, 0, 1e-3));
+  info.m_startWorldTransform = X_WP * X_BP.inverse();
+  btRigidBody body(info);
+  body.setActivationState(DISABLE_DEACTIVATION);
+  world.addRigidBody(&body);
+
+  DropResult result;
+  const int steps = static_cast<int>(std::lround(seconds / dt));
+  for (int i = 0; i < steps; ++i) {
+    if (terminal_speed > 0) body.applyCentralForce(-body.getLinearVelocity() * (mass * 9.81 / terminal_speed));
+    world.stepSimulation(dt, 0, dt);
+    double deepest = 0;
+    for (int k = 0; k < dispatcher.getNumManifolds(); ++k) {
+      const btPersistentManifold* manifold = dispatcher.getManifoldByIndexInternal(k);
+      for (int j = 0; j < manifold->getNumContacts(); ++j) {
+        const btManifoldPoint& point = manifold->getContactPoint(j);
+        deepest = std::min(deepest, static_cast<double>(point.getDistance()));
+        if (std::abs(point.m_normalWorldOnB.z()) < 0.7) ++result.wall_contacts;
+      }
+    }
+    result.max_penetration = std::max(result.max_penetration, -deepest);
+    if (i >= steps - static_cast<int>(0.1 / dt)) result.settled_penetration = std::max(result.settled_penetration, -deepest);
+    const btVector3 tip = (body.getWorldTransform() * X_BP).getOrigin();
+    result.tip_z = tip.z();
+    result.max_lateral = std::max(result.max_lateral, static_cast<double>(btVector3(tip.x(), tip.y(), 0).length()));
+  }
+  world.removeRigidBody(&body);
+  world.removeRigidBody(&block);
+  return result;
+}
+
+}  // namespace
+
+TEST_CASE("a square peg falls into its hole and rests on the bottom", "[quick][geometry]") {
+  const double clearance = 0.05e-3, margin = 5e-6, depth = HoleGeometry{Section::make(Circle{0.01})}.depth;
+  SECTION("lowered: a drag caps the fall at 10 mm/s, so every contact is caught before it closes") {
+    const DropResult r = drop(Rectangle{0.02, 0.02}, clearance, margin, 1e-3, 3.0, 0.01);
+    CAPTURE(r.tip_z, r.max_penetration, r.settled_penetration, r.max_lateral, r.wall_contacts);
+    CHECK(r.tip_z == Approx(-depth).margin(0.2e-3));
+    CHECK(r.max_penetration < 5e-6);
+    CHECK(r.wall_contacts == 0);
+    CHECK(r.max_lateral < clearance);
+  }
+  SECTION("dropped: free fall hits the bottom at 0.7 m/s, then settles") {
+    const DropResult r = drop(Rectangle{0.02, 0.02}, clearance, margin, 1e-3, 0.4, 0);
+    CAPTURE(r.tip_z, r.max_penetration, r.settled_penetration, r.max_lateral, r.wall_contacts);
+    CHECK(r.tip_z == Approx(-depth).margin(0.2e-3));
+    CHECK(r.settled_penetration < 5e-6);
+    // The impact step overshoots by about v dt (0.73 mm at 1 ms) less the contact threshold: the
+    // contact is only made once the surfaces are within gContactBreakingThreshold.
+    CHECK(r.max_penetration < 0.8e-3);
+    CHECK(r.max_lateral < clearance);
+  }
+}

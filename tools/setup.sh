@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# Installs what armmon needs on Debian 12 (as root, non-interactive) and builds it into build/.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+packages=(cmake g++ make pkg-config libeigen3-dev libbullet-dev guile-3.0-dev libboost-dev catch2 gnuplot-nox python3)
+missing=()
+for p in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if ((${#missing[@]})); then
+  SUDO=""; [ "$(id -u)" -eq 0 ] || SUDO="sudo"
+  $SUDO env DEBIAN_FRONTEND=noninteractive apt-get update -qq
+  $SUDO env DEBIAN_FRONTEND=noninteractive apt-get install -y -qq "${missing[@]}"
+fi
+cmake -S . -B build -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSTRICT=ON >/dev/null
+cmake --build build -j2

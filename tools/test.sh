@@ -1,0 +1,7 @@
+#!/usr/bin/env bash
+# Installs, builds and runs the whole test suite (Catch2, Scheme and end-to-end tests, through ctest).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash tools/setup.sh
+cd build
+ctest -j2 --output-on-failure --timeout 600 "$@"
