@@ -29,6 +29,11 @@ add_subdirectory(sim)
 add_subdirectory(protocol)
 add_subdirectory(daemon)
 
+option(ARMMON_FUZZ "Build the libFuzzer target for the S-expression framer (needs clang)" OFF)
+if(ARMMON_FUZZ)
+  add_subdirectory(protocol/fuzz)
+endif()
+
 include(CTest)
 if(BUILD_TESTING)
   add_subdirectory(tests)

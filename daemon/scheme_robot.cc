@@ -23,6 +23,8 @@ ControlLoop& robot() {
 }
 
 constexpr auto kWaitSlice = std::chrono::milliseconds(20);
+// zero-sensor!: how long the payload settles, and how much of the end of it is averaged (s).
+constexpr double kSettle = 0.25, kAverage = 0.1;
 
 template <class T>
 struct Pending {
@@ -197,15 +199,17 @@ ARMMON_DEFINE(read_force, "read-force", 0, 0, 0, (),
 }
 
 ARMMON_DEFINE(zero_sensor, "zero-sensor!", 0, 0, 0, (),
-              "(zero-sensor!): holds the arm still for eight sensor periods, then tares the sensor with the mean "
-              "of those samples. Returns the subtracted wrench (N, N·mm, in the sensing element's frame).") {
+              "(zero-sensor!): holds the arm still for 0.25 s of simulated time so the payload settles, then tares "
+              "the sensor with the mean of the last 0.1 s of samples. Returns the subtracted wrench (N, N·mm, in "
+              "the sensing element's frame).") {
   return guarded("zero-sensor!", [&] {
     wait_interruptibly(robot().start_motion([](World& w) {
-      return std::make_unique<StraightMove>(w.controller.X_WT_command(), Vector6::Zero(), Pose::Identity(),
-                                            8 * w.cell.sensor().settings().period + w.controller.period());
+      return std::make_unique<StraightMove>(w.controller.X_WT_command(), Vector6::Zero(), Pose::Identity(), kSettle);
     }));
     const Vector6 offset = on_control_thread([](World& w) {
-      w.cell.sensor().tare(8);
+      const double period = w.cell.sensor().settings().period;
+      const auto samples = static_cast<std::size_t>(std::ceil(kAverage / period));
+      w.cell.sensor().tare(std::min(samples, sim::WristSensor::kTareHistory));
       return w.cell.sensor().tare_offset_E();
     });
     return vector6_to_scm(to_paper_wrench(offset));

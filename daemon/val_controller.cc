@@ -18,6 +18,7 @@ ValController::ValController(sim::Cell& cell, const TimingSettings& timing, cons
                      : 0;
   q_command_ = cell.arm().joint_positions();
   q_next_ = q_command_;
+  q_servo_ = q_command_;
   cycle_start_step_ = cell.steps();
 }
 
@@ -79,8 +80,11 @@ bool ValController::before_physics_step(bool abort_requested) {
   // The servo interpolates the cycle's set-point linearly, as VAL II's servo did between trajectory points.
   const double s = static_cast<double>(step + 1 - cycle_start_step_) / static_cast<double>(period_steps_);
   const JointVector q_target = q_command_ + (q_next_ - q_command_) * std::min(1.0, s);
-  const JointVector qd_target = (s <= 1.0) ? JointVector((q_next_ - q_command_) / period_) : JointVector::Zero();
-  cell_.arm().set_servo_target(q_target, qd_target, cell_.physics_step());
+  const double dt = cell_.physics_step();
+  const double follow = settings_.servo_time_constant > 0 ? 1.0 - std::exp(-dt / settings_.servo_time_constant) : 1.0;
+  const JointVector q_previous = q_servo_;
+  q_servo_ += follow * (q_target - q_servo_);
+  cell_.arm().set_servo_target(q_servo_, (q_servo_ - q_previous) / dt, dt);
   return cycle_due;
 }
 

@@ -19,6 +19,9 @@ struct ControllerSettings {
   double joint_speed = 30 * M_PI / 180;     ///< rad/s of the fastest joint in MOVE
   /// The ALTER port refuses a cycle's offset beyond this, m and rad, in the tool frame (VAL II's own guard).
   Vector6 alter_step_limit = (Vector6() << 0.002, 0.002, 0.002, 0.02, 0.02, 0.02).finished();
+  /// The joint servo follows its set-point as a first-order lag with this time constant (s): the PUMA's servo
+  /// bandwidth, and what keeps a fast force loop off the payload's resonance (design §4a). 0: no lag.
+  double servo_time_constant = 0.005;
   /// Below this manipulability (sqrt det J J^T, m³) the arm is taken to be at a singularity.
   double min_manipulability = 1e-4;
 };
@@ -93,6 +96,7 @@ class ValController {
   std::int64_t cycle_ = 0;
   JointVector q_command_;   // set-point reached at the end of the previous cycle
   JointVector q_next_;      // set-point for the end of this cycle
+  JointVector q_servo_;     // the servo's lagged set-point, sent to the joint motors
   std::int64_t cycle_start_step_ = 0;
   std::unique_ptr<Motion> motion_;
   bool motion_started_ = false;

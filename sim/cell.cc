@@ -137,7 +137,12 @@ void Cell::build_world() {
   const Pose X_WF = settings_.arm.X_W0 * puma_fk(q_start_);
   btRigidBody::btRigidBodyConstructionInfo peg_info(settings_.payload_mass, nullptr, peg_shape,
                                                     to_bt(Eigen::Vector3d(settings_.payload_inertia)));
-  peg_info.m_startWorldTransform = to_bt(X_WF * X_FB);
+  // Start the payload at rest on its spring: sagged by its weight, so no transient rings at the first motion.
+  Pose X_WB = X_WF * X_FB;
+  const Eigen::Matrix3d R_WE = (X_WF * X_FE_).rotation();
+  const Eigen::Vector3d weight_W = settings_.payload_mass * settings_.sensor.gravity_W;
+  X_WB.translation() += R_WE * (R_WE.transpose() * weight_W).cwiseQuotient(settings_.compliance.stiffness.head<3>());
+  peg_info.m_startWorldTransform = to_bt(X_WB);
   peg_info.m_friction = settings_.friction;
   peg_info.m_linearDamping = 0;
   peg_info.m_angularDamping = 0;
