@@ -8,6 +8,7 @@
 
 #include "daemon/bench.h"
 #include "daemon/plot.h"
+#include "daemon/serve.h"
 #include "daemon/shape_syntax.h"
 #include "daemon/shell.h"
 
@@ -27,6 +28,8 @@ const char* kUsage =
     "  eval 'EXPR'               evaluate EXPR, print its value with write, exit 0 (1 on an error)\n"
     "  bench                     real-time factor of the simulation on this machine\n"
     "  plot TRACE.csv -o FILE.png  force and position against time from a trace\n"
+    "  serve                     the daemon: TCP clients send S-expressions (docs/protocol.md)\n"
+    "  client [EXPR...]          send expressions to a running daemon and print the replies\n"
     "\n"
     "cell options (repl, run, eval):\n"
     "  --peg SHAPE          library name (round, square, rectangle, triangle, equilateral, pentagon, hexagon,\n"
@@ -140,6 +143,38 @@ int main(int argc, char** argv) {
       return run_plot(args);
     }
     ShellOptions options;
+    if (command == "repl" && !args.empty() && args[0] == "--connect") {
+      if (args.size() != 2) throw UsageError{"repl --connect HOST:PORT"};
+      return run_remote_repl(args[1]);
+    }
+    if (command == "serve") {
+      if (wants_help(args)) {
+        std::puts("usage: armmon serve [CELL OPTIONS] [--bind ADDR] [--port N] [--token-file F] [--max-clients N]\n"
+                  "                    [--repl-server PORT|PATH]\n  The daemon for TCP clients sending S-expressions "
+                  "(docs/protocol.md).");
+        return 0;
+      }
+      std::vector<std::string> cell_args, server_args;
+      for (std::size_t i = 0; i < args.size(); ++i) {
+        const std::string& a = args[i];
+        const bool cell_option = a == "--peg" || a == "--clearance" || a == "--depth" || a == "--seed" ||
+                                 a == "--timing" || a == "--pace" || a == "--trace";
+        auto& into = cell_option ? cell_args : server_args;
+        into.push_back(a);
+        if (i + 1 < args.size() && a.rfind("--", 0) == 0 && a != "--help") into.push_back(args[++i]);
+      }
+      options.robot.pace = Pace::realtime;  // a daemon's world keeps running between requests
+      parse_cell_options(cell_args, options, false);
+      return run_serve(server_args, options);
+    }
+    if (command == "client") {
+      if (wants_help(args)) {
+        std::puts("usage: armmon client [--host H] [--port N] [EXPR...]\n  Sends each EXPR (or standard input) to "
+                  "the daemon and prints the replies.");
+        return 0;
+      }
+      return run_client(args);
+    }
     if (command == "repl") {
       if (wants_help(args)) {
         std::puts("usage: armmon repl [CELL OPTIONS]\n  Interactive Scheme with the cell loaded; Ctrl-C stops a motion; "

@@ -50,3 +50,6 @@ add_test(NAME cli/script-error COMMAND ${CMAKE_COMMAND} -DARMMON=${ARMMON} -DEXP
 set_tests_properties(cli/eval-error cli/eval-unbound cli/eval-unreachable cli/eval-deep-value cli/bad-peg
                      cli/unknown-peg cli/negative-clearance cli/unknown-option cli/script-error
                      PROPERTIES LABELS quick)
+
+# The daemon's end-to-end tests live in their own file.
+include(${CMAKE_CURRENT_SOURCE_DIR}/serve.cmake OPTIONAL)

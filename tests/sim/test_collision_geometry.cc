@@ -319,6 +319,21 @@ TEST_CASE("every built shape carries the given margin", "[quick][geometry]") {
       for (int i = 0; i < c->getNumChildShapes(); ++i) CHECK(c->getChildShape(i)->getMargin() == kMargin);
     }
   }
+  // The hole's outline keeps the clearance from the peg's section all round, and touches the offset.
+  for (const auto& [name, spec] : sections()) {
+    INFO(name);
+    const HoleGeometry g{Section::make(spec)};
+    const std::vector<Vec2> hole = hole_outline_K(g);
+    const Section& peg = g.peg_section;  // K's origin is on the peg section's centroid
+    for (std::size_t i = 0; i < hole.size(); ++i) {
+      double nearest = INFINITY;
+      for (int k = 0; k <= 200; ++k) {
+        const Vec2 p = hole[i] + (hole[(i + 1) % hole.size()] - hole[i]) * (k / 200.0);
+        nearest = std::min(nearest, peg.boundary_distance(p));
+      }
+      CHECK(nearest == Approx(g.clearance).epsilon(1e-6));
+    }
+  }
   // A round hole is the 64-gon circumscribing the hole circle.
   const auto round = hole_outline_K(HoleGeometry{Section::make(Circle{0.025})});
   REQUIRE(round.size() == 64);
@@ -347,9 +362,10 @@ struct RayTally {
 }  // namespace
 
 TEST_CASE("rays find the hole's walls, bottom, chamfer and top face", "[quick][geometry]") {
-  for (const auto& [name, spec] : sections()) {
-    INFO(name);
-    const HoleGeometry g{Section::make(spec)};
+  for (const auto& [name, spec] : sections()) for (const double chamfer : {0.002, 0.0}) {
+    INFO(name << ", chamfer " << chamfer);
+    HoleGeometry g{Section::make(spec)};
+    g.chamfer = chamfer;
     ShapeStore store;
     btCompoundShape* block = build_block_shape(g, kMargin, store);
     RayScene scene(block, identity());
@@ -380,7 +396,7 @@ TEST_CASE("rays find the hole's walls, bottom, chamfer and top face", "[quick][g
       expect_hit("bottom", {p.x(), p.y(), 0.01}, {p.x(), p.y(), -0.1}, 0.01 + g.depth);
     }
     // Rays down between the outlines find the 45° chamfer: at u outside the hole's edge, z = u - chamfer.
-    for (std::size_t i = 0; i < inner.size(); i += std::max<std::size_t>(1, inner.size() / 16)) {
+    for (std::size_t i = 0; g.chamfer > 0 && i < inner.size(); i += std::max<std::size_t>(1, inner.size() / 16)) {
       const Vec2 e = (inner[(i + 1) % inner.size()] - inner[i]).normalized();
       const Vec2 n(e.y(), -e.x());
       const Vec2 mid = (inner[i] + inner[(i + 1) % inner.size()]) / 2;
@@ -406,7 +422,6 @@ TEST_CASE("rays find the hole's walls, bottom, chamfer and top face", "[quick][g
     expect_hit("outside", {0.01, 0.02, -g.block_height - 0.01}, {0.01, 0.02, 0}, 0.01);
     for (const auto& [family, w] : tally.worst) {
       INFO(family << ": worst error " << w.first << " m exact, " << w.second << " m by rayTest");
-      if (getenv("TALLY")) WARN(name << " | " << family << ": worst error " << w.first << " m exact, " << w.second << " m by rayTest");
       CHECK(w.first < kSurfaceTol);
       // Bullet's own ray cast is exact on faces far from a piece's edges and stops short near them
       // (a degenerate-simplex exit in btSubsimplexConvexCast: up to ~40 µm a millimetre from the
@@ -420,9 +435,10 @@ TEST_CASE("rays find the hole's walls, bottom, chamfer and top face", "[quick][g
 }
 
 TEST_CASE("no block piece intrudes into the hole", "[quick][geometry]") {
-  for (const auto& [name, spec] : sections()) {
-    INFO(name);
-    const HoleGeometry g{Section::make(spec)};
+  for (const auto& [name, spec] : sections()) for (const double chamfer : {0.002, 0.0}) {
+    INFO(name << ", chamfer " << chamfer);
+    HoleGeometry g{Section::make(spec)};
+    g.chamfer = chamfer;
     ShapeStore store;
     btCompoundShape* block = build_block_shape(g, kMargin, store);
     const std::vector<Piece> pieces = pieces_of(block);
@@ -446,6 +462,7 @@ TEST_CASE("no block piece intrudes into the hole", "[quick][geometry]") {
       }
     }
     for (double z : {-g.chamfer + 3e-6, -g.chamfer / 2, -3e-6}) {
+      if (g.chamfer == 0) break;
       const std::vector<Vec2> funnel = offset_polygon(inner, z + g.chamfer);  // the chamfer's outline at z
       for (std::size_t i = 0; i < funnel.size(); i += step)
         for (double s : {0.99, 0.9998}) {
@@ -482,9 +499,9 @@ TEST_CASE("no block piece intrudes into the hole", "[quick][geometry]") {
 }
 
 TEST_CASE("rays find the peg's side, tip, chamfer and back face", "[quick][geometry]") {
-  for (const auto& [name, spec] : sections()) {
-    INFO(name);
-    const PegGeometry peg{Section::make(spec)};
+  for (const auto& [name, spec] : sections()) for (const double chamfer : {0.0015, 0.0}) {
+    INFO(name << ", tip chamfer " << chamfer);
+    const PegGeometry peg{Section::make(spec), 0.08, chamfer};
     const double L = peg.length, c = peg.tip_chamfer;
     // A body frame B at the centre of mass and turned, to check the children are placed by X_BP.
     const Vec3 com = peg_centroid_P(peg);
@@ -526,6 +543,7 @@ TEST_CASE("rays find the peg's side, tip, chamfer and back face", "[quick][geome
     // The chamfer: at u inside the side, the 45° face is at z = u - c. Polygons: along each edge's
     // midpoint normal; smooth sections: along the hull's generators (its vertices' normals).
     for (double u : {0.1, 0.3, 0.5, 0.7, 0.9}) {
+      if (c == 0) break;
       std::vector<Vec2> points;
       if (s.smooth()) {
         const int segments = s.is_circle() ? kRoundPegChamferSegments : kEllipseSegments;
@@ -542,7 +560,6 @@ TEST_CASE("rays find the peg's side, tip, chamfer and back face", "[quick][geome
     }
     for (const auto& [family, w] : tally.worst) {
       INFO(family << ": worst error " << w.first << " m exact, " << w.second << " m by rayTest");
-      if (getenv("TALLY")) WARN(name << " | " << family << ": worst error " << w.first << " m exact, " << w.second << " m by rayTest");
       CHECK(w.first < kSurfaceTol);
       CHECK(w.second < 1e-3);  // Bullet's ray cast: see the hole's rays
     }
