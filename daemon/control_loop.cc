@@ -98,10 +98,14 @@ void ControlLoop::step_once() {
     motion_promise_->set_value(world.controller.last_completion());
     motion_promise_.reset();
   }
+  std::chrono::steady_clock::time_point due{};
   if (pace_ == Pace::realtime) {
-    const auto due = wall_origin_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                        std::chrono::duration<double>(world.cell.time() - sim_origin_));
+    due = wall_origin_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                             std::chrono::duration<double>(world.cell.time() - sim_origin_));
     std::this_thread::sleep_until(due);
+  }
+  if (StepObserver* observer = observer_.load(std::memory_order_acquire)) {
+    observer->after_step(world, pace_ == Pace::realtime ? &due : nullptr);
   }
 }
 

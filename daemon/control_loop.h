@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "daemon/completion.h"
+#include "daemon/step_observer.h"
 #include "daemon/timing.h"
 #include "daemon/trace.h"
 #include "daemon/val_controller.h"
@@ -73,6 +74,9 @@ class ControlLoop {
   /// Stops the running motion at its next controller cycle; the arm holds. Safe from any thread or a signal.
   void request_abort() noexcept { abort_.store(true, std::memory_order_relaxed); }
   Pace pace() const { return pace_; }
+  /// Called on the control thread after every physics step (nullptr: none); see StepObserver. The observer must
+  /// outlive the loop or be reset to nullptr first.
+  void set_step_observer(StepObserver* observer) noexcept { observer_.store(observer, std::memory_order_release); }
 
  private:
   void enqueue(std::function<void(World&)> task);
@@ -87,6 +91,7 @@ class ControlLoop {
   std::deque<std::function<void(World&)>> tasks_;
   bool stopping_ = false;
   std::atomic<bool> abort_{false};
+  std::atomic<StepObserver*> observer_{nullptr};
   std::unique_ptr<World> world_;
   std::unique_ptr<std::promise<Completion>> motion_promise_;
   std::chrono::steady_clock::time_point wall_origin_;

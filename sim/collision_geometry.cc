@@ -192,9 +192,15 @@ BlockPlan plan_block(const HoleGeometry& g) {
   BlockPlan plan;
   const Section hole = peg.offset(g.clearance);
   const int segments = hole.is_circle() ? kRoundHoleSegments : kEllipseSegments;
-  plan.inner = hole.circumscribed_outline(segments);
+  // The outline in the peg section's frame, then seen from above: in the insertion pose X_KP = Rx(pi),
+  // P's (x, y) is K's (x, -y); mirroring reverses the order, which is put back to counter-clockwise.
+  const std::vector<Vec2> in_P = hole.circumscribed_outline(segments);
   const Vec2 shift = hole.centroid_offset() - peg.centroid_offset();
-  for (Vec2& p : plan.inner) p += shift;
+  const std::size_t n = in_P.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec2 p = in_P[(n - i) % n] + shift;
+    plan.inner.emplace_back(p.x(), -p.y());
+  }
   plan.outer = plan.inner;
   if (g.chamfer > 0) {
     // Offsetting the polygon (not the curve) keeps each chamfer face planar, its corners on the bisectors.
@@ -364,11 +370,7 @@ btCompoundShape* build_peg_shape(const PegGeometry& peg, const btTransform& X_BP
     if (c > 0) add_ring(side, -c - k, &points);
     add_ring(outline_in(tip, section, segments), -m, &points);
   }
-  if (!points.empty()) {
-    btTransform identity;
-    identity.setIdentity();
-    compound->addChildShape(X_BP * identity, make_hull(points, m, store));
-  }
+  if (!points.empty()) compound->addChildShape(X_BP, make_hull(points, m, store));
   return compound;
 }
 
@@ -407,6 +409,13 @@ btCompoundShape* build_block_shape(const HoleGeometry& hole, double margin, Shap
     compound->addChildShape(identity, make_hull(points, margin, store));
   }
   return compound;
+}
+
+Pose aligned_peg_pose_K(double tip_z) {
+  Pose X_KP = Pose::Identity();
+  X_KP.rotate(Eigen::AngleAxisd(3.14159265358979323846, Eigen::Vector3d::UnitX()));
+  X_KP.pretranslate(Eigen::Vector3d(0, 0, tip_z));
+  return X_KP;
 }
 
 Eigen::Vector3d peg_centroid_P(const PegGeometry& peg) {

@@ -3,15 +3,27 @@
 //   P  the peg: origin on the peg section's centroid axis in the plane of its tip face, +z along the axis
 //      pointing OUT of the tip (the insertion direction); the peg occupies z in [-length, 0].
 //   K  the block: origin on the hole's axis in the top face, +z up out of the block; the block spans
-//      z in [-block_height, 0] and x, y in [-block_half_width, block_half_width]. The hole's axis is the
-//      peg section's centroid axis: a peg with X_KP = (rotation by pi about x) sits centred, its
-//      clearance the same all round. (For symmetric sections this is also the hole section's centroid.)
+//      z in [-block_height, 0] and x, y in [-block_half_width, block_half_width]. The hole is made for
+//      the aligned insertion pose X_KP = aligned_peg_pose_K(z): P turned by pi about K's x axis, so P's
+//      (x, y) lie along K's (x, -y). The hole's outline is therefore the peg's section mirrored
+//      (y -> -y; no change for sections symmetric about their x axis: all but some polygons), and its
+//      axis is the peg section's centroid axis, so the aligned peg sits centred with the same clearance
+//      all round. (For symmetric sections the axis is also the hole section's centroid.)
 //   B  a rigid body's frame, at its centre of mass; the peg compound is expressed in it.
 //
 // Measured facts behind the construction (design §4): every margin is set explicitly; btBoxShape and
 // btCylinderShape keep the margin inside their extents (setMargin() in their headers preserves
 // implicitShapeDimensions + margin), while convex hulls add it outward, so hull vertices are moved in by
 // the margin (each face plane moved by `margin`) and the effective surfaces are the nominal ones.
+//
+// Measured on Bullet 3.24 (double precision, metres) while testing these shapes:
+// - GJK distances between polytopes (hull or box against box) are exact to ~1e-17 m, but a
+//   btCylinderShapeZ against a box comes out ~5 µm too far (a degenerate-simplex exit in
+//   btVoronoiSimplexSolver, independent of the margin): round-peg contacts close ~5 µm late.
+// - btCollisionWorld::rayTest (subsimplex cast) stops short by up to 0.4 mm near piece edges and on
+//   the chamfer hulls; it is exact on most face centres. Do not use it to measure micrometres.
+// - initializePolyhedralFeatures() quantizes a hull to 1/65536 of its extent (micrometres here), so
+//   polyhedral contact clipping would move these surfaces; the shapes leave it off.
 #pragma once
 
 #include <cstddef>
@@ -25,6 +37,7 @@
 #include <LinearMath/btTransform.h>
 
 #include "sim/shape.h"
+#include "sim/types.h"
 
 namespace armmon::sim {
 
@@ -93,7 +106,8 @@ inline constexpr int kEllipseSegments = 64;
 
 /// The hole's outline in K's xy-plane (m), counter-clockwise: the hole section's exact polygon, or for a
 /// smooth section a polygon of kRoundHoleSegments (round) or kEllipseSegments (ellipse) edges tangent to
-/// the true curve from outside, so the clearance is never smaller than asked. Validates the geometry.
+/// the true curve from outside, so the clearance is never smaller than asked; mirrored to K (see K
+/// above). Validates the geometry.
 std::vector<Eigen::Vector2d> hole_outline_K(const HoleGeometry& hole);
 
 /// The peg as a btCompoundShape in the rigid body's frame B, given the pose X_BP of the peg frame in B
@@ -113,6 +127,11 @@ btCompoundShape* build_peg_shape(const PegGeometry& peg, const btTransform& X_BP
 /// beside it, and a chamfer wedge cut at the vertex bisectors; a slab under the hole; four boxes to the
 /// square outer extent. A faster model replaces this function's body.
 btCompoundShape* build_block_shape(const HoleGeometry& hole, double margin, ShapeStore& store);
+
+/// The pose of P in K with the peg aligned over (or in) the hole: P's +z pointing down K's -z (rotation
+/// by pi about K's x axis), its tip centre on the hole's axis at height tip_z (m; 0 at the top face,
+/// -depth at the bottom). The pose the hole's outline is made for.
+Pose aligned_peg_pose_K(double tip_z);
 
 /// The peg's centre of mass (uniform density) in P (m).
 Eigen::Vector3d peg_centroid_P(const PegGeometry& peg);
