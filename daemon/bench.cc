@@ -33,7 +33,7 @@ struct Scene {
   bool push;  // MCOMPLY into the hole, else hold still in the air
 };
 
-constexpr Scene kScenes[] = {{"hold", "round", false}, {"round", "round", true}, {"triangle", "triangle", true}};
+constexpr Scene kScenes[] = {{"hold", "round", false}, {"holdtri", "triangle", false}, {"round", "round", true}, {"triangle", "triangle", true}};
 
 // The push's set-up, in the hole frame H (z into the hole), m.
 constexpr double kApproachGap = 0.5e-3;     // tip above the top face
@@ -163,7 +163,7 @@ int run_bench(const std::vector<std::string>& args) {
         if (step_ms > 2) usage_error("--step: at most 2 ms");
       } else if (args[i] == "--scene" && i + 1 < args.size()) {
         only = args[++i];
-        if (only != "all" && only != "hold" && only != "round" && only != "triangle")
+        if (only != "all" && only != "hold" && only != "holdtri" && only != "round" && only != "triangle")
           usage_error("--scene: expected hold, round, triangle or all, got '" + only + "'");
       } else {
         usage_error("unknown argument " + args[i]);

@@ -97,6 +97,7 @@ std::vector<std::string> parse_cell_options(const std::vector<std::string>& args
       const auto pace = pace_by_name(value());
       if (!pace) throw UsageError{"--pace: expected fast or realtime"};
       options.robot.pace = *pace;
+      options.pace_given = true;
     } else if (a == "--trace") {
       options.trace_file = value();
     } else if (a.size() > 1 && a[0] == '-' && a != "-") {
@@ -163,8 +164,8 @@ int main(int argc, char** argv) {
         into.push_back(a);
         if (i + 1 < args.size() && a.rfind("--", 0) == 0 && a != "--help") into.push_back(args[++i]);
       }
-      options.robot.pace = Pace::realtime;  // a daemon's world keeps running between requests
       parse_cell_options(cell_args, options, false);
+      if (!options.pace_given) options.robot.pace = Pace::realtime;  // a daemon's world keeps running
       return run_serve(server_args, options);
     }
     if (command == "client") {
@@ -183,7 +184,7 @@ int main(int argc, char** argv) {
       }
       const auto rest = parse_cell_options(args, options, false);
       if (!rest.empty()) throw UsageError{"repl takes no arguments"};
-      if (options.robot.pace == Pace::fast && !std::getenv("ARMMON_REPL_FAST")) options.robot.pace = Pace::realtime;
+      if (!options.pace_given) options.robot.pace = Pace::realtime;
       return run_repl(options);
     }
     if (command == "run") {

@@ -96,6 +96,7 @@ void* run_job(void* data) {
     SCM list = SCM_EOL;
     for (auto it = argv.rbegin(); it != argv.rend(); ++it) list = scm_cons(*it, list);
     scm_set_program_arguments_scm(list);
+    scm_call_0(scm_c_public_ref("armmon shell", "install-interrupt-handler"));
     scm_t_catch_body body = job->kind == Job::Kind::eval ? eval_body : job->kind == Job::Kind::script ? script_body : repl_body;
     ok = scm_is_true(scm_c_catch(SCM_BOOL_T, body, job, error_handler, nullptr, nullptr, nullptr));
   }

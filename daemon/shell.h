@@ -11,6 +11,7 @@ namespace armmon::daemon {
 struct ShellOptions {
   RobotSettings robot;
   std::string trace_file;  ///< empty: no trace
+  bool pace_given = false;  ///< --pace was on the command line (the REPL and the daemon default to realtime)
 };
 
 /// Each returns the process exit status: 0 on success, 1 on an error (message on stderr).

@@ -3,7 +3,11 @@
   #:use-module (armmon core)
   #:use-module (ice-9 match)
   #:use-module (system repl repl)
-  #:export (error->line armmon-repl))
+  #:export (error->line armmon-repl install-interrupt-handler))
+
+(define (install-interrupt-handler)
+  "Ctrl-C (SIGINT) stops the running motion at its next controller cycle, then interrupts the Scheme code."
+  (sigaction SIGINT (lambda (signal) (abort-motion!) (throw 'user-interrupt "Ctrl-C: the motion was stopped"))))
 
 (define (error->line key args)
   "A one-line description of a Guile error: its key, the procedure and the reason."
@@ -11,6 +15,7 @@
     (((? (lambda (s) (or (not s) (symbol? s) (string? s))) subr) (? string? message) (? list? fargs) . _)
      (format #f "error (~a) in ~a: ~a" key (or subr "?")
              (catch #t (lambda () (apply simple-format #f message fargs)) (lambda _ message))))
+    (("Ctrl-C: the motion was stopped") "interrupted: Ctrl-C stopped the motion")
     (_ (format #f "error (~a): ~a" key (%bounded-write args)))))
 
 (define (armmon-repl)
@@ -20,6 +25,6 @@
       (lambda ()
         ((module-ref (resolve-interface '(ice-9 readline)) 'activate-readline)))
       (lambda _ #f)))
-  (sigaction SIGINT (lambda (signal) (abort-motion!) (throw 'user-interrupt "Ctrl-C: motion stopped")))
+  (install-interrupt-handler)
   (display ";; armmon: the Sandia arm monitor on a simulated PUMA 560. ,q to leave; (help 'mcomply) for a procedure.\n")
   (start-repl))

@@ -53,3 +53,6 @@ set_tests_properties(cli/eval-error cli/eval-unbound cli/eval-unreachable cli/ev
 
 # The daemon's end-to-end tests live in their own file.
 include(${CMAKE_CURRENT_SOURCE_DIR}/serve.cmake OPTIONAL)
+
+add_test(NAME cli/ctrl-c-stops-the-motion COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_test.py ${ARMMON})
+set_tests_properties(cli/ctrl-c-stops-the-motion PROPERTIES LABELS sim TIMEOUT 120)
