@@ -77,11 +77,13 @@ void MComplyMotion::finish(ValController& controller, const MComplyStep& step, c
   completion_.displacement_C = displacement_since(X_WC_start_arm_, controller.cell().X_WT_arm() * X_TC_);
   completion_.cycles = state_.cycles;
   completion_.elapsed = state_.elapsed;
+  completion_.peak_wrench_C = peak_;
 }
 
 bool MComplyMotion::cycle(ValController& controller, bool abort_requested) {
   const double period = controller.period();
   const MonitorSample sample = read_sample_in_C(controller.cell(), X_TC_, controller.time());
+  if (sample.valid && sample.wrench_C.allFinite()) peak_ = peak_.cwiseMax(sample.wrench_C.cwiseAbs());
   MComplyStep step = mcomply_step(parameters_, state_, sample.wrench_C, sample.saturated, period, abort_requested);
   CycleReport& report = controller.report();
   report.sample_C = sample.wrench_C;
@@ -185,6 +187,7 @@ bool StraightMove::cycle(ValController& controller, bool abort_requested) {
   report.sample_C = sample.wrench_C;
   report.sample_age = sample.valid ? controller.time() - sample.measured_at : -1;
   report.moved_C = sim::offset_from_pose(X_WC_start_command_.inverse() * controller.X_WT_command() * X_TC_);
+  if (sample.valid && sample.wrench_C.allFinite()) peak_ = peak_.cwiseMax(sample.wrench_C.cwiseAbs());
   auto stop = [&](Outcome outcome, int axis, ProtectiveCause cause, std::string detail) {
     completion_.outcome = outcome;
     completion_.axis = axis;
@@ -194,6 +197,7 @@ bool StraightMove::cycle(ValController& controller, bool abort_requested) {
     completion_.moved_C = report.moved_C;
     completion_.displacement_C = displacement_since(X_WC_start_arm_, controller.cell().X_WT_arm() * X_TC_);
     completion_.cycles = static_cast<std::int64_t>(next_);
+    completion_.peak_wrench_C = peak_;
     return true;
   };
   if (abort_requested) return stop(Outcome::abort, -1, ProtectiveCause::none, "");

@@ -41,6 +41,7 @@ class MComplyMotion : public Motion {
   Vector6 alter_T_ = Vector6::Zero();  // offsets accumulated by the ALTER port, in T
   MComplyState state_;
   double start_time_ = 0;
+  Vector6 peak_ = Vector6::Zero();
   Completion completion_;
 };
 
@@ -63,6 +64,7 @@ class StraightMove : public Motion {
   Pose X_WC_start_arm_;
   Pose X_WC_start_command_;
   double start_time_ = 0;
+  Vector6 peak_ = Vector6::Zero();
   Completion completion_;
 };
 

@@ -22,6 +22,7 @@ struct Completion {
   std::string detail;                                 ///< a sentence for people, e.g. which joint hit its limit
   Vector6 wrench_C = Vector6::Zero();                 ///< N, N·m: the sample that decided, in the compliance frame C
   double sample_time = -1;                            ///< s: when that sample was measured (-1: none seen)
+  Vector6 peak_wrench_C = Vector6::Zero();            ///< N, N·m: the largest |f_i| the monitor saw, per axis, in C
   Vector6 moved_C = Vector6::Zero();                  ///< m, rad: commanded offset, the sum of the increments, in C
   Vector6 displacement_C = Vector6::Zero();           ///< m, rad: the arm's actual offset from the start, in C
   std::int64_t cycles = 0;                            ///< controller cycles the motion ran

@@ -92,6 +92,7 @@ SCM completion_to_scm(const Completion& c) {
       {"time", scm_from_double(c.elapsed)},
       {"end-time", scm_from_double(c.end_time)},
       {"sample-time", c.sample_time >= 0 ? scm_from_double(c.sample_time) : SCM_BOOL_F},
+      {"peak-wrench", vector6_to_scm(to_paper_wrench(c.peak_wrench_C))},
       {"cause", c.cause == ProtectiveCause::none ? SCM_BOOL_F : symbol(to_string(c.cause))},
       {"detail", c.detail.empty() ? SCM_BOOL_F : scm_from_utf8_string(c.detail.c_str())},
   });
@@ -264,17 +265,30 @@ ARMMON_DEFINE(sim_time, "sim-time", 0, 0, 0, (), "(sim-time): simulated seconds 
 ARMMON_DEFINE(peg_in_hole, "peg-in-hole", 0, 0, 0, (),
               "(peg-in-hole): ground truth of the peg against the hole: an alist with depth (mm from the top face "
               "to the tip's centre, positive into the hole), lateral (mm off the axis), tilt and yaw (degrees; yaw "
-              "modulo the shape's symmetry), contacts, penetration (mm) and the contact wrench (N, N·mm, in T).") {
+              "modulo the shape's symmetry), contacts, penetration (mm), the contact wrench (N, N·mm, in T), "
+              "on-bottom, bottom-touches (how often it came down onto the bottom: bounces + 1) and "
+              "first-bottom-time (simulated s, or #f).") {
   return guarded("peg-in-hole", [&] {
-    const auto truth = on_control_thread([](World& w) { return std::make_pair(w.cell.peg_in_hole(), w.cell.contact()); });
-    const sim::PegInHole& p = truth.first;
+    struct Truth {
+      sim::PegInHole peg;
+      sim::ContactSummary contact;
+      int bottom_touches;
+      double first_bottom_time;
+    };
+    const Truth truth = on_control_thread([](World& w) {
+      return Truth{w.cell.peg_in_hole(), w.cell.contact(), w.cell.bottom_touches(), w.cell.first_bottom_time()};
+    });
+    const sim::PegInHole& p = truth.peg;
     return alist({{"depth", scm_from_double(to_mm(p.depth))},
                   {"lateral", scm_from_double(to_mm(p.lateral))},
                   {"tilt", scm_from_double(to_deg(p.tilt))},
                   {"yaw", scm_from_double(to_deg(p.yaw))},
-                  {"contacts", scm_from_int(truth.second.count)},
-                  {"penetration", scm_from_double(to_mm(truth.second.deepest_penetration))},
-                  {"contact-wrench", vector6_to_scm(to_paper_wrench(truth.second.wrench_T))}});
+                  {"contacts", scm_from_int(truth.contact.count)},
+                  {"penetration", scm_from_double(to_mm(truth.contact.deepest_penetration))},
+                  {"contact-wrench", vector6_to_scm(to_paper_wrench(truth.contact.wrench_T))},
+                  {"on-bottom", scm_from_bool(truth.contact.bottom)},
+                  {"bottom-touches", scm_from_int(truth.bottom_touches)},
+                  {"first-bottom-time", truth.first_bottom_time >= 0 ? scm_from_double(truth.first_bottom_time) : SCM_BOOL_F}});
   });
 }
 

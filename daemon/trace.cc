@@ -24,7 +24,7 @@ const char* trace_columns() {
          "moved_x_mm,moved_y_mm,moved_z_mm,moved_rx_deg,moved_ry_deg,moved_rz_deg,"
          "tool_x_mm,tool_y_mm,tool_z_mm,tool_rx_deg,tool_ry_deg,tool_rz_deg,"
          "depth_mm,lateral_mm,tilt_deg,yaw_deg,contacts,penetration_mm,normal_x,normal_y,normal_z,"
-         "true_fx_N,true_fy_N,true_fz_N,true_tx_Nmm,true_ty_Nmm,true_tz_Nmm,in_motion";
+         "true_fx_N,true_fy_N,true_fz_N,true_tx_Nmm,true_ty_Nmm,true_tz_Nmm,in_motion,on_bottom";
 }
 
 std::string describe_settings(const RobotSettings& s, const sim::Cell& cell) {
@@ -90,6 +90,7 @@ void TraceWriter::record(const sim::Cell& cell, const ValController& controller)
   r.normal_W = contact.deepest_normal_W;
   r.true_wrench_T = contact.wrench_T;
   r.in_motion = report.in_motion ? 1 : 0;
+  r.bottom = contact.bottom ? 1 : 0;
   buffer_.push_back(r);
 }
 
@@ -107,12 +108,12 @@ void TraceWriter::flush() {
                  "%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,"
                  "%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,"
                  "%.5f,%.5f,%.5f,%.5f,%d,%.6f,%.4f,%.4f,%.4f,"
-                 "%.4f,%.4f,%.4f,%.3f,%.3f,%.3f,%d\n",
+                 "%.4f,%.4f,%.4f,%.3f,%.3f,%.3f,%d,%d\n",
                  r.time, static_cast<long long>(r.cycle), f[0], f[1], f[2], f[3], f[4], f[5],
                  r.sample_age * 1e3, m[0], m[1], m[2], m[3], m[4], m[5], x[0], x[1], x[2], x[3], x[4], x[5],
                  r.depth * 1e3, r.lateral * 1e3, r.tilt * 180 / M_PI, r.yaw * 180 / M_PI, r.contacts,
                  r.penetration * 1e3, r.normal_W.x(), r.normal_W.y(), r.normal_W.z(), w[0], w[1], w[2], w[3], w[4],
-                 w[5], r.in_motion);
+                 w[5], r.in_motion, r.bottom);
   }
   buffer_.clear();
   std::fflush(file_);

@@ -19,7 +19,7 @@ struct TraceRecord {
   std::int64_t cycle;
   Vector6 sample_C, moved_C, tool_W, true_wrench_T;
   double depth, lateral, tilt, yaw;
-  int contacts, in_motion;
+  int contacts, in_motion, bottom;
   double penetration;
   Eigen::Vector3d normal_W;
 };

@@ -225,7 +225,12 @@ void Cell::step() {
 }
 
 void Cell::update_contact() {
+  const bool was_on_bottom = contact_.bottom;
   contact_ = ContactSummary{};
+  // The bottom pushes the peg up; near full depth no other surface does.
+  const double bottom_depth = settings_.hole_depth - std::max(1e-3, 4 * settings_.clearance);
+  const bool near_bottom = (X_WH_.inverse() * X_WT_peg()).translation().z() > bottom_depth;
+  const Eigen::Vector3d up_W = -X_WH_.rotation().col(2);
   const Pose X_WT = X_WT_peg();
   const Eigen::Vector3d p_WT = X_WT.translation();
   Eigen::Vector3d force_W = Eigen::Vector3d::Zero(), torque_W = Eigen::Vector3d::Zero();
@@ -248,6 +253,7 @@ void Cell::update_contact() {
       const Eigen::Vector3d at = from_bt(peg_first ? point.getPositionWorldOnA() : point.getPositionWorldOnB());
       force_W += force;
       torque_W += (at - p_WT).cross(force);
+      if (near_bottom && normal_on_peg.dot(up_W) > 0.7) contact_.bottom = true;
       const double penetration = -point.getDistance();
       if (penetration >= contact_.deepest_penetration) {
         contact_.deepest_penetration = penetration;
@@ -257,6 +263,10 @@ void Cell::update_contact() {
   }
   const Eigen::Matrix3d R_TW = X_WT.rotation().transpose();
   contact_.wrench_T << R_TW * force_W, R_TW * torque_W;
+  if (contact_.bottom && !was_on_bottom) {
+    ++bottom_touches_;
+    if (first_bottom_time_ < 0) first_bottom_time_ = time();
+  }
 }
 
 Pose Cell::X_WT_arm() const { return arm_->X_WF() * X_FT_; }

@@ -75,6 +75,7 @@ struct ContactSummary {
   double deepest_penetration = 0;                      ///< m, >= 0
   Eigen::Vector3d deepest_normal_W = Eigen::Vector3d::Zero();  ///< unit, pushing the peg out of the block
   Vector6 wrench_T = Vector6::Zero();  ///< N, N·m: the block's contact wrench on the peg, at T, in T
+  bool bottom = false;                 ///< the peg touches the hole's bottom (an upward normal, near full depth)
 };
 
 /// The peg relative to the hole's frame H (origin at the opening's centre on the top face, z into the hole).
@@ -123,6 +124,10 @@ class Cell {
   Pose locate_hole(double position_error_radius, double yaw_error);
   PegInHole peg_in_hole() const;
   const ContactSummary& contact() const { return contact_; }
+  /// How often the peg has come down onto the hole's bottom (from not touching it); bounces are this minus one.
+  int bottom_touches() const { return bottom_touches_; }
+  /// Simulated time of the first touch of the bottom, s; -1 before it.
+  double first_bottom_time() const { return first_bottom_time_; }
   /// The wrench the sensing element carries, in the sensor's convention (environment on the peg), at E in E.
   const Vector6& true_wrench_E() const { return true_wrench_E_; }
   /// Starting joint angles: tool vertical over the true hole, start_height above the top face.
@@ -159,6 +164,8 @@ class Cell {
   Eigen::Vector3d spring_torque_at_com_W_ = Eigen::Vector3d::Zero();  // on the payload about its centre of mass, N·m
   Vector6 spring_reaction_W_ = Vector6::Zero();                        // on the flange, at its origin
   ContactSummary contact_;
+  int bottom_touches_ = 0;
+  double first_bottom_time_ = -1;
 };
 
 }  // namespace armmon::sim
