@@ -18,6 +18,8 @@ namespace {
 // Bullet's contact-breaking threshold is process-wide (with the dispatcher's relative flag off). It is set once,
 // to a constant no larger than the tightest clearance we support, so cells in parallel threads agree (design §4).
 constexpr double kContactBreakingThreshold = 1.0e-5;  // m
+// Steps off the bottom before a touch counts as ended (5 ms at the default step).
+constexpr int kBottomDebounceSteps = 5;
 
 void configure_bullet_once() {
   static std::once_flag once;
@@ -242,7 +244,8 @@ void Cell::update_contact() {
     if (!peg_first && !peg_second) continue;
     for (int c = 0; c < manifold->getNumContacts(); ++c) {
       const btManifoldPoint& point = manifold->getContactPoint(c);
-      if (point.getDistance() > 0) continue;
+      // A point within the contact threshold that carried an impulse touches as much as a penetrating one.
+      if (point.getDistance() > 0 && point.getAppliedImpulse() <= 0) continue;
       ++contact_.count;
       // Bullet's normal points from body 1 to body 0.
       const Eigen::Vector3d normal_on_peg = (peg_first ? 1.0 : -1.0) * from_bt(point.m_normalWorldOnB);
@@ -253,8 +256,8 @@ void Cell::update_contact() {
       const Eigen::Vector3d at = from_bt(peg_first ? point.getPositionWorldOnA() : point.getPositionWorldOnB());
       force_W += force;
       torque_W += (at - p_WT).cross(force);
-      if (near_bottom && normal_on_peg.dot(up_W) > 0.7) contact_.bottom = true;
-      const double penetration = -point.getDistance();
+      if (near_bottom && normal_on_peg.dot(up_W) > 0.9) contact_.bottom = true;
+      const double penetration = std::max(0.0, -point.getDistance());
       if (penetration >= contact_.deepest_penetration) {
         contact_.deepest_penetration = penetration;
         contact_.deepest_normal_W = normal_on_peg;
@@ -263,10 +266,14 @@ void Cell::update_contact() {
   }
   const Eigen::Matrix3d R_TW = X_WT.rotation().transpose();
   contact_.wrench_T << R_TW * force_W, R_TW * torque_W;
+  // A touch ends only after the peg has been off the bottom for a while: contact points of a resting peg come and
+  // go from step to step, a real bounce lasts many steps.
+  steps_off_bottom_ = contact_.bottom ? 0 : steps_off_bottom_ + 1;
   if (contact_.bottom && !was_on_bottom) {
     ++bottom_touches_;
     if (first_bottom_time_ < 0) first_bottom_time_ = time();
   }
+  contact_.bottom = contact_.bottom || (was_on_bottom && steps_off_bottom_ < kBottomDebounceSteps);
 }
 
 Pose Cell::X_WT_arm() const { return arm_->X_WF() * X_FT_; }

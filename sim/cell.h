@@ -75,7 +75,7 @@ struct ContactSummary {
   double deepest_penetration = 0;                      ///< m, >= 0
   Eigen::Vector3d deepest_normal_W = Eigen::Vector3d::Zero();  ///< unit, pushing the peg out of the block
   Vector6 wrench_T = Vector6::Zero();  ///< N, N·m: the block's contact wrench on the peg, at T, in T
-  bool bottom = false;                 ///< the peg touches the hole's bottom (an upward normal, near full depth)
+  bool bottom = false;  ///< the peg touches the hole's bottom (upward normal, near full depth; off after 5 steps away)
 };
 
 /// The peg relative to the hole's frame H (origin at the opening's centre on the top face, z into the hole).
@@ -165,6 +165,7 @@ class Cell {
   Vector6 spring_reaction_W_ = Vector6::Zero();                        // on the flange, at its origin
   ContactSummary contact_;
   int bottom_touches_ = 0;
+  int steps_off_bottom_ = 0;
   double first_bottom_time_ = -1;
 };
 
