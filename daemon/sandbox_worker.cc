@@ -205,7 +205,7 @@ int run_sandbox_worker(int fd, const SandboxLimits& limits) {
     if (other != fd) ::close(other);
   }
   if (chdir("/") != 0) return 1;
-  limit(RLIMIT_FSIZE, 0, 0);
+  if (!limits.may_write_stderr) limit(RLIMIT_FSIZE, 0, 0);
   limit(RLIMIT_CORE, 0, 0);
   limit(RLIMIT_NOFILE, 64, 64);
   limit(RLIMIT_AS, limits.client_bytes, limits.client_bytes);

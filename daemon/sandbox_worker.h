@@ -18,6 +18,7 @@ struct SandboxLimits {
   std::size_t stack_words = std::size_t{1} << 20;       ///< VM stack of one request, in 8-byte words
   std::size_t client_bytes = std::size_t{512} << 20;    ///< address space of a session's process
   double client_seconds = 600;                          ///< CPU s of a session over its life
+  bool may_write_stderr = false;                        ///< debugging: stderr is a file, so no RLIMIT_FSIZE
 };
 
 /// The worker's main: returns the process exit status.

@@ -112,14 +112,7 @@ std::string RobotExecutor::execute(const std::string& text) {
   const RobotCallInfo* info = find_robot_call(view->head());
   if (!info) return error_reply("bad-call", "not a robot procedure the sandbox may call");
   if (view->children.size() > 17) return error_reply("bad-call", "too many arguments");
-  for (std::size_t i = 1; i < view->children.size(); ++i) {
-    const auto kind = view->children[i].kind;
-    if (kind == protocol::SexpNode::Kind::symbol || kind == protocol::SexpNode::Kind::other) {
-      if (kind == protocol::SexpNode::Kind::symbol || view->children[i].text.rfind("#\\", 0) != 0) {
-        return error_reply("bad-call", "robot call arguments must be data: numbers, vectors, lists, strings, #t/#f");
-      }
-    }
-  }
+  // The arguments are applied as data, never evaluated: a symbol among them is just a symbol.
   SCM source = scm_from_utf8_string(text.c_str());
   SCM datum = scm_internal_catch(SCM_BOOL_T, read_datum, &source, read_failed, nullptr);
   if (!scm_is_pair(datum)) return error_reply("bad-call", "the robot call could not be read");

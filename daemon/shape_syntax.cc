@@ -14,8 +14,20 @@ struct LibraryPeg {
   const char* description;  // mm
 };
 
-// The named pegs (issue 4 will grow this): sizes in mm, chosen so the target point can be placed surely over the
-// hole despite a 6.35 mm vision error.
+// The named pegs: sizes in mm, chosen so the target point can be placed surely over the hole despite a 6.35 mm
+// vision error: about 40 to 60 mm across (the largest caliper width) and no narrower than 25 mm (the smallest),
+// checked by tests/sim/test_target_point.cc. The round peg is the exception: the paper's round-peg demonstration
+// (and the cell's default) uses 25 mm, and it needs no target point.
+//   name         across  narrowest  target point
+//   round         25.0     25.0     none needed (any point)
+//   square        56.6     40.0     a 90 deg corner
+//   rectangle     55.9     25.0     a 90 deg corner (2:1)
+//   triangle      57.0     28.9     the 30.5 deg apex (isosceles, base 30, height 55: the paper's figure 2)
+//   equilateral   43.3     37.5     a 60 deg corner
+//   pentagon      47.6     45.2     a 108 deg corner
+//   hexagon       50.0     43.3     a 120 deg corner
+//   ellipse       50.0     30.0     an end of the major axis (radius of curvature 9 mm)
+//   d             56.1     40.0     a 90 deg corner of the flat side (a half disc of diameter 40 on a 40 x 30 rectangle)
 constexpr LibraryPeg kLibrary[] = {
     {"round", "(circle 25)"},
     {"square", "(rectangle 40 40)"},
@@ -25,6 +37,7 @@ constexpr LibraryPeg kLibrary[] = {
     {"pentagon", "(regular 5 50)"},
     {"hexagon", "(regular 6 50)"},
     {"ellipse", "(ellipse 50 30)"},
+    {"d", "(d 40 50)"},
 };
 
 class Parser {
@@ -47,6 +60,9 @@ class Parser {
       const double n = number("regular: number of sides");
       if (n != std::floor(n)) fail("regular: the number of sides must be a whole number");
       spec = sim::RegularPolygon{static_cast<int>(n), mm(number("regular: circumscribed diameter"))};
+    } else if (head == "d") {
+      const double w = number("d: width");
+      spec = sim::DShape{mm(w), mm(number("d: height"))};
     } else if (head == "polygon") {
       sim::Polygon polygon;
       while (peek() == '(') {
@@ -59,7 +75,7 @@ class Parser {
       }
       spec = std::move(polygon);
     } else {
-      fail("unknown shape '" + head + "' (expected circle, ellipse, rectangle, regular or polygon)");
+      fail("unknown shape '" + head + "' (expected circle, ellipse, rectangle, regular, polygon or d)");
     }
     expect(')');
     if (peek() != '\0') fail("unexpected text after the shape");
@@ -90,12 +106,17 @@ class Parser {
   }
   double number(const std::string& what) {
     peek();
-    const std::string rest(text_.substr(pos_));
+    // strtod on the token alone (up to a space or a parenthesis): linear in the text, however long.
+    std::size_t stop = pos_;
+    while (stop < text_.size() && !std::isspace(static_cast<unsigned char>(text_[stop])) && text_[stop] != '(' &&
+           text_[stop] != ')')
+      ++stop;
+    const std::string token(text_.substr(pos_, stop - pos_));
     char* end = nullptr;
-    const double v = std::strtod(rest.c_str(), &end);
-    if (end == rest.c_str()) fail(what + ": expected a number");
+    const double v = std::strtod(token.c_str(), &end);
+    if (end == token.c_str()) fail(what + ": expected a number");
     if (!std::isfinite(v)) fail(what + ": must be finite");
-    pos_ += static_cast<std::size_t>(end - rest.c_str());
+    pos_ += static_cast<std::size_t>(end - token.c_str());
     return v;
   }
 
@@ -131,6 +152,7 @@ std::string describe_shape(const sim::ShapeSpec& spec) {
     void operator()(const sim::RegularPolygon& r) const {
       out << "(regular " << r.sides << ' ' << r.circumscribed_diameter * 1e3 << ")";
     }
+    void operator()(const sim::DShape& d) const { out << "(d " << d.width * 1e3 << ' ' << d.height * 1e3 << ")"; }
     void operator()(const sim::Polygon& p) const {
       out << "(polygon";
       for (const auto& v : p.vertices) out << " (" << v.x() * 1e3 << ' ' << v.y() * 1e3 << ")";

@@ -27,9 +27,17 @@ struct Job {
   std::string text;
   std::vector<std::string> args;
   int status = 1;
+  int exit_request = -1;  // set by (exit N)
 };
 
-SCM error_handler(void*, SCM key, SCM args) {
+// (exit N) in user code arrives as a `quit` throw: it is a request, not an error.
+SCM error_handler(void* data, SCM key, SCM args) {
+  if (scm_is_eq(key, scm_from_utf8_symbol("quit"))) {
+    auto* job = static_cast<Job*>(data);
+    SCM code = scm_is_pair(args) ? scm_car(args) : SCM_BOOL_T;
+    job->exit_request = scm_is_integer(code) ? scm_to_int(code) : (scm_is_false(code) ? 1 : 0);
+    return SCM_BOOL_F;
+  }
   SCM to_line = scm_c_public_ref("armmon shell", "error->line");
   SCM line = scm_call_2(to_line, key, args);
   char* text = scm_to_utf8_string(line);
@@ -87,7 +95,7 @@ void* run_job(void* data) {
   bind_robot(loop.get());
   bool ok = true;
   if (!job->options->trace_file.empty()) {
-    ok = scm_is_true(scm_c_catch(SCM_BOOL_T, start_trace, job, error_handler, nullptr, nullptr, nullptr));
+    ok = scm_is_true(scm_c_catch(SCM_BOOL_T, start_trace, job, error_handler, job, nullptr, nullptr));
   }
   if (ok) {
     std::vector<SCM> argv{scm_from_utf8_string("armmon")};
@@ -98,14 +106,14 @@ void* run_job(void* data) {
     scm_set_program_arguments_scm(list);
     scm_call_0(scm_c_public_ref("armmon shell", "install-interrupt-handler"));
     scm_t_catch_body body = job->kind == Job::Kind::eval ? eval_body : job->kind == Job::Kind::script ? script_body : repl_body;
-    ok = scm_is_true(scm_c_catch(SCM_BOOL_T, body, job, error_handler, nullptr, nullptr, nullptr));
+    ok = scm_is_true(scm_c_catch(SCM_BOOL_T, body, job, error_handler, job, nullptr, nullptr));
   }
   if (!job->options->trace_file.empty()) {
-    scm_c_catch(SCM_BOOL_T, stop_trace, job, error_handler, nullptr, nullptr, nullptr);
+    scm_c_catch(SCM_BOOL_T, stop_trace, job, error_handler, job, nullptr, nullptr);
   }
   bind_robot(nullptr);
   loop.reset();
-  job->status = ok ? 0 : 1;
+  job->status = job->exit_request >= 0 ? job->exit_request : (ok ? 0 : 1);
   return nullptr;
 }
 
@@ -127,6 +135,10 @@ void initialise_scheme() {
   scm_variable_set_x(load_path, scm_cons(scm_from_utf8_string(dir.c_str()), scm_variable_ref(load_path)));
   scm_c_use_module("armmon core");
   scm_c_use_module("armmon shell");
+  // Docstrings and messages carry units such as N·mm: speak UTF-8 whatever the locale (CI's is often C).
+  scm_c_eval_string("(begin (fluid-set! %default-port-encoding \"UTF-8\")"
+                    " (set-port-encoding! (current-output-port) \"UTF-8\")"
+                    " (set-port-encoding! (current-error-port) \"UTF-8\"))");
 }
 
 int run_repl(const ShellOptions& options) { return run(Job{&options, Job::Kind::repl, "", {}}); }

@@ -257,6 +257,10 @@ std::string format_number(double v) {
   if (std::isnan(v)) return "+nan.0";
   if (std::isinf(v)) return v > 0 ? "+inf.0" : "-inf.0";
   char buf[32];
+  if (v == std::floor(v) && std::fabs(v) < 1e15) {
+    std::snprintf(buf, sizeof buf, "%.1f", v);
+    return buf;
+  }
   for (int precision = 1; precision <= 17; ++precision) {
     std::snprintf(buf, sizeof buf, "%.*g", precision, v);
     if (std::strtod(buf, nullptr) == v) break;

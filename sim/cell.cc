@@ -62,6 +62,12 @@ Cell::Cell(const CellSettings& settings)
       peg_{Section::make(settings.peg_shape), settings.peg_length, settings.peg_tip_chamfer},
       hole_{Section::make(settings.peg_shape), settings.clearance, settings.hole_depth, settings.hole_chamfer,
             settings.block_half_width, settings.block_height} {
+  if (hole_.block_half_width <= 0) {
+    constexpr double kMinimumHalfWidth = 0.060, kMaterial = 0.020;  // m
+    hole_.block_half_width =
+        std::max(kMinimumHalfWidth, peg_.section.circumradius() + settings.clearance + settings.hole_chamfer + kMaterial);
+    settings_.block_half_width = hole_.block_half_width;
+  }
   if (!(settings.physics_step > 0 && settings.physics_step <= 0.002)) {
     throw std::invalid_argument("physics-step: must be in (0, 2 ms]");
   }

@@ -54,7 +54,7 @@ struct CellSettings {
   /// Centre of the hole's opening on the block's top face, in W (m), and the hole's yaw about W's z (rad).
   Eigen::Vector3d hole_top_W{0.55, -0.15, 0.50};
   double hole_yaw = 0;
-  double block_half_width = 0.06;  ///< m
+  double block_half_width = 0;     ///< m; 0: at least 60 mm, and 20 mm of material beyond the chamfer's outline
   double block_height = 0.05;      ///< m
   double start_height = 0.030;     ///< m from the block's top face to the peg's tip at the start
   double physics_step = 0.001;     ///< s

@@ -191,7 +191,7 @@ BlockPlan plan_block(const HoleGeometry& g) {
 
   BlockPlan plan;
   const Section hole = peg.offset(g.clearance);
-  const int segments = hole.is_circle() ? kRoundHoleSegments : kEllipseSegments;
+  const int segments = hole.is_circle() ? kRoundHoleSegments : hole.is_d() ? kDSegments : kEllipseSegments;
   // The outline in the peg section's frame, then seen from above: in the insertion pose X_KP = Rx(pi),
   // P's (x, y) is K's (x, -y); mirroring reverses the order, which is put back to counter-clockwise.
   const std::vector<Vec2> in_P = hole.circumscribed_outline(segments);
@@ -298,7 +298,7 @@ VolumeMoments peg_moments(const PegGeometry& peg) {
   m.yz = h * base.y * mean_z;
   if (c > 0) {
     // The chamfer, z in [-c, 0], slice shrunk by z + c: 5-point Gauss-Legendre, exact to degree 9 (the
-    // slice moments are polynomials in the shrink for polygons and circles).
+    // slice moments are polynomials in the shrink for polygons, circles and Ds).
     static const std::array<double, 5> nodes = {0.0, -0.5384693101056831, 0.5384693101056831, -0.9061798459386640,
                                                 0.9061798459386640};
     static const std::array<double, 5> weights = {0.5688888888888889, 0.4786286704993665, 0.4786286704993665,
@@ -364,7 +364,7 @@ btCompoundShape* build_peg_shape(const PegGeometry& peg, const btTransform& X_BP
       add_ring(tip.outline(kRoundPegChamferSegments), -m, &points);
     }
   } else {
-    const int segments = kEllipseSegments;  // polygons ignore it
+    const int segments = section.is_d() ? kDSegments : kEllipseSegments;  // polygons ignore it
     const std::vector<Vec2> side = outline_in(section.offset(-m), section, segments);
     add_ring(side, -L + m, &points);
     if (c > 0) add_ring(side, -c - k, &points);

@@ -6,9 +6,10 @@
 //      z in [-block_height, 0] and x, y in [-block_half_width, block_half_width]. The hole is made for
 //      the aligned insertion pose X_KP = aligned_peg_pose_K(z): P turned by pi about K's x axis, so P's
 //      (x, y) lie along K's (x, -y). The hole's outline is therefore the peg's section mirrored
-//      (y -> -y; no change for sections symmetric about their x axis: all but some polygons), and its
-//      axis is the peg section's centroid axis, so the aligned peg sits centred with the same clearance
-//      all round. (For symmetric sections the axis is also the hole section's centroid.)
+//      (y -> -y; no change for sections symmetric about their x axis: all but some polygons and the D,
+//      whose hole has its flat side toward K's +y), and its axis is the peg section's centroid axis, so
+//      the aligned peg sits centred with the same clearance all round. (For symmetric sections the axis
+//      is also the hole section's centroid.)
 //   B  a rigid body's frame, at its centre of mass; the peg compound is expressed in it.
 //
 // Measured facts behind the construction (design §4): every margin is set explicitly; btBoxShape and
@@ -60,7 +61,7 @@ struct HoleGeometry {
 
 /// Throws ShapeError naming the parameter ("peg.length", "peg.tip_chamfer"): length not above the
 /// chamfer, chamfer negative or not below the section's inscribed radius (or past an ellipse's
-/// smallest radius of curvature).
+/// smallest radius of curvature, or longer than a D's straight sides: a half disc cannot be chamfered).
 void validate(const PegGeometry& peg);
 /// Throws ShapeError naming the parameter ("hole.clearance", "hole.depth", "hole.chamfer",
 /// "hole.block_height", "hole.block_half_width"): negative clearance or one not below the peg's
@@ -103,17 +104,22 @@ inline constexpr int kRoundHoleSegments = 64;
 inline constexpr int kRoundPegChamferSegments = 64;
 /// Segments of an elliptical peg's hull and of an elliptical hole's polygon.
 inline constexpr int kEllipseSegments = 64;
+/// Segments per full turn of a D's arc (its half circle gets half of them, 32 chords of 5.6°): the peg's
+/// hull through the arc's chords, and the hole's polygon tangent to the hole's arc from outside, as the
+/// round hole's 64-gon. The chords lie inside the arc by at most r (1 - cos(pi / 64)), 24 µm at r = 20 mm.
+inline constexpr int kDSegments = 64;
 
 /// The hole's outline in K's xy-plane (m), counter-clockwise: the hole section's exact polygon, or for a
-/// smooth section a polygon of kRoundHoleSegments (round) or kEllipseSegments (ellipse) edges tangent to
-/// the true curve from outside, so the clearance is never smaller than asked; mirrored to K (see K
-/// above). Validates the geometry.
+/// curved section a polygon of kRoundHoleSegments (round), kEllipseSegments (ellipse) or kDSegments per
+/// turn (a D's arc, its corners and straight sides exact) edges tangent to the true curve from outside,
+/// so the clearance is never smaller than asked; mirrored to K (see K above). Validates the geometry.
 std::vector<Eigen::Vector2d> hole_outline_K(const HoleGeometry& hole);
 
 /// The peg as a btCompoundShape in the rigid body's frame B, given the pose X_BP of the peg frame in B
 /// (B usually at the centre of mass: X_BP = translation(-peg_centroid_P)). Round pegs: a
 /// btCylinderShapeZ for the straight part plus a hull for the chamfer frustum; others: one hull through
-/// the outline at z = -length and z = -tip_chamfer and the outline shrunk by tip_chamfer at z = 0.
+/// the outline at z = -length and z = -tip_chamfer and the outline shrunk by tip_chamfer at z = 0 (a
+/// D's arc sampled with kDSegments per turn, an ellipse with kEllipseSegments).
 /// margin (m) is set on every shape (~1e-5; at most a tenth of the clearance it will meet, at most a
 /// tenth of the inscribed radius, and a quarter of the chamfer). Validates; throws ShapeError.
 btCompoundShape* build_peg_shape(const PegGeometry& peg, const btTransform& X_BP, double margin, ShapeStore& store);
@@ -135,7 +141,7 @@ Pose aligned_peg_pose_K(double tip_z);
 
 /// The peg's centre of mass (uniform density) in P (m).
 Eigen::Vector3d peg_centroid_P(const PegGeometry& peg);
-/// The peg's volume (m^3), chamfer included (exact for polygons and circles).
+/// The peg's volume (m^3), chamfer included (exact for polygons, circles and Ds).
 double peg_volume(const PegGeometry& peg);
 /// The peg's inertia tensor (kg m^2) about its centre of mass, in P's axes, for a uniform peg of the
 /// given mass (kg). Exact, products included: they vanish for sections with a symmetry (circle,

@@ -192,6 +192,21 @@ double ellipse_perimeter(double a, double b) {
   return sum * 2 * kPi / kSamples;
 }
 
+// A D's area (m^2) and its centroid's height above the arc's centre (m): a rectangle 2r x h under a half
+// disc of radius r (first moments: -r h^2 for the rectangle, 2 r^3 / 3 for the half disc).
+double d_area(double r, double h) { return 2 * r * h + kPi * r * r / 2; }
+double d_centroid_height(double r, double h) { return (2 * r * r * r / 3 - r * h * h) / d_area(r, h); }
+
+// Distance from p to the segment a-b.
+double segment_distance(const Vec2& p, const Vec2& a, const Vec2& b) {
+  const Vec2 e = b - a;
+  const double t = e.squaredNorm() > 0 ? std::clamp((p - a).dot(e) / e.squaredNorm(), 0.0, 1.0) : 0.0;
+  return (p - a - t * e).norm();
+}
+
+// Chords of a D's half-circle arc when a full circle would get curve_segments.
+int d_arc_segments(int curve_segments) { return std::max(2, (curve_segments + 1) / 2); }
+
 // Intersection of the lines na.x = ha and nb.x = hb (not parallel).
 Vec2 intersect_lines(const Vec2& na, double ha, const Vec2& nb, double hb) {
   const double det = cross(na, nb);
@@ -237,6 +252,17 @@ Section Section::make(const ShapeSpec& spec) {
       const double a = 2 * kPi * k / p->sides;
       s.vertices_.emplace_back(radius * std::cos(a), radius * std::sin(a));
     }
+  } else if (const auto* d = std::get_if<DShape>(&spec)) {
+    require_positive("d.width", d->width);
+    require_positive("d.height", d->height);
+    const double r = d->width / 2, h = d->height - r;
+    if (h < -kRepeatTol * d->height)
+      fail("d.height (" + num(d->height) + ") must be at least d.width/2 (" + num(r) +
+           "): a D is a half disc on a rectangle (height - width/2 tall)");
+    s.kind_ = Kind::kD;
+    s.radius_ = r;
+    s.straight_ = h <= kRepeatTol * d->height ? 0.0 : h;  // a half disc: no straight sides
+    s.place_d();
   } else {
     const auto& poly = std::get<Polygon>(spec);
     check_polygon(poly.vertices, "polygon");
@@ -246,10 +272,62 @@ Section Section::make(const ShapeSpec& spec) {
   return s;
 }
 
+void Section::place_d() {
+  // The arc's centre stays at (0, height/2 - width/2) of the spec under offsets; the centroid is above it
+  // by d_centroid_height (negative: below).
+  const auto& d = std::get<DShape>(spec_);
+  const Vec2 centre_in_spec(0, d.height / 2 - d.width / 2);
+  centroid_ = centre_in_spec + Vec2(0, d_centroid_height(radius_, straight_));
+  arc_centre_ = centre_in_spec - centroid_;
+}
+
+std::vector<Corner> Section::corners() const {
+  std::vector<Corner> out;
+  if (kind_ == Kind::kD) {
+    const Vec2& c = arc_centre_;
+    out.push_back({c + Vec2(-radius_, -straight_), kPi / 2, 0});
+    out.push_back({c + Vec2(radius_, -straight_), kPi / 2, 1});
+  } else if (kind_ == Kind::kPolygon) {
+    const int n = static_cast<int>(vertices_.size());
+    for (int i = 0; i < n; ++i) {
+      const Vec2 in = vertices_[i] - vertices_[(i + n - 1) % n], out_edge = vertices_[(i + 1) % n] - vertices_[i];
+      out.push_back({vertices_[i], kPi - std::atan2(cross(in, out_edge), in.dot(out_edge)), i});
+    }
+  }
+  return out;
+}
+
+double Section::min_curvature_radius() const {
+  switch (kind_) {
+    case Kind::kCircle:
+    case Kind::kD:
+      return radius_;
+    case Kind::kEllipse:
+      // rho(t) = (a^2 sin^2 t + b^2 cos^2 t)^(3/2) / (a b), least at t = 0, pi; a parallel curve adds the offset.
+      return semi_minor_ * semi_minor_ / semi_major_ + offset_;
+    case Kind::kPolygon:
+      break;
+  }
+  return INFINITY;
+}
+
 std::vector<Eigen::Vector2d> Section::outline(int curve_segments) const {
   if (kind_ == Kind::kPolygon) return vertices_;
   if (curve_segments < 3) fail("outline: curve_segments must be at least 3 (got " + std::to_string(curve_segments) + ")");
   std::vector<Vec2> out;
+  if (kind_ == Kind::kD) {
+    const Vec2& c = arc_centre_;
+    const int m = d_arc_segments(curve_segments);
+    out.push_back(c + Vec2(-radius_, -straight_));
+    out.push_back(c + Vec2(radius_, -straight_));
+    for (int k = 0; k <= m; ++k) {
+      if (straight_ == 0 && (k == 0 || k == m)) continue;  // a half disc: the arc ends on the corners
+      const double t = kPi * k / m;
+      const Vec2 u = k == 0 ? Vec2(1, 0) : k == m ? Vec2(-1, 0) : Vec2(std::cos(t), std::sin(t));
+      out.push_back(c + radius_ * u);
+    }
+    return out;
+  }
   out.reserve(curve_segments);
   for (int k = 0; k < curve_segments; ++k) {
     const double t = 2 * kPi * k / curve_segments;
@@ -268,6 +346,18 @@ std::vector<Eigen::Vector2d> Section::circumscribed_outline(int curve_segments) 
   if (kind_ == Kind::kPolygon) return vertices_;
   if (curve_segments < 3)
     fail("circumscribed_outline: curve_segments must be at least 3 (got " + std::to_string(curve_segments) + ")");
+  if (kind_ == Kind::kD) {
+    // Tangent lines at k pi / m, k = 0..m (k = 0, m: the straight sides' lines) meet at (k + 1/2) pi / m.
+    const Vec2& c = arc_centre_;
+    const int m = d_arc_segments(curve_segments);
+    const double reach = radius_ / std::cos(kPi / (2 * m));
+    std::vector<Vec2> out = {c + Vec2(-radius_, -straight_), c + Vec2(radius_, -straight_)};
+    for (int k = 0; k < m; ++k) {
+      const double t = kPi * (k + 0.5) / m;
+      out.push_back(c + reach * Vec2(std::cos(t), std::sin(t)));
+    }
+    return out;
+  }
   // Tangent lines half a step either side of each vertex's parameter; vertex k is where two meet.
   std::vector<Vec2> normals(curve_segments);
   std::vector<double> heights(curve_segments);
@@ -305,6 +395,18 @@ Section Section::offset(double distance) const {
     if (!(s.offset_ > -min_curvature_radius))
       fail("offset: shrinking the ellipse by " + num(-s.offset_) + " m reaches its smallest radius of curvature (" +
            num(min_curvature_radius) + " m); the parallel curve would have cusps");
+  } else if (kind_ == Kind::kD) {
+    // The arc keeps its centre; the flat side and the straight sides move out by distance (mitered corners).
+    const double size = 2 * radius_ + straight_;
+    s.radius_ = radius_ + distance;
+    s.straight_ = straight_ + distance;
+    if (!(s.radius_ > kRepeatTol * size))
+      fail("offset: shrinking the D (arc radius " + num(radius_) + " m) by " + num(-distance) + " m leaves nothing");
+    if (!(s.straight_ >= -kRepeatTol * size))
+      fail("offset: shrinking the D by " + num(-distance) + " m removes its straight sides (" + num(straight_) +
+           " m long); it would no longer be a half disc on a rectangle");
+    if (s.straight_ <= kRepeatTol * size) s.straight_ = 0;
+    s.place_d();
   } else {
     std::vector<Vec2> moved = miter_offset(vertices_, distance);
     const std::size_t n = moved.size();
@@ -327,6 +429,9 @@ Section Section::offset(double distance) const {
 double Section::inscribed_radius() const {
   if (kind_ == Kind::kCircle) return radius_;
   if (kind_ == Kind::kEllipse) return semi_minor_ + offset_;  // the ellipse's minor semi-axis, offset
+  // A D: the arc's full circle when the straight sides are at least the radius, else the circle touching
+  // the flat side and the arc (half the height).
+  if (kind_ == Kind::kD) return straight_ >= radius_ ? radius_ : (radius_ + straight_) / 2;
   // Bisection on d: the edges moved in by d still enclose something iff d < inscribed radius.
   const std::size_t n = vertices_.size();
   std::vector<Vec2> normals(n);
@@ -349,6 +454,12 @@ double Section::inscribed_radius() const {
 double Section::circumradius() const {
   if (kind_ == Kind::kCircle) return radius_;
   if (kind_ == Kind::kEllipse) return semi_major_ + offset_;
+  if (kind_ == Kind::kD) {
+    // The corners, or the arc's farthest point: its top if the arc's centre is above the centroid, else its ends.
+    const double cy = arc_centre_.y();
+    const double corner = Vec2(radius_, cy - straight_).norm();
+    return std::max(corner, cy > 0 ? cy + radius_ : std::hypot(cy, radius_));
+  }
   double r = 0;
   for (const Vec2& v : vertices_) r = std::max(r, v.norm());
   return r;
@@ -361,6 +472,7 @@ double Section::area() const {
     return kPi * semi_major_ * semi_minor_ + ellipse_perimeter(semi_major_, semi_minor_) * offset_ +
            kPi * offset_ * offset_;
   }
+  if (kind_ == Kind::kD) return d_area(radius_, straight_);
   return polygon_moments(vertices_).area;
 }
 
@@ -375,6 +487,13 @@ AreaMoments Section::area_moments() const {
     const RawMoments fine = polygon_moments(outline(2048));
     m.xx = (4 * fine.xx - coarse.xx) / 3;
     m.yy = (4 * fine.yy - coarse.yy) / 3;
+  } else if (kind_ == Kind::kD) {
+    // About the arc's centre: the rectangle [-r, r] x [-h, 0] and the upper half disc; then to the centroid.
+    const double r = radius_, h = straight_;
+    m.xx = 2 * r * r * r * h / 3 + kPi * std::pow(r, 4) / 8;
+    const double yy_centre = 2 * r * h * h * h / 3 + kPi * std::pow(r, 4) / 8;
+    const double ybar = d_centroid_height(r, h);
+    m.yy = yy_centre - m.area * ybar * ybar;
   } else {
     const RawMoments raw = polygon_moments(vertices_);  // about the centroid: vertices are centred
     m.xx = raw.xx;
@@ -387,6 +506,8 @@ AreaMoments Section::area_moments() const {
 double Section::min_width() const {
   if (kind_ == Kind::kCircle) return 2 * radius_;
   if (kind_ == Kind::kEllipse) return 2 * (semi_minor_ + offset_);
+  // A D's width at angle phi from +x is r + r |cos phi| + h |sin phi|: least across (2r) or up (r + h).
+  if (kind_ == Kind::kD) return std::min(2 * radius_, radius_ + straight_);
   // A convex polygon's narrowest caliper has one jaw flush with an edge.
   const std::size_t n = vertices_.size();
   double width = INFINITY;
@@ -402,6 +523,7 @@ double Section::min_width() const {
 double Section::symmetry_angle() const {
   if (kind_ == Kind::kCircle) return 0;
   if (kind_ == Kind::kEllipse) return kPi;
+  if (kind_ == Kind::kD) return 2 * kPi;  // a mirror symmetry only
   // A rotation by 2 pi / k maps vertex i to vertex i + n / k (it keeps the cyclic order).
   const int n = static_cast<int>(vertices_.size());
   const double tolerance = kSymmetryTol * polygon_size(vertices_);
@@ -427,6 +549,16 @@ double Section::boundary_distance(const Eigen::Vector2d& p) const {
     const double d = ellipse_distance(a, b, x, y);
     const bool inside = (x / a) * (x / a) + (y / b) * (y / b) < 1;
     return (inside ? -d : d) - offset_;
+  }
+  if (kind_ == Kind::kD) {
+    // In the arc's frame: the flat side, the two straight sides and the arc (or its ends, below its centre).
+    const Vec2 q = p - arc_centre_;
+    const double r = radius_, h = straight_;
+    const bool inside = std::abs(q.x()) <= r && q.y() >= -h && (q.y() <= 0 || q.norm() <= r);
+    const Vec2 bl(-r, -h), br(r, -h), tl(-r, 0), tr(r, 0);
+    double d = std::min({segment_distance(q, bl, br), segment_distance(q, br, tr), segment_distance(q, tl, bl)});
+    d = std::min(d, q.y() >= 0 ? std::abs(q.norm() - r) : std::min((q - tr).norm(), (q - tl).norm()));
+    return inside ? -d : d;
   }
   const std::size_t n = vertices_.size();
   double worst = -INFINITY;

@@ -33,7 +33,14 @@ struct RegularPolygon {
 struct Polygon {
   std::vector<Eigen::Vector2d> vertices;
 };
-using ShapeSpec = std::variant<Circle, Ellipse, Rectangle, RegularPolygon, Polygon>;
+/// A D (m): a half disc of diameter `width` standing on a rectangle width x (height - width/2). The flat side
+/// lies along -y, the arc on top (+y); the bounding box, width along x and height along y, is centred on the
+/// origin, so the arc's centre is at (0, height/2 - width/2). height >= width/2 (equal: a half disc). The
+/// section is re-centred on its area centroid, which lies on the y axis below the box's centre.
+struct DShape {
+  double width, height;
+};
+using ShapeSpec = std::variant<Circle, Ellipse, Rectangle, RegularPolygon, Polygon, DShape>;
 
 /// Bound on polygon vertex counts (the inscribed-circle search is cubic in it).
 inline constexpr int kMaxPolygonVertices = 512;
@@ -53,17 +60,24 @@ struct AreaMoments {
   double xy = 0;  ///< integral of x*y dA
 };
 
+/// A corner of a section's boundary: a point where its tangent turns through a finite angle.
+struct Corner {
+  Eigen::Vector2d point;  ///< in the section's (centred) frame, m
+  double interior_angle;  ///< rad, in (0, pi)
+  int vertex;             ///< its index in Section::outline()
+};
+
 /// A validated convex cross-section, re-centred so its area centroid is the origin. Immutable; every
 /// instance is valid (there is no empty section), so it has no default constructor.
 ///
 /// A section is the shape of spec() grown outward by offset_distance(): make() gives offset 0, offset()
-/// adds to it. Circles, ellipses and their offsets are smooth; everything else is a polygon held by its
-/// exact vertices.
+/// adds to it. Circles, ellipses and their offsets are smooth; a D is held by its arc (radius, centre) and
+/// the length of its straight sides; everything else is a polygon held by its exact vertices.
 class Section {
  public:
   /// Validates spec; throws ShapeError for a non-positive or non-finite size, sides < 3, minor > major,
-  /// or a polygon that has < 3 vertices or is non-convex, clockwise, self-intersecting or degenerate
-  /// (collinear or repeated vertices, zero area).
+  /// a D with height < width/2, or a polygon that has < 3 vertices or is non-convex, clockwise,
+  /// self-intersecting or degenerate (collinear or repeated vertices, zero area).
   static Section make(const ShapeSpec& spec);
 
   /// The description this section came from, as given: not re-centred and not offset.
@@ -72,27 +86,47 @@ class Section {
   /// after. For polygons each edge line lies this far outside the spec's; for circles the radius grew by it.
   double offset_distance() const { return offset_; }
   /// Where this section's centroid lies in spec()'s coordinates (m). Zero for everything but Polygon
-  /// specs (and their offsets: a mitered offset of an asymmetric polygon moves its centroid slightly).
+  /// and DShape specs (and their offsets: a mitered offset of an asymmetric polygon moves its centroid
+  /// slightly; a D's arc centre stays put while its flat side moves, so its centroid moves along y).
   Eigen::Vector2d centroid_offset() const { return centroid_; }
 
-  /// True for circles, ellipses and their offsets: no corners.
-  bool smooth() const { return kind_ != Kind::kPolygon; }
+  /// True for circles, ellipses and their offsets: no corners. (A D has two corners: not smooth.)
+  bool smooth() const { return kind_ == Kind::kCircle || kind_ == Kind::kEllipse; }
   /// True for a circle (or an ellipse with equal axes) and its offsets.
   bool is_circle() const { return kind_ == Kind::kCircle; }
+  /// True for a D (DShape) and its offsets: straight sides and a circular arc.
+  bool is_d() const { return kind_ == Kind::kD; }
 
   /// The boundary, counter-clockwise, in this section's (centred) frame (m). Polygons: their exact
   /// vertices, curve_segments ignored. Smooth sections: curve_segments points on the true curve, the
-  /// first on +x (the chords lie inside the curve). Throws ShapeError if curve_segments < 3.
+  /// first on +x (the chords lie inside the curve). A D: the two ends of its flat side (vertices 0 and 1,
+  /// left then right), then its arc from the right side's top to the left's, sampled as a circle of
+  /// curve_segments would be (ceil(curve_segments / 2) chords, inside the arc); when the straight sides
+  /// have zero length (a half disc) the arc's ends are the corners and are not repeated. Throws
+  /// ShapeError if curve_segments < 3.
   std::vector<Eigen::Vector2d> outline(int curve_segments = 64) const;
   /// Like outline() but for smooth sections a polygon whose edges are tangent to the true curve (so it
-  /// contains the section), with a vertex on +x. Polygons: their exact vertices.
+  /// contains the section), with a vertex on +x. A D: its two corners exact, its arc replaced by
+  /// ceil(curve_segments / 2) - 1 tangent edges between the side lines (which are tangent to the arc
+  /// too); every edge touches the D. Polygons: their exact vertices.
   std::vector<Eigen::Vector2d> circumscribed_outline(int curve_segments = 64) const;
+  /// The boundary's corners, counter-clockwise: every vertex of a polygon; the two ends of a D's flat side
+  /// (pi/2 each: the straight sides meet the arc tangentially, so only these two are corners); none for
+  /// smooth sections.
+  std::vector<Corner> corners() const;
+  /// The smallest radius of curvature (m) of the boundary's curved parts: a circle's radius, an ellipse's
+  /// minor^2/(2*major) plus the offset (at the ends of its major axis), a D's arc radius; infinity for
+  /// polygons (straight edges; their corners have radius 0, see corners()).
+  double min_curvature_radius() const;
 
   /// The section grown outward by distance (m; negative shrinks). Polygons keep sharp (mitered) corners,
   /// each edge line moved by distance; a circle's diameter grows by 2*distance; an ellipse becomes its
-  /// true parallel curve (still smooth). The result is re-centred (see centroid_offset()). Throws
-  /// ShapeError when shrinking removes an edge, empties the circle, or reaches an ellipse's smallest
-  /// radius of curvature minor^2/(2*major) (the parallel curve would grow cusps).
+  /// true parallel curve (still smooth); a D's arc radius grows by distance about the same centre, its flat
+  /// side and straight sides move out by distance and its corners stay mitered (still a D, width + 2d,
+  /// height + 2d). The result is re-centred (see centroid_offset()). Throws ShapeError when shrinking
+  /// removes an edge (for a D: its straight sides, which are height - width/2 long), empties the circle,
+  /// or reaches an ellipse's smallest radius of curvature minor^2/(2*major) (the parallel curve would
+  /// grow cusps).
   Section offset(double distance) const;
 
   /// Radius (m) of the largest circle inside the section (its centre need not be the centroid).
@@ -108,7 +142,8 @@ class Section {
   double min_width() const;
   /// Smallest rotation (rad) about the centroid mapping the section onto itself: 0 for a circle
   /// (continuous symmetry), pi for an ellipse or rectangle, pi/2 for a square, 2*pi/n for a regular
-  /// n-gon, computed for polygons (to 1e-6 of their size); 2*pi when there is none.
+  /// n-gon, computed for polygons (to 1e-6 of their size); 2*pi when there is none (a D: it has only a
+  /// mirror symmetry, about its y axis).
   double symmetry_angle() const;
   /// True when p (m, section frame) lies inside or within tolerance (m) outside the boundary.
   bool contains(const Eigen::Vector2d& p, double tolerance = 0) const;
@@ -116,15 +151,18 @@ class Section {
   double boundary_distance(const Eigen::Vector2d& p) const;
 
  private:
-  enum class Kind { kCircle, kEllipse, kPolygon };
+  enum class Kind { kCircle, kEllipse, kPolygon, kD };
   Section() = default;
+  void place_d();  // D: centroid_ and arc_centre_ from spec_, radius_ and straight_
 
   ShapeSpec spec_;
   Kind kind_ = Kind::kPolygon;
   Eigen::Vector2d centroid_ = Eigen::Vector2d::Zero();
   double offset_ = 0;
-  double radius_ = 0;                         // circle: actual radius (m)
+  double radius_ = 0;                         // circle, D's arc: actual radius (m)
   double semi_major_ = 0, semi_minor_ = 0;    // ellipse: spec's semi-axes (m); the curve is offset_ outside
+  double straight_ = 0;                       // D: length of its straight sides (m), >= 0
+  Eigen::Vector2d arc_centre_ = Eigen::Vector2d::Zero();  // D: the arc's centre in this (centred) frame (m)
   std::vector<Eigen::Vector2d> vertices_;     // polygon: centred, counter-clockwise (m)
 };
 

@@ -14,6 +14,8 @@
 (define-module (armmon sandbox)
   #:use-module (armmon core)
   #:use-module (ice-9 sandbox)
+  #:use-module (ice-9 threads)
+  #:use-module (system vm vm)
   #:export (make-session-module run-request
             sandbox-max-bits sandbox-max-elements))
 
@@ -126,7 +128,7 @@
     #{1+}# #{1-}# < <= = > >= abs acos acosh angle asin asinh atan atanh ceiling ceiling-quotient
     ceiling-remainder ceiling/ centered-quotient centered-remainder centered/ complex? cos cosh denominator
     euclidean-quotient euclidean-remainder euclidean/ even? exact->inexact exact-integer-sqrt exact-integer?
-    exact? exp finite? floor floor-quotient floor-remainder floor/ gcd imag-part inexact inexact? inf inf?
+    exact? exp finite? floor floor-quotient floor-remainder floor/ gcd imag-part inexact? inf inf?
     integer-length integer? log log10 magnitude make-polar make-rectangular max min modulo modulo-expt
     most-negative-fixnum most-positive-fixnum nan nan? negative? numerator odd? positive? quotient rational?
     rationalize real-part real? remainder round round-quotient round-remainder round/ sin sinh sqrt tan tanh
@@ -171,15 +173,14 @@
   (make-sandbox-module
    `(((guile) ,@guile-bindings)
      ((armmon core) ,@robot-bindings)
-     ((armmon sandbox-checked) ,@checked-bindings))))
+     ((armmon sandbox) ,@checked-bindings))))
 
-;; The wrappers, exported under their own names from a module of their own, so make-session-module can import
-;; them renamed.
-(define checked-module (resolve-module '(armmon sandbox-checked) #f #f #:ensure #t))
-(for-each (lambda (entry)
-            (module-define! checked-module (car entry) (module-ref (current-module) (car entry)))
-            (module-export! checked-module (list (car entry))))
-          checked-bindings)
+;; The wrappers are exported under their own names, for make-session-module to import them renamed.
+(module-export! (current-module)
+                (let loop ((names (map car checked-bindings)) (out '()))
+                  (cond ((null? names) out)
+                        ((memq (car names) out) (loop (cdr names) out))
+                        (else (loop (cdr names) (cons (car names) out))))))
 
 (define (run-request text module cpu-seconds allocation-bytes stack-words)
   "Reads TEXT (one datum, already framed by the daemon) and evaluates it in MODULE within the limits. Returns

@@ -1,6 +1,7 @@
 ;;; (armmon shell): what the armmon command line needs around user code: one-line error messages and the REPL.
 (define-module (armmon shell)
   #:use-module (armmon core)
+  #:use-module ((armmon primitives) #:select (%bounded-write))
   #:use-module (ice-9 match)
   #:use-module (system repl repl)
   #:export (error->line armmon-repl install-interrupt-handler))

@@ -263,7 +263,8 @@ std::vector<NamedSpec> sections() {
           {"rectangle 24 x 14 mm", Rectangle{0.024, 0.014}},
           {"asymmetric triangle", Polygon{{{0, 0}, {0.03, 0}, {0.008, 0.024}}}},
           {"hexagon", RegularPolygon{6, 0.024}},
-          {"ellipse 30 x 16 mm", Ellipse{0.03, 0.016}}};
+          {"ellipse 30 x 16 mm", Ellipse{0.03, 0.016}},
+          {"d 24 x 30 mm", DShape{0.024, 0.03}}};
 }
 
 // Expects f() to throw a ShapeError whose message contains `fragment`.
@@ -564,10 +565,15 @@ TEST_CASE("rays find the peg's side, tip, chamfer and back face", "[quick][geome
         const std::vector<Vec2> in = s.offset(-u * c).outline(segments);
         for (std::size_t k = 0; k < in.size(); k += 5) points.push_back(in[k]);
       } else {
-        const std::vector<Vec2> v = s.outline();
+        const std::vector<Vec2> v = s.outline(kDSegments);  // polygons ignore the segments
         for (std::size_t i = 0; i < v.size(); ++i) {
           const Vec2 e = (v[(i + 1) % v.size()] - v[i]).normalized();
-          points.push_back((v[i] + v[(i + 1) % v.size()]) / 2 - u * c * Vec2(e.y(), -e.x()));
+          const Vec2 p = (v[i] + v[(i + 1) % v.size()]) / 2 - u * c * Vec2(e.y(), -e.x());
+          // A D's arc chords (edges 2 to n - 2) shrink with the arc, about its centre: a chord of the arc
+          // shrunk by sigma lies sigma cos(pi / 64) inside, so u c inside the chord is sigma = u c / cos.
+          const bool arc_chord = s.is_d() && i >= 2 && i + 2 <= v.size();
+          const double sigma = arc_chord ? u * c / std::cos(kPi / kDSegments) : u * c;
+          expect_hit("chamfer", {p.x(), p.y(), 0.005}, {p.x(), p.y(), -0.01}, 0.005 + c - sigma);
         }
       }
       for (const Vec2& p : points) expect_hit("chamfer", {p.x(), p.y(), 0.005}, {p.x(), p.y(), -0.01}, 0.005 + c - u * c);
@@ -629,6 +635,23 @@ TEST_CASE("peg volume, centre of mass and inertia match closed forms", "[quick][
     double v = a.area * (L - 0.0015);
     for (int k = 0; k < 4000; ++k) v += s.offset(-(k + 0.5) / 4000 * 0.0015).area() * 0.0015 / 4000;
     CHECK(peg_volume(peg) == Approx(v).epsilon(1e-9));
+  }
+  SECTION("D with its chamfer: the slices' moments are polynomials in the shrink, so exact") {
+    const Section s = Section::make(DShape{0.04, 0.05});
+    const PegGeometry peg{s, L, 0.0015};
+    double v = s.area() * (L - 0.0015), my = 0;
+    for (int k = 0; k < 4000; ++k) {
+      const Section slice = s.offset(-(k + 0.5) / 4000 * 0.0015);
+      v += slice.area() * 0.0015 / 4000;
+      my += slice.area() * (slice.centroid_offset() - s.centroid_offset()).y() * 0.0015 / 4000;
+    }
+    CHECK(peg_volume(peg) == Approx(v).epsilon(1e-9));
+    // The chamfer's slices have their centroids a little off the straight part's (the arc shrinks about its
+    // centre, the flat side moves up): the centre of mass moves along y only (the D's mirror line is x = 0).
+    CHECK(peg_centroid_P(peg).x() == 0);
+    CHECK(peg_centroid_P(peg).y() * peg_volume(peg) == Approx(my).epsilon(1e-6));
+    const Eigen::Matrix3d I = peg_inertia_about_centroid(peg, m);
+    CHECK(std::abs(I(0, 1)) + std::abs(I(0, 2)) < 1e-15);  // the mirror symmetry: x products vanish
   }
 }
 
@@ -753,6 +776,13 @@ TEST_CASE("a square peg falls into its hole and rests on the bottom", "[quick][g
   }
   SECTION("an asymmetric triangle goes in too: the hole is its mirror image, made for the aligned pose") {
     const DropResult r = drop(Polygon{{{0, 0}, {0.03, 0}, {0.008, 0.024}}}, clearance, margin, 1e-3, 3.0, 0.01);
+    CAPTURE(r.tip_z, r.max_penetration, r.settled_penetration, r.max_lateral, r.wall_contacts);
+    CHECK(r.tip_z == Approx(-depth).margin(0.2e-3));
+    CHECK(r.max_penetration < 5e-6);
+    CHECK(r.wall_contacts == 0);
+  }
+  SECTION("a D goes in too: its hole's arc is a polygon of short edges tangent from outside") {
+    const DropResult r = drop(DShape{0.024, 0.03}, clearance, margin, 1e-3, 3.0, 0.01);
     CAPTURE(r.tip_z, r.max_penetration, r.settled_penetration, r.max_lateral, r.wall_contacts);
     CHECK(r.tip_z == Approx(-depth).margin(0.2e-3));
     CHECK(r.max_penetration < 5e-6);

@@ -7,6 +7,7 @@
 #include "sim/shape.h"
 
 using armmon::sim::Circle;
+using armmon::sim::DShape;
 using armmon::sim::Ellipse;
 using armmon::sim::Polygon;
 using armmon::sim::Rectangle;
@@ -225,7 +226,156 @@ TEST_CASE("ellipse offsets are the true parallel curve", "[quick][shape]") {
   CHECK(base.offset(1e-3).offset(-1e-3).boundary_distance({0.015, 0}) == near(0.0, 1e-12));
 }
 
+namespace {
+
+// A D as a fine polygon through its outline (in the D's frame), and the Richardson-extrapolated value of a
+// property of it: chords of m and 2m per half circle err by c / m^2 + O(1 / m^4).
+double extrapolated(const Section& d, double (*property)(const Section&)) {
+  const double coarse = property(Section::make(Polygon{d.outline(250)}));
+  const double fine = property(Section::make(Polygon{d.outline(500)}));
+  return (4 * fine - coarse) / 3;
+}
+
+}  // namespace
+
+TEST_CASE("D sections match their formulas", "[quick][shape]") {
+  // A half disc of diameter 40 mm on a 40 x 30 mm rectangle: arc radius r = 20 mm, straight sides h = 30 mm.
+  const double W = 0.04, H = 0.05, r = 0.02, h = 0.03;
+  const Section s = Section::make(DShape{W, H});
+  CHECK_FALSE(s.smooth());
+  CHECK_FALSE(s.is_circle());
+  CHECK(s.is_d());
+  const double area = 2 * r * h + kPi * r * r / 2;
+  CHECK(s.area() == near(area));
+  // The centroid, above the arc's centre by (2 r^3 / 3 - r h^2) / area; the arc's centre is at H/2 - r.
+  CHECK(s.centroid_offset().x() == 0);
+  CHECK(s.centroid_offset().y() == near(H / 2 - r + (2 * r * r * r / 3 - r * h * h) / area));
+  CHECK(s.symmetry_angle() == near(2 * kPi));  // a mirror symmetry is not a rotation
+  CHECK(s.inscribed_radius() == near(r));      // h >= r: the arc's whole circle fits
+  CHECK(s.min_width() == near(W));
+  CHECK(s.min_curvature_radius() == near(r));
+  // Against fine polygons through the outline (Richardson-extrapolated).
+  CHECK(s.area() == near(extrapolated(s, [](const Section& p) { return p.area(); }), 1e-9));
+  CHECK(s.area_moments().xx == near(extrapolated(s, [](const Section& p) { return p.area_moments().xx; }), 1e-8));
+  CHECK(s.area_moments().yy == near(extrapolated(s, [](const Section& p) { return p.area_moments().yy; }), 1e-8));
+  CHECK(std::abs(s.area_moments().xy) < 1e-20);
+  const Section fine = Section::make(Polygon{s.outline(500)});
+  CHECK(fine.centroid_offset().norm() < 1e-6);  // the polygon's centroid is the D's (to its chord error)
+  CHECK(s.circumradius() == near(fine.circumradius(), 1e-5));
+  CHECK(s.min_width() == near(fine.min_width(), 1e-6));
+  // The outline: the flat side's ends first, then the arc; every point on the boundary, counter-clockwise.
+  const auto outline = s.outline(64);
+  REQUIRE(outline.size() == 2 + 33);
+  CHECK(outline[0].x() == near(-r));
+  CHECK(outline[1].x() == near(r));
+  CHECK(outline[0].y() == near(-H / 2 - s.centroid_offset().y()));
+  for (const Vec2& p : outline) CHECK(std::abs(s.boundary_distance(p)) < 1e-15);
+  CHECK_NOTHROW(Section::make(Polygon{outline}));
+  CHECK(Section::make(Polygon{s.outline(3)}).outline().size() == 5);  // two chords on the arc
+  // The corners: the flat side's ends, 90 degrees each.
+  const auto corners = s.corners();
+  REQUIRE(corners.size() == 2);
+  for (int i = 0; i < 2; ++i) {
+    CHECK(corners[i].vertex == i);
+    CHECK(corners[i].interior_angle == near(kPi / 2));
+    CHECK((corners[i].point - outline[i]).norm() == 0);
+  }
+  // The circumscribed outline holds the D and every edge touches it.
+  const auto outer = s.circumscribed_outline(64);
+  REQUIRE(outer.size() == 2 + 32);
+  for (std::size_t i = 0; i < outer.size(); ++i) {
+    CHECK(s.boundary_distance(outer[i]) >= -1e-15);
+    double nearest = INFINITY;
+    for (int k = 0; k <= 100; ++k)
+      nearest = std::min(nearest, std::abs(s.boundary_distance(outer[i] + (outer[(i + 1) % outer.size()] - outer[i]) * (k / 100.0))));
+    CHECK(nearest < 1e-15);
+  }
+  // Distances: exact along the axes and against the fine polygon elsewhere.
+  const Vec2 c = s.outline()[1] + Vec2(-r, h);  // the arc's centre, in the section's frame
+  CHECK(s.boundary_distance(c + Vec2(0, r + 0.003)) == near(0.003));
+  CHECK(s.boundary_distance(c + Vec2(0, r - 0.004)) == near(-0.004));
+  CHECK(s.boundary_distance(c + Vec2(r + 0.002, -0.01)) == near(0.002));
+  CHECK(s.boundary_distance(c + Vec2(0, -h - 0.001)) == near(0.001));
+  CHECK(s.boundary_distance(c + Vec2(r + 0.003, -h - 0.004)) == near(0.005));  // nearest the corner
+  CHECK(s.boundary_distance(c + Vec2(r + 0.003, 0.004)) == near(std::hypot(r + 0.003, 0.004) - r));  // the arc
+  CHECK(s.boundary_distance(c) == near(-r));
+  for (int k = 0; k < 200; ++k) {
+    const Vec2 p(0.05 * std::cos(0.7 * k) * (k % 7) / 6, 0.05 * std::sin(1.3 * k) * (k % 5) / 4);
+    INFO("point " << p.transpose());
+    CHECK(s.boundary_distance(p) == Approx(fine.boundary_distance(p)).margin(1e-6));
+    CHECK(s.contains(p) == (s.boundary_distance(p) <= 0));
+  }
+  CHECK(s.contains(c + Vec2(0, r - 1e-6)));
+  CHECK_FALSE(s.contains(c + Vec2(0, r + 1e-6)));
+  CHECK(s.contains(c + Vec2(0, r + 1e-6), 2e-6));
+}
+
+TEST_CASE("short Ds and half discs: the inscribed circle and the width change over", "[quick][shape]") {
+  // h < r: the largest circle touches the flat side and the arc, half the height across.
+  const Section low = Section::make(DShape{0.04, 0.025});  // r = 20, h = 5 mm
+  CHECK(low.inscribed_radius() == near(0.0125));
+  CHECK(low.min_width() == near(0.025));
+  CHECK(low.inscribed_radius() == near(Section::make(Polygon{low.outline(500)}).inscribed_radius(), 1e-4));
+  CHECK(low.circumradius() == near(Section::make(Polygon{low.outline(500)}).circumradius(), 1e-5));
+  // A short D's centroid is above its arc's centre.
+  CHECK(low.centroid_offset().y() > 0.025 / 2 - 0.02);
+  // A half disc: the arc ends on the corners, which are not repeated.
+  const Section half = Section::make(DShape{0.04, 0.02});
+  const auto outline = half.outline(64);
+  CHECK(outline.size() == 2 + 31);
+  CHECK_NOTHROW(Section::make(Polygon{outline}));
+  CHECK_NOTHROW(Section::make(Polygon{half.circumscribed_outline(64)}));
+  CHECK(half.area() == near(kPi * 0.0004 / 2));
+  CHECK(half.centroid_offset().y() == near(-0.01 + 4 * 0.02 / (3 * kPi)));
+  CHECK(half.corners().size() == 2);
+  CHECK(half.corners()[1].interior_angle == near(kPi / 2));
+  // Growing a half disc gives it straight sides; it cannot shrink (its straight sides are gone already).
+  CHECK(half.offset(1e-3).outline(64).size() == 2 + 33);
+  CHECK_THROWS_WITH(half.offset(-1e-4), Contains("straight sides"));
+}
+
+TEST_CASE("D offsets: the arc grows about its centre, the corners stay mitered", "[quick][shape]") {
+  const double W = 0.04, H = 0.05;
+  const Section s = Section::make(DShape{W, H});
+  for (double d : {2.5e-4, 2e-3, -1.5e-3, -0.015}) {
+    INFO("offset " << d);
+    const Section o = s.offset(d);
+    CHECK(o.is_d());
+    CHECK(o.offset_distance() == near(d));
+    // The offset is the D of width W + 2d and height H + 2d, in the spec's coordinates.
+    const Section same = Section::make(DShape{W + 2 * d, H + 2 * d});
+    CHECK((o.centroid_offset() - same.centroid_offset()).norm() < 1e-15);
+    const auto a = o.outline(64), b = same.outline(64);
+    REQUIRE(a.size() == b.size());
+    for (std::size_t i = 0; i < a.size(); ++i) CHECK((a[i] - b[i]).norm() < 1e-15);
+    // Every point of the smaller one's boundary is |d| inside the larger (the arcs are concentric, the
+    // corners mitered, so the larger holds the smaller grown by a disc of radius |d|).
+    const Section& inner = d > 0 ? s : o;
+    const Section& outer = d > 0 ? o : s;
+    double worst = 0;
+    for (const Vec2& p : inner.outline(200)) {
+      const Vec2 q = p + inner.centroid_offset() - outer.centroid_offset();
+      worst = std::max(worst, std::abs(outer.boundary_distance(q) + std::abs(d)));
+    }
+    CHECK(worst < 1e-15);
+    CHECK(o.area() == near(same.area()));
+    CHECK(o.min_width() == near(W + 2 * d));
+  }
+  CHECK(s.offset(1e-3).offset(-1e-3).area() == near(s.area()));
+  CHECK(s.offset(-0.01).offset(0.01).outline().size() == s.outline().size());
+  // Shrinking a short D (straight sides 5 mm) past its straight sides would leave no D: it throws, as a
+  // polygon losing an edge; shrinking a tall one by its arc's radius leaves nothing.
+  const Section low = Section::make(DShape{0.04, 0.025});
+  CHECK_NOTHROW(low.offset(-0.0049));
+  CHECK_THROWS_WITH(low.offset(-0.0051), Contains("straight sides"));
+  CHECK_NOTHROW(s.offset(-0.0199));
+  CHECK_THROWS_WITH(s.offset(-0.02), Contains("leaves nothing"));
+}
+
 TEST_CASE("bad shape specs throw ShapeError naming the parameter", "[quick][shape]") {
+  expect_rejected(DShape{0.04, 0.019}, {"d.height", "at least d.width/2"});
+  expect_rejected(DShape{-0.04, 0.05}, {"d.width", "positive"});
+  expect_rejected(DShape{0.04, NAN}, {"d.height"});
   expect_rejected(Circle{-0.01}, {"circle.diameter", "positive"});
   expect_rejected(Circle{0}, {"circle.diameter"});
   expect_rejected(Circle{NAN}, {"circle.diameter"});

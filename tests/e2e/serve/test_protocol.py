@@ -1,0 +1,110 @@
+"""The protocol end to end, on real sockets (docs/protocol.md): ok and error, tags, many requests in one packet, one
+request split across many packets, status while a motion runs, session definitions, telemetry at the asked rate
+in simulated time. Usage: test_protocol.py ARMMON"""
+
+import sys
+import threading
+import time
+
+from armmon_server import Server, alist, check, error_key, finish, parse
+
+ARMMON = sys.argv[1]
+
+with Server(ARMMON) as server:
+    c = server.client()
+
+    # ok and error.
+    check("ping", c.request("(ping)") == "(ok pong)")
+    check("arithmetic", c.request("(+ 1 2)") == "(ok 3)")
+    check("a list value", c.request("(list 1 \"two\" 'three 4.5 #t)") == "(ok (1 \"two\" three 4.5 #t))")
+    check("a Scheme error", error_key(c.request("(car 5)")) == "wrong-type-arg")
+    check("an unbound variable", error_key(c.request("(no-such-thing 1)")) == "unbound-variable")
+    check("a robot error keeps its key", error_key(c.request("(move-joints #(1 2 3))")) == "wrong-type-arg")
+    check("error's message", "boom" in c.request("(error \"boom\" 42)"))
+    # The motion call above took control implicitly (before its argument check failed).
+    check("status", alist(c.value("(status)"))["control"] == "self")
+    check("a bad protocol request", error_key(c.request("(heartbeat \"soon\")")) == "bad-request")
+
+    # Definitions live for the session, and only in it.
+    c.request("(define (square-plus x) (+ (* x x) 1))")
+    check("a definition lives for the session", c.request("(square-plus 7)") == "(ok 50)")
+    other = server.client()
+    check("another session does not see it", error_key(other.request("(square-plus 7)")) == "unbound-variable")
+    other.close()
+
+    # Tags.
+    check("a tagged request", c.request("(tag 17 (* 6 7))") == "(tag 17 (ok 42))")
+    check("a tagged protocol request", c.request("(tag \"s\" (ping))") == "(tag \"s\" (ok pong))")
+    check("a tagged error", c.request("(tag x (car 1))").startswith("(tag x (error wrong-type-arg "))
+    check("a bad tag", error_key(c.request("(tag (1 2) (ping))")) == "bad-request")
+
+    # Many requests in one packet, answered in order.
+    c.send("(ping)(+ 1 1) (* 2 3)\n(list 'a)   ; a comment\n(tag t1 (+ 2 2))#| block |#(- 10 1)\n")
+    replies = [c.reply() for _ in range(6)]
+    check("many requests in one packet", replies == ["(ok pong)", "(ok 2)", "(ok 6)", "(ok (a))",
+                                                     "(tag t1 (ok 4))", "(ok 9)"], replies)
+
+    # One request split across many packets: byte by byte, each its own send.
+    text = "(string-append \"a (b\" \"; c\" (list->string (list #\\( #\\space)))\n"
+    for byte in text:
+        c.send(byte)
+        time.sleep(0.002)
+    check("one request split across packets", c.reply() == "(ok \"a (b; c( \")")
+
+    # Status, ping and abort answer at once while a motion runs (tagged, so out of order).
+    start = alist(c.value("(status)"))["time"]
+    c.send("(move-joints #(0 60 -150 0 -30 0))\n")
+    time.sleep(0.1)
+    t0 = time.time()
+    status = c.request("(tag s (status))")
+    waited = time.time() - t0
+    check("a tagged status answers before the motion ends", status.startswith("(tag s (ok "), status)
+    check("status shows the motion", "(in-motion . #t)" in status, status)
+    check("status answers at once", waited < 0.5, waited)
+    check("control was taken by the motion", "(control . self)" in status, status)
+    motion = parse(c.reply())
+    check("the motion ends with a completion", motion[0] == "ok" and alist(motion[1])["reason"] == "reached", motion)
+    after = alist(c.value("(status)"))
+    check("simulated time advanced", after["time"] > start + 1, after["time"])
+
+    # Telemetry at the asked rate in simulated time, during a motion.
+    c.events.clear()
+    check("subscribe", c.request("(subscribe telemetry 50)") == "(ok 50.0)")
+    c.value("(move-joints #(0 45 -180 0 -45 0))")
+    time.sleep(0.1)
+    check("unsubscribe", c.request("(unsubscribe telemetry)") == "(ok unsubscribed)")
+    events = [parse(e) for e in c.events if e.startswith("(event telemetry")]
+    times = [alist(e[2])["time"] for e in events]
+    gaps = [b - a for a, b in zip(times, times[1:])]
+    check("telemetry events arrive", len(events) >= 20, len(events))
+    check("telemetry at 50 Hz of simulated time", gaps and all(abs(g - 0.02) < 1e-6 for g in gaps),
+          sorted(set(round(g, 6) for g in gaps))[:5])
+    sample = alist(events[-1][2]) if events else {}
+    check("telemetry has the pose and the wrench", len(sample.get("pose", ())) == 4 and len(sample.get("wrench", ())) == 6)
+    c.events.clear()
+    time.sleep(0.2)
+    c.request("(ping)")
+    check("no telemetry after unsubscribe", not any(e.startswith("(event telemetry") for e in c.events))
+
+    # Two clients at once, pipelined from threads: every reply to its own client.
+    results = {}
+
+    def worker(n):
+        k = server.client()
+        k.send("".join("(tag %d (* %d %d))" % (i, n, i) for i in range(20)) + "\n")
+        got = sorted(parse(k.reply()) [1] for _ in range(20))
+        results[n] = got == list(range(20))
+        k.close()
+
+    threads = [threading.Thread(target=worker, args=(n,)) for n in (3, 5, 7)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join(30)
+    check("pipelined clients in parallel", results == {3: True, 5: True, 7: True}, results)
+
+    c.close()
+    status, err = server.stop()
+    check("clean exit on SIGTERM", status == 0, (status, err[-500:]))
+
+finish()
