@@ -115,18 +115,23 @@ bool MComplyMotion::cycle(ValController& controller, bool abort_requested) {
     ik = controller.solve_tool_ik(X_WT, controller.q_command());
     if (ik.status == sim::IkStatus::unreachable) cause = ProtectiveCause::unreachable;
     else if (ik.status == sim::IkStatus::joint_limit) cause = ProtectiveCause::joint_limit;
-    else cause = controller.check_joints(ik.q, &axis);
+    else cause = controller.check_step(controller.q_command(), ik.q, &axis);
   }
   if (cause != ProtectiveCause::none) {
     MComplyStep stop = step;
     stop.reason = StopReason::protective_stop;
     stop.cause = cause;
-    stop.axis = axis;
+    stop.axis = cause == ProtectiveCause::offset_limit ? axis : -1;  // a joint's index goes into the detail
     std::string detail;
     if (cause == ProtectiveCause::offset_limit) {
       detail = std::string("the ALTER port refused an offset step beyond its limit on ") + kAxisNames[axis];
-    } else if (cause == ProtectiveCause::unreachable || cause == ProtectiveCause::joint_limit) {
+    } else if (cause == ProtectiveCause::unreachable || ik.status == sim::IkStatus::joint_limit) {
       detail = controller.describe_ik_failure(ik);
+    } else if (cause == ProtectiveCause::joint_limit) {
+      const auto& dh = sim::puma560_dh()[static_cast<std::size_t>(axis)];
+      detail = "joint " + std::to_string(axis + 1) + " would pass its limits " +
+               std::to_string(static_cast<int>(std::lround(dh.q_min * 180 / M_PI))) + ".." +
+               std::to_string(static_cast<int>(std::lround(dh.q_max * 180 / M_PI))) + " deg";
     } else if (cause == ProtectiveCause::singularity) {
       detail = "the arm is at a singular configuration";
     } else {
@@ -169,8 +174,13 @@ void StraightMove::start(ValController& controller) {
                         "the straight line to the target leaves the workspace: " + controller.describe_ik_failure(ik));
     }
     int joint = -1;
-    if (controller.check_joints(ik.q, &joint) == ProtectiveCause::singularity) {
+    const ProtectiveCause cause = controller.check_step(q, ik.q, &joint);
+    if (cause == ProtectiveCause::singularity) {
       throw MotionError("singularity", "the straight line to the target passes through a singular configuration");
+    }
+    if (cause == ProtectiveCause::joint_limit) {
+      throw MotionError("joint-limit", "the straight line to the target would take joint " + std::to_string(joint + 1) +
+                                           " beyond its limits");
     }
     q = ik.q;
     path_.push_back(q);

@@ -64,8 +64,8 @@ constexpr double kPushSpeed = 0.010;        // m/s down, the paper's bias
 constexpr double kPushGain = 0.25e-3;       // (m/s)/N along z: a quarter of the paper's, so the bottom contact settles
 constexpr double kWallSpeed = 0.002;        // m/s along -x and +y: keeps the peg on the far wall (~2.8 N at gain 1)
 constexpr double kFirstContactWithin = 2.0;  // s of pushing before the bench gives up on contact
-// The triangle (30 x 55 mm) makes edge boxes that stick out of the default 60 mm half-width block; a wider block
-// changes only the outer frame pieces, which the peg never comes near.
+// The cell's own block for the triangle (30 x 55 mm) is 60 mm half-wide, and the geometry then refuses it: the edge
+// boxes round its sharp corners stick out. A wider block changes only the outer frame pieces, far from the peg.
 constexpr double kTriangleBlockHalfWidth = 0.08;
 
 struct Result {
@@ -111,7 +111,8 @@ RobotSettings scene_settings(const Scene& scene, double physics_step) {
   return settings;
 }
 
-// The same compound the cell builds for its block, to count its pieces.
+// The same compound the cell builds for its block (from the cell's settings, the block's size filled in), to count
+// its pieces.
 int hole_pieces(const sim::CellSettings& cell) {
   const sim::HoleGeometry hole{sim::Section::make(cell.peg_shape), cell.clearance,       cell.hole_depth,
                                cell.hole_chamfer,                 cell.block_half_width, cell.block_height};
@@ -169,8 +170,8 @@ void start_push(World& world, Result* r, double physics_step) {
 Result run_scene(const Scene& scene, double seconds, double physics_step) {
   const RobotSettings settings = scene_settings(scene, physics_step);
   Result r;
-  r.hole_pieces = hole_pieces(with_timing(settings.cell, settings.timing));
   World world(settings);
+  r.hole_pieces = hole_pieces(world.cell.settings());
   if (scene.push) start_push(world, &r, physics_step);
 
   const std::int64_t timed_steps = steps_in(seconds, physics_step);
@@ -305,9 +306,9 @@ int run_bench(const std::vector<std::string>& args) {
   std::printf(
       "real_time_x: simulated s per wall s, median of the runs; best_x: the fastest run; cpu_x: simulated s per CPU s\n"
       "of the thread (well above real_time_x: the machine was busy). wall_s, cpu_s, us/step: medians. pieces: children\n"
-      "of the block's compound shape. contact: timed steps with a peg-block point at distance <= 0 (the cell's ground\n"
-      "truth); points: their mean count per step; deepest_um: deepest penetration; depth_mm: the tip below the top\n"
-      "face at the end. Pushes are timed from their first contact.\n");
+      "of the block's compound shape. contact: timed steps with a peg-block contact point (the cell's ground truth:\n"
+      "penetrating, or touching and pushing); points: their mean count per step; deepest_um: deepest penetration;\n"
+      "depth_mm: the tip below the top face at the end. Pushes are timed from their first contact.\n");
   return status;
 }
 

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "daemon/bench.h"
+#include "daemon/insert_command.h"
 #include "daemon/plot.h"
 #include "daemon/serve.h"
 #include "daemon/shape_syntax.h"
@@ -135,6 +136,7 @@ int main(int argc, char** argv) {
       }
       return run_bench(args);
     }
+    if (command == "insert") return run_insert(args);  // oriented-insertion campaigns (armmon insert --help)
     if (command == "plot") {
       if (wants_help(args)) {
         std::puts("usage: armmon plot TRACE.csv -o FILE.png [--title TEXT]\n  Force and position against time, with "

@@ -151,7 +151,7 @@ void* serve_main(void* data) {
   bool ok = true;
   const std::string& trace = job->shell->trace_file;
   if (!trace.empty()) {
-    ok = eval_checked("(%trace-start " + protocol::quote_string(trace) + ")");
+    ok = eval_checked("((@ (armmon primitives) %trace-start) " + protocol::quote_string(trace) + ")");
   }
   Server* server = nullptr;
   if (ok) {
@@ -179,7 +179,7 @@ void* serve_main(void* data) {
   }
   if (repl) eval_checked("(stop-server-and-clients!)");
   if (server) scm_without_guile(destroy_server, server);
-  if (!trace.empty()) eval_checked("(%trace-stop)");
+  if (!trace.empty()) eval_checked("((@ (armmon primitives) %trace-stop))");
   loop->set_step_observer(nullptr);
   bind_robot(nullptr);
   scm_without_guile(destroy_loop, loop);

@@ -231,6 +231,9 @@ struct Session : std::enable_shared_from_this<Session> {
     if (!writing) finish_close();
   }
   void finish_close();
+  void finish_if_done() {
+    if (close_when_done && !closed && outstanding() == 0) close_after_flush();
+  }
   void close_now();
   bool paused() const {
     return outstanding() >= server.options.max_outstanding || queued_bytes >= server.options.max_write_bytes;
@@ -281,6 +284,7 @@ struct Session : std::enable_shared_from_this<Session> {
   bool writing = false;
   bool closing = false;
   bool closed = false;
+  bool close_when_done = false;  // a framing error: answer what came before it, then close
   std::deque<std::shared_ptr<Slot>> untagged;
   std::deque<Job> jobs;
   std::optional<Job> in_flight;
@@ -311,7 +315,7 @@ struct Session : std::enable_shared_from_this<Session> {
 // The socket.
 
 void Session::read() {
-  if (reading || closing || closed || paused()) return;
+  if (reading || closing || closed || close_when_done || paused()) return;
   reading = true;
   auto self = shared_from_this();
   socket.async_read_some(asio::buffer(buffer), [self](const boost::system::error_code& ec, std::size_t n) {
@@ -330,8 +334,10 @@ void Session::on_read(std::size_t n) {
     protocol::FrameResult r = framer.next();
     if (r.status == protocol::FrameStatus::incomplete) break;
     if (r.status == protocol::FrameStatus::bad) {
-      write(error_line(r.error_key, r.message + "; closing the connection"));
-      return close_after_flush();
+      // Requests framed before the bad byte are still answered, in order, then the error, then the close.
+      reply_now(std::nullopt, error_line(r.error_key, r.message + "; closing the connection"));
+      close_when_done = true;
+      return finish_if_done();
     }
     handle(r.datum);
   }
@@ -568,6 +574,7 @@ void Session::reply_now(const std::optional<std::string>& tag, std::string reply
 void Session::complete(Job& job, std::string reply) {
   if (job.tag) {
     write("(tag " + *job.tag + " " + reply + ")");
+    finish_if_done();
   } else {
     job.slot->done = true;
     job.slot->reply = std::move(reply);
@@ -580,6 +587,7 @@ void Session::flush_untagged() {
     write(std::move(untagged.front()->reply));
     untagged.pop_front();
   }
+  finish_if_done();
   read();
 }
 

@@ -50,6 +50,16 @@ ProtectiveCause ValController::check_joints(const JointVector& q, int* joint) co
   return ProtectiveCause::none;
 }
 
+ProtectiveCause ValController::check_step(const JointVector& q_from, const JointVector& q_to, int* joint) const {
+  for (int i = 0; i < 6; ++i) {
+    if (std::abs(q_to[i] - q_from[i]) > M_PI) {
+      if (joint) *joint = i;
+      return ProtectiveCause::joint_limit;
+    }
+  }
+  return check_joints(q_to, joint);
+}
+
 void ValController::start(std::unique_ptr<Motion> motion) {
   motion->start(*this);
   motion_ = std::move(motion);

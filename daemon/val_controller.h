@@ -22,8 +22,9 @@ struct ControllerSettings {
   /// The joint servo follows its set-point as a first-order lag with this time constant (s): the PUMA's servo
   /// bandwidth, and what keeps a fast force loop off the payload's resonance (design §4a). 0: no lag.
   double servo_time_constant = 0.005;
-  /// Below this manipulability (sqrt det J J^T, m³) the arm is taken to be at a singularity.
-  double min_manipulability = 1e-4;
+  /// Below this manipulability (|det J|, m³) the arm is taken to be at a singularity. The start pose has 0.066;
+  /// 0.005 is about 4 degrees of joint 5 from the wrist singularity there.
+  double min_manipulability = 0.005;
 };
 
 /// What the last controller cycle saw and decided, for traces and status. SI; C is the active compliance frame.
@@ -82,6 +83,9 @@ class ValController {
   std::string describe_ik_failure(const sim::IkResult& result) const;
   /// Checks joint limits and the singularity margin of q; returns the protective cause or none.
   ProtectiveCause check_joints(const JointVector& q, int* joint) const;
+  /// Checks a step from q_from to q_to: a joint that would turn by more than pi in one step has had its IK solution
+  /// wrapped by 2 pi to stay within its limits, so the continuous motion is beyond the limit (joint_limit).
+  ProtectiveCause check_step(const JointVector& q_from, const JointVector& q_to, int* joint) const;
   sim::ArmConfiguration configuration() const { return configuration_; }
   CycleReport& report() { return report_; }
   const CycleReport& report() const { return report_; }

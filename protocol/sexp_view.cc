@@ -148,6 +148,7 @@ class Parser {
         continue;
       }
       if (node.dotted) return fail("bad dotted list");
+      if (c == '.' && pos_ + 1 < s_.size() && is_delimiter(s_[pos_ + 1])) return fail("misplaced dot");
       SexpNode child;
       if (!datum(child, depth + 1)) return false;
       node.children.push_back(std::move(child));

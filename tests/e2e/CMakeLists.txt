@@ -57,3 +57,13 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/serve.cmake OPTIONAL)
 
 add_test(NAME cli/ctrl-c-stops-the-motion COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/interrupt_test.py ${ARMMON})
 set_tests_properties(cli/ctrl-c-stops-the-motion PROPERTIES LABELS sim TIMEOUT 120)
+
+# Determinism through the shell: the same script and seed give the same trace byte for byte; another seed differs.
+add_test(NAME cli/trace-determinism COMMAND ${CMAKE_COMMAND} -DARMMON=${ARMMON}
+         -DSCRIPT=${CMAKE_SOURCE_DIR}/scheme/examples/round-peg.scm -DOUT=${CMAKE_CURRENT_BINARY_DIR}/determinism
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/determinism.cmake)
+set_tests_properties(cli/trace-determinism PROPERTIES LABELS sim)
+# The plot of a trace: a PNG a person can read (gnuplot draws it).
+add_test(NAME cli/plot COMMAND ${CMAKE_COMMAND} -DARMMON=${ARMMON} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/plot
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/plot.cmake)
+set_tests_properties(cli/plot PROPERTIES LABELS sim)

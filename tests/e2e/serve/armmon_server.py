@@ -182,8 +182,8 @@ class Server:
                 break
         m = re.match(rb"listening on ([0-9.]+):(\d+)", line)
         if not m:
-            self.stop()
-            raise RuntimeError("the server did not start: %r %r" % (line, self.process.stderr.read()))
+            _, err = self.stop()
+            raise RuntimeError("the server did not start: %r %r" % (line, err))
         self.host, self.port = m.group(1).decode(), int(m.group(2))
 
     def client(self, **kwargs):
@@ -292,7 +292,6 @@ def error_key(reply):
 
 
 def finish():
-    passed = sum(1 for _ in range(0))
     print("%d failed" % len(failures))
     if failures:
         print("failed: " + ", ".join(failures))

@@ -86,13 +86,20 @@ c.close()
 still_serving("100 MB of whitespace")
 
 c = server.client()
-garbage = bytes(random.Random(1).getrandbits(8) for _ in range(100000))
+rng = random.Random(1)
+garbage = bytes(rng.getrandbits(8) for _ in range(100000))
 send_blindly(c, garbage)
+lines = []
 try:
-    reply = c.reply(timeout=20)
+    while True:
+        line = c.line(timeout=20)
+        if line is None:
+            break
+        lines.append(line)
 except OSError as e:
-    reply = repr(e)
-check("binary garbage is refused", error_key(reply) in ("binary", "invalid-utf8", "bad-syntax", "unbalanced"), reply)
+    lines.append(repr(e))
+check("binary garbage is refused and the connection closed",
+      lines and error_key(lines[-1]) in ("binary", "invalid-utf8", "bad-syntax", "unbalanced", "too-deep"), lines[-3:])
 c.close()
 still_serving("binary garbage")
 
@@ -175,7 +182,8 @@ check("a circular list is printed bounded", reply.startswith("(ok (1 2 3 1") and
 
 # Single primitives that never reach a safe point: the daemon's backstop stops the sandbox, not the daemon.
 t0 = time.time()
-reply = c.request("(let ((l (list 1 2))) (set-cdr! (cdr l) l) (length (list-copy l)))", timeout=60)
+reply = c.request("(string-contains (make-string 1000000 #\\a) (string-append (make-string 500000 #\\a) \"b\"))",
+                  timeout=60)
 check("a primitive looping forever is stopped (%.1f s)" % (time.time() - t0),
       error_key(reply) in ("time-limit", "memory-limit", "sandbox-crashed", "limit-exceeded"), reply)
 reply = c.request("(let ((a (let loop ((i 0) (x 0)) (if (= i 1000000) x (loop (+ i 1) (cons x 0))))) "

@@ -1,0 +1,259 @@
+;;; (armmon strategy): the paper's multi-stage strategy for oriented insertions (section IV), in Scheme on top of
+;;; mcomply and the guarded moves, as the original programs were. Every parameter is derived from the peg's
+;;; section (target-point, shape-info), the clearance, the vision error and the cell's loop (cell-info); none is
+;;; looked up by shape name. See docs/strategy.md.
+;;;
+;;;   (oriented-insert SHAPE HOLE-ESTIMATE [#:vision-error (MM DEG)])  -> alist: outcome, failed-stage, stages
+;;;   (strategy-plan SHAPE [#:clearance MM] [#:vision-error (MM DEG)]) -> every derived parameter, with its reason
+;;;   (approach plan H) (orient-to-corner plan H) (rotate-upright plan H) (insert-to-bottom plan H)
+;;;                                                                     -> each stage alone, returning what it saw
+;;;
+;;; Frames (docs/frames.md): H is the hole estimate, z into the hole; a tool pose equal to H is vertical over the
+;;; estimate, and a point (x, y) of the peg's section (tool x, y) sits over the hole point (x, y) in H.
+(define-module (armmon strategy)
+  #:use-module (armmon core)
+  #:use-module (ice-9 optargs)
+  #:export (strategy-plan oriented-insert approach orient-to-corner rotate-upright insert-to-bottom
+            plan-ref target-point-in-hole point-in-outline? tool-in-hole))
+
+(define pi 3.141592653589793)
+(define (deg->rad d) (* d (/ pi 180)))
+(define (rad->deg r) (* r (/ 180 pi)))
+(define (vx v) (vector-ref v 0))
+(define (vy v) (vector-ref v 1))
+(define (vz v) (vector-ref v 2))
+
+;; The cell's wrist compliance, which is all the compliance the peg's tip sees (docs/cell.md): the strategy's
+;; gains and speeds follow from these and from the loop's delay. In N/mm and N·mm/rad.
+(define k-axial 200.0)       ; along the insertion
+(define k-lateral 37.0)      ; across it, at the tip
+(define k-torsion 5.0e5)     ; about the peg's axis
+(define k-tilt 1.0e6)        ; about the section's axes
+
+;; The strategy's own margins (mm): how far past the vision error the target point must be inside the hole,
+;; how deep the target point dips into the hole in the approach (past the hole's 2 mm chamfer), and the
+;; clearance below which a 1 degree tilt cannot be resolved from the contact geometry.
+(define inside-margin 1.5)
+(define dip-depth 4.0)
+(define chamfer 2.0)
+(define minimum-clearance 0.02)
+
+(define (plan-ref plan key)
+  (let ((e (assq key plan)))
+    (if e (cdr e) (error "plan-ref: no such parameter" key))))
+
+(define (cell-ref key) (assq-ref (cell-info) key))
+
+(define* (strategy-plan shape #:key (clearance #f) (vision-error '(6.35 5)))
+  "(strategy-plan SHAPE [#:clearance MM] [#:vision-error (MM DEG)]): every parameter of the oriented insertion of
+SHAPE, derived from its section, the clearance (default: the cell's), the vision error and the cell's loop
+period. Raises `bad-shape` for a non-convex or degenerate shape or one with no usable target point, and
+`bad-clearance` when the clearance is below what the contact margins allow."
+  (let* ((tp (target-point shape))              ; raises bad-shape with the reason
+         (info (shape-info shape))
+         (clearance (or clearance (cell-ref 'clearance)))
+         (e-pos (car vision-error))
+         (e-yaw (cadr vision-error))
+         (p (assq-ref tp 'point))
+         (d (assq-ref tp 'direction))
+         (r-target (sqrt (+ (* (vx p) (vx p)) (* (vy p) (vy p)))))
+         (alpha (assq-ref tp 'interior-angle))
+         (rho (assq-ref tp 'radius-of-curvature))
+         (circumradius (assq-ref info 'circumradius))
+         (min-width (assq-ref info 'min-width)))
+    (when (< clearance minimum-clearance)
+      (throw 'bad-clearance "strategy-plan"
+             "clearance ~a mm is below the ~a mm the contact margins need (the cell's contact margin is a tenth of the clearance and the 1 degree tilt bound needs the peg to feel the walls)"
+             (list clearance minimum-clearance) #f))
+    (let* (;; Loop delay: one ALTER period plus the age of the newest sample (one sensor period and 2 ms transport).
+           (period (cell-ref 'alter-period))
+           (delay (+ period (cell-ref 'sensor-period) 0.002))
+           ;; The position error of the target point: the vision's, plus the yaw error swinging it about the centre.
+           (e-target (+ e-pos (* r-target (sin (deg->rad e-yaw)))))
+           ;; Shift: a point at distance s inside a corner of interior angle alpha along its bisector is
+           ;; s sin(alpha/2) from both edges; on a smooth end, s from the boundary (s below twice the radius).
+           (half (deg->rad (/ (min alpha 180) 2)))
+           (shift (/ (+ e-target inside-margin clearance) (sin half)))
+           (_ (when (> shift (* 0.95 (+ r-target (/ min-width 2))))
+                (throw 'bad-shape "strategy-plan"
+                       "the target point cannot be placed surely inside the hole: the vision error (~a mm, ~a deg) needs a shift of ~a mm, more than the section allows"
+                       (list e-pos e-yaw (round shift)) #f)))
+           ;; Tilt: the target point dips dip-depth below the top face when the tip rests on the rim about
+           ;; r-target behind it (the rim crosses the peg's outline near its centroid).
+           (tilt (rad->deg (atan (+ dip-depth chamfer) (max r-target 10))))
+           ;; Gains: a dashpot loop x' = gain*K*(x0 - x) with a delay settles without overshoot for
+           ;; gain*K*delay < 1; take half of that bound on every pressed axis.
+           (g-z (/ 0.5 (* k-axial delay)))
+           (g-lat (/ 0.5 (* k-lateral delay)))
+           ;; Rotating about the target point also strains the lateral spring at the centre r-target away.
+           (k-yaw (+ k-torsion (* k-lateral r-target r-target)))          ; N·mm/rad
+           (g-yaw (/ (* 0.5 (/ 180 pi)) (* k-yaw delay)))                  ; (deg/s)/(N·mm)
+           (g-tilt (/ (* 0.5 (/ 180 pi)) (* k-tilt delay)))
+           ;; Speeds: at an unforeseen contact the loop reacts one delay late; keep the force that overshoot
+           ;; builds (speed * delay * K) below the contact force we aim for.
+           (press 5.0)                                        ; N: the constant force into the hole and the corner
+           (contact-force 8.0)                                 ; N: what counts as contact
+           (overshoot 15.0)                                    ; N: the most an unforeseen contact may build
+           (v-approach (min 20.0 (/ overshoot (* k-axial delay))))
+           (v-corner (min 10.0 (/ (* 2 contact-force) (* k-lateral delay))))
+           (corner-force (* 1.6 press))                        ; N: the corner is reached (above press + friction)
+           (v-rotate (min 5.0 (rad->deg (/ overshoot (* k-axial delay (+ r-target circumradius))))))
+           (insert-force 15.0)                                 ; N: the bottom (the paper used 30 N at 10 mm/s)
+           (v-insert (min 10.0 (/ (* 1.5 insert-force) (* k-axial delay))))
+           (hole-depth (cell-ref 'depth)))
+      `((shape . ,shape) (clearance . ,clearance) (vision-error . ,vision-error)
+        (target-point . ,p) (direction . ,d) (target-radius . ,r-target) (interior-angle . ,alpha)
+        (radius-of-curvature . ,rho) (circumradius . ,circumradius) (min-width . ,min-width)
+        (needs-orientation . ,(assq-ref tp 'needs-orientation))
+        (delay . ,delay) (target-error . ,e-target) (shift . ,shift) (tilt . ,tilt)
+        (gain-z . ,g-z) (gain-lateral . ,g-lat) (gain-yaw . ,g-yaw) (gain-tilt . ,g-tilt)
+        (press . ,press) (contact-force . ,contact-force) (corner-force . ,corner-force)
+        (v-approach . ,v-approach) (v-corner . ,v-corner) (v-rotate . ,v-rotate) (v-insert . ,v-insert)
+        (insert-force . ,insert-force) (hole-depth . ,hole-depth)
+        (corner-travel . ,(+ shift e-target 3.0))
+        (allowed-yaw . ,(rad->deg (atan clearance circumradius)))
+        (outline . ,(assq-ref info 'outline))))))
+
+;;; --- geometry ---------------------------------------------------------------------------------------------
+
+(define (transform-point X p)
+  "X (4x4) applied to p #(x y z)."
+  (let ((row (lambda (i) (vector-ref X i))))
+    (list->vector
+     (map (lambda (i)
+            (let ((r (row i)))
+              (+ (* (vector-ref r 0) (vx p)) (* (vector-ref r 1) (vy p)) (* (vector-ref r 2) (vz p)) (vector-ref r 3))))
+          '(0 1 2)))))
+
+(define (point-in-outline? outline x y margin)
+  "Is (x y) inside the convex, counter-clockwise OUTLINE (a list of #(x y)) by at least MARGIN mm?"
+  (let loop ((pts outline))
+    (if (null? pts)
+        #t
+        (let* ((a (car pts))
+               (b (if (null? (cdr pts)) (car outline) (cadr pts)))
+               (ex (- (vx b) (vx a))) (ey (- (vy b) (vy a)))
+               (len (sqrt (+ (* ex ex) (* ey ey))))
+               (cross (/ (- (* ex (- y (vy a))) (* ey (- x (vx a)))) len)))
+          (and (>= cross margin) (loop (cdr pts)))))))
+
+(define (tool-in-hole)
+  "The tool pose in the TRUE hole frame (ground truth, for scoring and tests)."
+  (pose* (pose-inverse (hole-pose)) (tool-pose)))
+
+(define (target-point-in-hole plan)
+  "Ground truth: the target point of the peg's tip in the true hole frame, #(x y z) mm (z: depth below the top)."
+  (let ((p (plan-ref plan 'target-point)))
+    (transform-point (tool-in-hole) (vector (vx p) (vy p) 0))))
+
+(define (truth-summary)
+  (let ((t (peg-in-hole)))
+    (list (cons 'depth (assq-ref t 'depth)) (cons 'tilt (assq-ref t 'tilt)) (cons 'yaw (assq-ref t 'yaw))
+          (cons 'lateral (assq-ref t 'lateral)))))
+
+(define (peak-force c)
+  (let ((w (or (completion-ref c 'peak-wrench) #(0 0 0 0 0 0))))
+    (sqrt (+ (* (vx w) (vx w)) (* (vy w) (vy w)) (* (vz w) (vz w))))))
+
+(define (stage-result name ok completion . extra)
+  `((stage . ,name) (ok . ,ok) (reason . ,(completion-reason completion))
+    (axis . ,(completion-ref completion 'axis)) (peak-force . ,(peak-force completion))
+    (time . ,(completion-ref completion 'time)) ,@extra ,@(truth-summary)))
+
+;;; --- the stages ---------------------------------------------------------------------------------------------
+
+(define (approach-pose-in-h plan height)
+  "The tilted, shifted tool pose in H with the target point HEIGHT mm above the top face."
+  (let* ((p (plan-ref plan 'target-point)) (d (plan-ref plan 'direction)) (s (plan-ref plan 'shift))
+         (x (- (* s (vx d)))) (y (- (* s (vy d))))
+         (X (make-pose x y (- height) 0 0 0))
+         (target (vector (+ x (vx p)) (+ y (vy p)) (- height))))
+    ;; Tilt about the line through the target point, across d: the side behind the target point rises.
+    (pose-rotate-about-line X target (vector (vy d) (- (vx d)) 0) (plan-ref plan 'tilt))))
+
+(define (approach plan hole)
+  "Approach: orient the peg to the hole estimate HOLE, shift it so the target point is surely over the hole,
+tilt it so the target point leads, and come down in a guarded move until contact. Returns what it saw."
+  (set-speed! 50)
+  (move-straight (pose* hole (approach-pose-in-h plan 10)))
+  (move-straight (pose* hole (approach-pose-in-h plan 1)))
+  (zero-sensor!)
+  (set-speed! (plan-ref plan 'v-approach))
+  (let* ((goal (pose* hole (approach-pose-in-h plan (- (+ dip-depth chamfer 3)))))
+         (f (plan-ref plan 'contact-force))
+         (c (guarded-move goal (vector f f f 0 0 0) #:timeout 60))
+         (tp (target-point-in-hole plan))
+         (inside (point-in-outline? (plan-ref plan 'outline) (vx tp) (vy tp) 0)))
+    (set-speed! 50)
+    (stage-result 'approach (eq? (completion-reason c) 'force) c
+                  (cons 'target-in-hole inside) (cons 'target-depth (vz tp)))))
+
+(define (corner-frame plan)
+  "The compliance frame at the target point, x along its direction d, z along the tool's."
+  (let ((p (plan-ref plan 'target-point)) (d (plan-ref plan 'direction)))
+    (make-pose (vx p) (vy p) 0 0 0 (rad->deg (atan (vy d) (vx d))))))
+
+(define (orient-to-corner plan hole)
+  "Orientation, part 1: drive the target point toward its corner of the hole, pressing into the hole, compliant
+in yaw about the target point so that the contact torques turn the peg into the hole's orientation. Ends when
+the corner pushes back."
+  (let* ((g (plan-ref plan 'gain-lateral)) (gz (plan-ref plan 'gain-z)) (gy (plan-ref plan 'gain-yaw))
+         (press (plan-ref plan 'press))
+         (yaw-before (assq-ref (peg-in-hole) 'yaw))
+         (c (mcomply (vector g g gz 0 0 gy)
+                     (vector (plan-ref plan 'v-corner) 0 (* gz press) 0 0 0)
+                     (vector (plan-ref plan 'corner-force) 0 40 0 0 0)
+                     (vector (plan-ref plan 'corner-travel) 0 0 0 0 0)
+                     #:frame (corner-frame plan) #:timeout 30)))
+    (stage-result 'orient-1 (and (eq? (completion-reason c) 'force) (eqv? (completion-ref c 'axis) 0)) c
+                  (cons 'yaw-before yaw-before))))
+
+(define (rotate-upright plan hole)
+  "Orientation, part 2: rotate about the line through the target point perpendicular to the direction of
+travel, back to vertical, keeping a constant force into the corner and into the hole."
+  (let* ((g (plan-ref plan 'gain-lateral)) (gz (plan-ref plan 'gain-z)) (gy (plan-ref plan 'gain-yaw))
+         (press (plan-ref plan 'press)) (tilt (plan-ref plan 'tilt))
+         (c (mcomply (vector g g gz 0 0 gy)
+                     (vector (* g press) 0 (* gz press) 0 (plan-ref plan 'v-rotate) 0)
+                     (vector 0 0 40 0 0 0)
+                     (vector 0 0 0 0 tilt 0)
+                     #:frame (corner-frame plan) #:timeout (+ 10 (* 3 (/ tilt (plan-ref plan 'v-rotate)))))))
+    (stage-result 'orient-2 (eq? (completion-reason c) 'constraint) c
+                  (cons 'allowed-yaw (plan-ref plan 'allowed-yaw)))))
+
+(define (insert-to-bottom plan hole)
+  "Insertion: as for the round peg, compliant laterally and in tilt, down until the bottom pushes back."
+  (let* ((g (plan-ref plan 'gain-lateral)) (gt (plan-ref plan 'gain-tilt)) (gy (plan-ref plan 'gain-yaw))
+         (v (plan-ref plan 'v-insert))
+         (c (mcomply (vector g g 0 gt gt gy)
+                     (vector 0 0 v 0 0 0)
+                     (vector 0 0 (plan-ref plan 'insert-force) 0 0 0)
+                     (vector 0 0 (+ (plan-ref plan 'hole-depth) 10) 0 0 0)
+                     #:timeout (+ 10 (* 2 (/ (+ (plan-ref plan 'hole-depth) 10) v)))))
+         (t (peg-in-hole)))
+    (stage-result 'insert (and (eq? (completion-reason c) 'force)
+                               (> (assq-ref t 'depth) (- (plan-ref plan 'hole-depth) 1))
+                               (< (assq-ref t 'tilt) 1))
+                  c)))
+
+(define* (oriented-insert shape hole #:key (vision-error '(6.35 5)))
+  "(oriented-insert SHAPE HOLE-ESTIMATE [#:vision-error (MM DEG)]): the paper's oriented insertion of the peg
+SHAPE into the hole estimated at HOLE (a pose in W, from locate-hole): approach, orientation (two parts),
+insertion. Returns an alist: outcome (inserted or failed), failed-stage (#f or the stage's name), time,
+peak-force, and stages (each stage's completion, ground truth and observations)."
+  (let* ((plan (strategy-plan shape #:vision-error vision-error))
+         (start (sim-time))
+         ;; A round peg needs no turning, but the tilted approach into the hole's edge still centres it.
+         (stages (list approach orient-to-corner rotate-upright insert-to-bottom)))
+    (let loop ((stages stages) (done '()))
+      (if (null? stages)
+          (finish 'inserted #f (reverse done) start)
+          (let ((r ((car stages) plan hole)))
+            (if (or (not (assq-ref r 'ok)) (eq? (assq-ref r 'reason) 'protective-stop))
+                (finish 'failed (assq-ref r 'stage) (reverse (cons r done)) start)
+                (loop (cdr stages) (cons r done))))))))
+
+(define (finish outcome failed stages start)
+  `((outcome . ,outcome) (failed-stage . ,failed) (time . ,(- (sim-time) start))
+    (peak-force . ,(apply max 0 (map (lambda (s) (assq-ref s 'peak-force)) stages)))
+    ,@(truth-summary) (stages . ,stages)))

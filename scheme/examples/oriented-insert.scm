@@ -1,0 +1,35 @@
+;;; The paper's oriented insertion (section IV) of any convex peg, one trial.
+;;;   armmon run --peg SHAPE [--clearance MM] [--seed S] scheme/examples/oriented-insert.scm SHAPE [MM DEG]
+;;;   ... SHAPE MM DEG check   only derives the plan (and reports the strategy's errors)
+;;; SHAPE must be the cell's peg (a library name or a shape expression); MM DEG bound the vision error (default
+;;; the paper's 6.35 mm and 5 degrees). Prints one line of key=value pairs; `armmon insert` reads it.
+(use-modules (armmon strategy) (ice-9 format))
+
+(define args (cddr (command-line)))
+(define shape-text (if (null? args) "round" (car args)))
+(define shape (if (char=? (string-ref shape-text 0) #\() (with-input-from-string shape-text read) shape-text))
+(define vision (if (>= (length args) 3)
+                   (list (string->number (cadr args)) (string->number (caddr args)))
+                   '(6.35 5)))
+
+
+;; `check` as a fourth argument: derive the plan (which raises the strategy's errors) and stop.
+(when (and (>= (length args) 4) (string=? (list-ref args 3) "check"))
+  (let ((plan (strategy-plan shape #:vision-error vision)))
+    (format #t "plan shift_mm=~,2f tilt_deg=~,2f v_approach=~,2f v_corner=~,2f v_rotate=~,2f v_insert=~,2f\n"
+            (plan-ref plan 'shift) (plan-ref plan 'tilt) (plan-ref plan 'v-approach) (plan-ref plan 'v-corner)
+            (plan-ref plan 'v-rotate) (plan-ref plan 'v-insert))
+    (exit 0)))
+
+(define hole (locate-hole (car vision) (cadr vision)))
+(define result (oriented-insert shape hole #:vision-error vision))
+
+(define (fmt x) (if (real? x) (format #f "~,3f" x) (format #f "~a" x)))
+(format #t "outcome=~a failed_stage=~a time_s=~a peak_force_N=~a depth_mm=~a tilt_deg=~a yaw_deg=~a lateral_mm=~a"
+        (assq-ref result 'outcome) (or (assq-ref result 'failed-stage) "-")
+        (fmt (assq-ref result 'time)) (fmt (assq-ref result 'peak-force)) (fmt (assq-ref result 'depth))
+        (fmt (assq-ref result 'tilt)) (fmt (assq-ref result 'yaw)) (fmt (assq-ref result 'lateral)))
+(for-each (lambda (s)
+            (format #t " ~a=~a/~a/~a" (assq-ref s 'stage) (assq-ref s 'reason) (fmt (assq-ref s 'time)) (fmt (assq-ref s 'yaw))))
+          (assq-ref result 'stages))
+(newline)
