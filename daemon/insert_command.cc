@@ -386,10 +386,10 @@ int run_insert(const std::vector<std::string>& args) {
     by_timing += (i ? ", " : "") + o.timings[i] + " " + std::to_string(per_timing[i]) + "/" + std::to_string(trials.size());
   }
   std::printf("%s: inserted %zu/%zu (%s)  time median %s s worst %s s  peak force median %s N worst %s N  (%s timing; "
-              "clearance %s mm, vision error %s mm %s deg, seed %llu)\n",
+              "clearance %s, vision error %s mm %s deg, seed %llu)\n",
               o.peg.c_str(), inserted, trials.size(), by_timing.c_str(), fixed(median(times), 2).c_str(),
               fixed(worst(times), 2).c_str(), fixed(median(peaks), 1).c_str(), fixed(worst(peaks), 1).c_str(),
-              o.timings.front().c_str(), o.clearance.empty() ? "default" : o.clearance.c_str(), o.vision_mm.c_str(),
+              o.timings.front().c_str(), o.clearance.empty() ? "default" : (o.clearance + " mm").c_str(), o.vision_mm.c_str(),
               o.vision_deg.c_str(), static_cast<unsigned long long>(o.seed));
 
   if (!o.json.empty()) {

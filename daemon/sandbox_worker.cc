@@ -37,6 +37,8 @@ struct Worker {
 
 Worker g_worker;
 
+constexpr int kSandboxNice = 15;
+
 [[noreturn]] void lost_daemon() { _exit(0); }
 
 void send_frame(ChannelType type, std::uint64_t id, const std::string& payload) {
@@ -205,6 +207,8 @@ int run_sandbox_worker(int fd, const SandboxLimits& limits) {
     if (other != fd) ::close(other);
   }
   if (chdir("/") != 0) return 1;
+  // Below the daemon: the control thread outranks every client's evaluation for the CPU.
+  setpriority(PRIO_PROCESS, 0, kSandboxNice);
   if (!limits.may_write_stderr) limit(RLIMIT_FSIZE, 0, 0);
   limit(RLIMIT_CORE, 0, 0);
   limit(RLIMIT_NOFILE, 64, 64);

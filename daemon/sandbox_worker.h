@@ -5,7 +5,8 @@
 //
 // The process limits itself before Guile starts: address space and data (the client's memory), CPU seconds (the
 // client's CPU budget), no file may be written (RLIMIT_FSIZE 0), no core file, a few descriptors; every
-// inherited descriptor but FD and 0-2 is closed; it dies with the daemon (PR_SET_PDEATHSIG).
+// inherited descriptor but FD and 0-2 is closed; it dies with the daemon (PR_SET_PDEATHSIG); it runs at nice 15,
+// so the control thread outranks every client's evaluation for the CPU.
 #pragma once
 
 #include <cstddef>

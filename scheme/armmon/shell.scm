@@ -19,13 +19,23 @@
     (("Ctrl-C: the motion was stopped") "interrupted: Ctrl-C stopped the motion")
     (_ (format #f "error (~a): ~a" key (%bounded-write args)))))
 
+(define (history-file)
+  (string-append (or (getenv "HOME") ".") "/.armmon_history"))
+
 (define (armmon-repl)
-  "The interactive shell: readline when on a terminal; Ctrl-C stops the current motion and keeps the session."
-  (when (isatty? (current-input-port))
-    (catch #t
-      (lambda ()
-        ((module-ref (resolve-interface '(ice-9 readline)) 'activate-readline)))
-      (lambda _ #f)))
+  "The interactive shell: readline and a history kept in ~/.armmon_history when on a terminal; Ctrl-C stops the
+current motion and keeps the session."
+  (define readline-interface
+    (and (isatty? (current-input-port))
+         (false-if-exception (resolve-interface '(ice-9 readline)))))
+  (define (readline-call name . args)
+    (when readline-interface
+      (false-if-exception (apply (module-ref readline-interface name) args))))
+  (readline-call 'activate-readline)
+  (when (file-exists? (history-file)) (readline-call 'read-history (history-file)))
   (install-interrupt-handler)
-  (display ";; armmon: the Sandia arm monitor on a simulated PUMA 560. ,q to leave; (help 'mcomply) for a procedure.\n")
-  (start-repl))
+  (display ";; armmon: the Sandia arm monitor on a simulated PUMA 560. ,q to leave; (help mcomply) for a procedure.\n")
+  (dynamic-wind
+    (lambda () #f)
+    start-repl
+    (lambda () (readline-call 'write-history (history-file)))))

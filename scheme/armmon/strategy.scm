@@ -97,6 +97,9 @@ period. Raises `bad-shape` for a non-convex or degenerate shape or one with no u
            (v-approach (min 20.0 (/ overshoot (* k-axial delay))))
            (v-corner (min 10.0 (/ (* 2 contact-force) (* k-lateral delay))))
            (corner-force (* 1.6 press))                        ; N: the corner is reached (above press + friction)
+           ;; Along the push the stall force bias/gain must exceed the corner threshold (twice it), so the gain
+           ;; there is the smaller of the stability bound and v-corner / (2 corner-force).
+           (g-push (min g-lat (/ v-corner (* 2 corner-force))))
            (v-rotate (min 5.0 (rad->deg (/ overshoot (* k-axial delay (+ r-target circumradius))))))
            (insert-force 15.0)                                 ; N: the bottom (the paper used 30 N at 10 mm/s)
            (v-insert (min 10.0 (/ (* 1.5 insert-force) (* k-axial delay))))
@@ -106,12 +109,12 @@ period. Raises `bad-shape` for a non-convex or degenerate shape or one with no u
         (radius-of-curvature . ,rho) (circumradius . ,circumradius) (min-width . ,min-width)
         (needs-orientation . ,(assq-ref tp 'needs-orientation))
         (delay . ,delay) (target-error . ,e-target) (shift . ,shift) (tilt . ,tilt)
-        (gain-z . ,g-z) (gain-lateral . ,g-lat) (gain-yaw . ,g-yaw) (gain-tilt . ,g-tilt)
+        (gain-z . ,g-z) (gain-lateral . ,g-lat) (gain-push . ,g-push) (gain-yaw . ,g-yaw) (gain-tilt . ,g-tilt)
         (press . ,press) (contact-force . ,contact-force) (corner-force . ,corner-force)
         (v-approach . ,v-approach) (v-corner . ,v-corner) (v-rotate . ,v-rotate) (v-insert . ,v-insert)
         (insert-force . ,insert-force) (hole-depth . ,hole-depth)
         (corner-travel . ,(+ shift e-target 3.0))
-        (allowed-yaw . ,(rad->deg (atan clearance circumradius)))
+        (allowed-yaw . ,(rad->deg (atan clearance (/ min-width 2))))
         (outline . ,(assq-ref info 'outline))))))
 
 ;;; --- geometry ---------------------------------------------------------------------------------------------
@@ -198,9 +201,9 @@ tilt it so the target point leads, and come down in a guarded move until contact
 in yaw about the target point so that the contact torques turn the peg into the hole's orientation. Ends when
 the corner pushes back."
   (let* ((g (plan-ref plan 'gain-lateral)) (gz (plan-ref plan 'gain-z)) (gy (plan-ref plan 'gain-yaw))
-         (press (plan-ref plan 'press))
+         (gp (plan-ref plan 'gain-push)) (press (plan-ref plan 'press))
          (yaw-before (assq-ref (peg-in-hole) 'yaw))
-         (c (mcomply (vector g g gz 0 0 gy)
+         (c (mcomply (vector gp g gz 0 0 gy)
                      (vector (plan-ref plan 'v-corner) 0 (* gz press) 0 0 0)
                      (vector (plan-ref plan 'corner-force) 0 40 0 0 0)
                      (vector (plan-ref plan 'corner-travel) 0 0 0 0 0)
