@@ -9,6 +9,7 @@ function(armmon_scheme_test name file label)
 endfunction()
 
 armmon_scheme_test(primitives test-primitives.scm quick)
+armmon_scheme_test(motion test-motion.scm sim)
 armmon_scheme_test(shapes test-shapes.scm quick)
 
 # The command line itself.
