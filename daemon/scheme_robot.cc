@@ -336,7 +336,7 @@ ARMMON_DEFINE(trace_start, "%trace-start", 1, 0, 0, (SCM path),
   return guarded("with-trace", [&] {
     const std::string file = string_arg(path, 1, "trace file");
     on_control_thread([file](World& w) {
-      w.trace = std::make_unique<TraceWriter>(file, w.settings, w.cell);
+      w.trace = std::make_unique<TraceWriter>(file, w.settings, w.cell, w.controller);
       return 0;
     });
     return SCM_UNSPECIFIED;

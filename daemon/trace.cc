@@ -27,7 +27,7 @@ const char* trace_columns() {
          "true_fx_N,true_fy_N,true_fz_N,true_tx_Nmm,true_ty_Nmm,true_tz_Nmm,in_motion,on_bottom";
 }
 
-std::string describe_settings(const RobotSettings& s, const sim::Cell& cell) {
+std::string describe_settings(const RobotSettings& s, const sim::Cell& cell, const ValController& controller) {
   std::ostringstream out;
   out.precision(10);
   const auto& c = cell.settings();
@@ -47,20 +47,30 @@ std::string describe_settings(const RobotSettings& s, const sim::Cell& cell) {
   out << "# sensor_phase_ms = " << c.sensor.phase * 1e3 << "\n# sensor_period_ms = " << c.sensor.period * 1e3
       << "\n# sensor_delay_ms = " << c.sensor.transport_delay * 1e3 << '\n';
   out << "# timing = " << s.timing.name << "\n# physics_step_ms = " << s.timing.physics_step * 1e3
-      << "\n# alter_period_ms = " << s.timing.alter_period * 1e3 << "\n# pace = " << to_string(s.pace) << '\n';
+      << "\n# alter_period_ms = " << controller.period() * 1e3 << "\n# alter_phase_ms = " << controller.phase() * 1e3 << "\n# pace = " << to_string(s.pace) << '\n';
   out << "# vision_error = " << c.vision.position_error_radius * 1e3 << " mm, " << c.vision.yaw_error * 180 / M_PI
       << " deg\n";
   out << "# arm_configuration = " << c.arm_configuration << '\n';
+  out << "# block_half_width_mm = " << c.block_half_width * 1e3 << "\n# block_height_mm = " << c.block_height * 1e3
+      << "\n# payload_inertia_kg.m2 = " << c.payload_inertia.x() << ' ' << c.payload_inertia.y() << ' '
+      << c.payload_inertia.z() << '\n';
+  const auto& k = s.controller;
+  out << "# servo_time_constant_ms = " << k.servo_time_constant * 1e3 << "\n# linear_speed_mm/s = " << k.linear_speed * 1e3
+      << "\n# angular_speed_deg/s = " << k.angular_speed * 180 / M_PI << "\n# joint_speed_deg/s = "
+      << k.joint_speed * 180 / M_PI << "\n# min_manipulability_m3 = " << k.min_manipulability << '\n';
+  put6(out, "alter_step_limit_m_rad", k.alter_step_limit);
+  put6(out, "torque_limit_N.m", c.arm.torque_limit);
   return out.str();
 }
 
-TraceWriter::TraceWriter(const std::string& path, const RobotSettings& settings, const sim::Cell& cell)
+TraceWriter::TraceWriter(const std::string& path, const RobotSettings& settings, const sim::Cell& cell,
+                         const ValController& controller)
     : path_(path), file_(std::fopen(path.c_str(), "w")) {
   if (!file_) throw std::runtime_error("cannot open trace file " + path + " for writing");
   buffer_.reserve(kBufferRecords);
   std::fprintf(file_, "# armmon %s trace; units: mm, deg, N, N.mm, s; frames: forces in C, tool in W\n",
                ARMMON_VERSION);
-  std::fputs(describe_settings(settings, cell).c_str(), file_);
+  std::fputs(describe_settings(settings, cell, controller).c_str(), file_);
   std::fprintf(file_, "%s\n", trace_columns());
 }
 

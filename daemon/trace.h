@@ -27,7 +27,8 @@ struct TraceRecord {
 class TraceWriter {
  public:
   /// Opens path for writing (throws std::runtime_error naming it) and writes the header.
-  TraceWriter(const std::string& path, const RobotSettings& settings, const sim::Cell& cell);
+  TraceWriter(const std::string& path, const RobotSettings& settings, const sim::Cell& cell,
+              const ValController& controller);
   ~TraceWriter();
   TraceWriter(const TraceWriter&) = delete;
   TraceWriter& operator=(const TraceWriter&) = delete;
@@ -48,6 +49,6 @@ class TraceWriter {
 /// The column names with units, comma separated, as in a trace's header row.
 const char* trace_columns();
 /// Every setting of the cell as `# key = value` lines.
-std::string describe_settings(const RobotSettings& settings, const sim::Cell& cell);
+std::string describe_settings(const RobotSettings& settings, const sim::Cell& cell, const ValController& controller);
 
 }  // namespace armmon::daemon

@@ -70,6 +70,8 @@ class ValController {
   const ControllerSettings& settings() const { return settings_; }
   ControllerSettings& settings() { return settings_; }
   double period() const { return period_; }
+  /// s: when the first cycle falls (the cycles run at phase + k * period).
+  double phase() const { return static_cast<double>(phase_steps_) * cell_.physics_step(); }
   double time() const { return cell_.time(); }
   std::int64_t cycle_index() const { return cycle_; }
   const JointVector& q_command() const { return q_command_; }
