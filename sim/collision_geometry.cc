@@ -10,6 +10,7 @@
 #include <BulletCollision/CollisionShapes/btConvexHullShape.h>
 #include <BulletCollision/CollisionShapes/btCylinderShape.h>
 #include <Eigen/Geometry>
+#include "sim/polygon_clip.h"
 
 namespace armmon::sim {
 namespace {
@@ -39,20 +40,6 @@ std::vector<Vec2> outline_in(const Section& s, const Section& reference, int seg
   std::vector<Vec2> out = s.outline(segments);
   const Vec2 shift = s.centroid_offset() - reference.centroid_offset();
   for (Vec2& p : out) p += shift;
-  return out;
-}
-
-// Sutherland-Hodgman: the part of a convex polygon with n.x <= h.
-std::vector<Vec2> clip(const std::vector<Vec2>& poly, const Vec2& n, double h) {
-  std::vector<Vec2> out;
-  const std::size_t k = poly.size();
-  for (std::size_t i = 0; i < k; ++i) {
-    const Vec2& a = poly[i];
-    const Vec2& b = poly[(i + 1) % k];
-    const double sa = n.dot(a) - h, sb = n.dot(b) - h;
-    if (sa <= 0) out.push_back(a);
-    if ((sa < 0 && sb > 0) || (sa > 0 && sb < 0)) out.push_back(a + (b - a) * (sa / (sa - sb)));
-  }
   return out;
 }
 
@@ -145,9 +132,9 @@ void plan_edge_boxes(const std::vector<Vec2>& outline, double a, double z_low, d
     const Vec2 t_next = (outline[(i + 2) % n] - v1).normalized();
     const Vec2 normal(t.y(), -t.x());
     const double h = normal.dot(v0);
-    std::vector<Vec2> region = clip(square, -normal, -h);
-    region = clip(region, -(t_prev + t), -(t_prev + t).dot(v0));
-    region = clip(region, t + t_next, (t + t_next).dot(v1));
+    std::vector<Vec2> region = clip_half_plane(square, -normal, -h);
+    region = clip_half_plane(region, -(t_prev + t), -(t_prev + t).dot(v0));
+    region = clip_half_plane(region, t + t_next, (t + t_next).dot(v1));
     if (region.empty()) continue;
     double n_max = h, t_min = INFINITY, t_max = -INFINITY;
     for (const Vec2& p : region) {

@@ -6,6 +6,7 @@
 #include <string>
 
 #include <Eigen/Geometry>
+#include "sim/polygon_clip.h"
 
 namespace armmon::sim {
 namespace {
@@ -118,20 +119,6 @@ std::vector<Vec2> miter_offset(const std::vector<Vec2>& v, double d) {
     const Vec2 nb = outward_normal(v[i], v[(i + 1) % n]);
     // The point on both moved lines: x - v = k (na + nb) with k (1 + na.nb) = d.
     out[i] = v[i] + d * (na + nb) / (1 + na.dot(nb));
-  }
-  return out;
-}
-
-// Sutherland-Hodgman: the part of a convex polygon with n.x <= h.
-std::vector<Vec2> clip(const std::vector<Vec2>& poly, const Vec2& n, double h) {
-  std::vector<Vec2> out;
-  const std::size_t k = poly.size();
-  for (std::size_t i = 0; i < k; ++i) {
-    const Vec2& a = poly[i];
-    const Vec2& b = poly[(i + 1) % k];
-    const double sa = n.dot(a) - h, sb = n.dot(b) - h;
-    if (sa <= 0) out.push_back(a);
-    if ((sa < 0 && sb > 0) || (sa > 0 && sb < 0)) out.push_back(a + (b - a) * (sa / (sa - sb)));
   }
   return out;
 }
@@ -445,7 +432,7 @@ double Section::inscribed_radius() const {
     const double mid = (lo + hi) / 2;
     if (mid == lo || mid == hi) break;
     std::vector<Vec2> region = vertices_;
-    for (std::size_t i = 0; i < n && !region.empty(); ++i) region = clip(region, normals[i], heights[i] - mid);
+    for (std::size_t i = 0; i < n && !region.empty(); ++i) region = clip_half_plane(region, normals[i], heights[i] - mid);
     (region.empty() ? hi : lo) = mid;
   }
   return lo;
