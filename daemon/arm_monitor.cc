@@ -161,6 +161,11 @@ void StraightMove::start(ValController& controller) {
   const auto& settings = controller.settings();
   const double duration = 1.875 * std::max(distance / settings.linear_speed, angle / settings.angular_speed);
   const auto cycles = std::max<std::int64_t>(1, static_cast<std::int64_t>(std::ceil(duration / controller.period())));
+  // The target itself first, so a pose out of reach is named as such rather than by where the line fails.
+  const sim::IkResult at_target = controller.solve_tool_ik(X_WT_target_, controller.q_command());
+  if (at_target.status == sim::IkStatus::unreachable) {
+    throw MotionError("unreachable", "the target is out of the arm's reach: " + controller.describe_ik_failure(at_target));
+  }
   path_.clear();
   path_.reserve(static_cast<std::size_t>(cycles));
   JointVector q = controller.q_command();

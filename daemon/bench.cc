@@ -21,10 +21,10 @@
 // Under valgrind's callgrind (tools/profile.sh) only the measured steps are instrumented; elsewhere these are no-ops.
 #if __has_include(<valgrind/callgrind.h>)
 #include <valgrind/callgrind.h>
-#define ARMMON_PROFILE_START() \
-  do {                         \
-    CALLGRIND_ZERO_STATS;      \
-    CALLGRIND_START_INSTRUMENTATION; \
+#define ARMMON_PROFILE_START()         \
+  do {                                 \
+    CALLGRIND_ZERO_STATS;              \
+    CALLGRIND_START_INSTRUMENTATION;   \
   } while (0)
 #define ARMMON_PROFILE_STOP() CALLGRIND_STOP_INSTRUMENTATION
 #else

@@ -79,7 +79,7 @@ std::vector<std::string> parse_cell_options(const std::vector<std::string>& args
       const double mm = parse_number(a, value());
       if (mm < 0) throw UsageError{"--clearance: must not be negative", 1};
       options.robot.cell.clearance = mm * 1e-3;
-      options.robot.cell.contact_margin = std::min(options.robot.cell.contact_margin, 0.1 * mm * 1e-3);
+      options.robot.cell.contact_margin = std::min(options.robot.cell.contact_margin, options.robot.cell.clearance / 10);
     } else if (a == "--depth") {
       const double mm = parse_number(a, value());
       if (!(mm > 0)) throw UsageError{"--depth: must be positive", 1};

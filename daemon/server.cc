@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include <boost/asio.hpp>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <condition_variable>
@@ -910,13 +911,23 @@ void Session::sandbox_exited(const std::shared_ptr<SandboxProcess>& proc, int st
 // The server.
 
 Server::Impl::~Impl() {
-  // Robot threads first (they may be finishing an aborted motion), then the processes.
+  // Robot threads first (they may be finishing an aborted motion), then the processes. The abort is repeated
+  // while they finish: a motion that started after the first one would clear it.
+  std::atomic<bool> joined{false};
+  std::thread reaborter([this, &joined] {
+    while (!joined.load()) {
+      loop.request_abort();
+      std::this_thread::sleep_for(kReabortPeriod);
+    }
+  });
   for (const auto& s : sessions) {
     if (s->executor) s->executor->stop();
     if (s->sandbox) s->sandbox->kill_now("shutdown");
   }
   for (const auto& s : sessions) s->executor.reset();
   retired.clear();
+  joined.store(true);
+  reaborter.join();
   for (const auto& s : sessions) {
     if (s->sandbox && s->sandbox->pid > 0 && !s->sandbox->ended) {
       int status = 0;

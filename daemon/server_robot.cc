@@ -82,17 +82,21 @@ void RobotExecutor::run() {
     Job job;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      if (stopping_ || jobs_.empty()) {
-        finished_ = stopping_;
-        if (stopping_) break;
-        continue;
-      }
+      if (stopping_) break;
+      if (jobs_.empty()) continue;
       job = std::move(jobs_.front());
       jobs_.pop_front();
     }
     std::string reply = execute(job.text);
     job.reply(std::move(reply));
   }
+  // Calls never started still get their reply, so whoever waits on one (the daemon counts abandoned motions) hears.
+  std::deque<Job> dropped;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    dropped.swap(jobs_);
+  }
+  for (Job& job : dropped) job.reply(error_reply("cancelled", "the session ended before the call started"));
   std::lock_guard<std::mutex> lock(mutex_);
   finished_ = true;
 }

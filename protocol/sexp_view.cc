@@ -111,10 +111,14 @@ class Parser {
     } else if (c == ')' || c == ']') {
       return fail("unexpected closer");
     } else if (c == '#' && pos_ + 1 < s_.size() && s_[pos_ + 1] == '\\') {
-      // A character: #\x then any non-delimiters (#\( and #\space alike).
+      // A character: #\ and one character; after a non-delimiter, a name runs on (#\space, #\x41), as in Guile.
+      if (pos_ + 2 >= s_.size()) return fail("incomplete character");
+      const bool named = !is_delimiter(s_[pos_ + 2]);
       pos_ += 3;
-      if (pos_ > s_.size()) return fail("incomplete character");
-      while (pos_ < s_.size() && !is_delimiter(s_[pos_])) ++pos_;
+      while (pos_ < s_.size() && (static_cast<unsigned char>(s_[pos_]) & 0xC0) == 0x80) ++pos_;  // rest of UTF-8
+      if (named) {
+        while (pos_ < s_.size() && !is_delimiter(s_[pos_])) ++pos_;
+      }
       node.kind = SexpNode::Kind::other;
     } else {
       atom(node);

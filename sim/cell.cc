@@ -63,9 +63,19 @@ Cell::Cell(const CellSettings& settings)
       hole_{Section::make(settings.peg_shape), settings.clearance, settings.hole_depth, settings.hole_chamfer,
             settings.block_half_width, settings.block_height} {
   if (hole_.block_half_width <= 0) {
-    constexpr double kMinimumHalfWidth = 0.060, kMaterial = 0.020;  // m
-    hole_.block_half_width =
-        std::max(kMinimumHalfWidth, peg_.section.circumradius() + settings.clearance + settings.hole_chamfer + kMaterial);
+    // The smallest block from 60 mm up (and 20 mm of material beyond the peg's outline), in 5 mm steps, that holds
+    // every piece of the hole: a sharp corner's chamfer and wall pieces reach far beyond the outline.
+    constexpr double kMinimumHalfWidth = 0.060, kStep = 0.005, kMaterial = 0.020, kLargest = 0.5;  // m
+    double half_width = std::max(kMinimumHalfWidth, peg_.section.circumradius() + settings.clearance + kMaterial);
+    for (;; half_width += kStep) {
+      hole_.block_half_width = half_width;
+      try {
+        validate(hole_);
+        break;
+      } catch (const ShapeError&) {
+        if (half_width > kLargest) throw;
+      }
+    }
     settings_.block_half_width = hole_.block_half_width;
   }
   if (!(settings.physics_step > 0 && settings.physics_step <= 0.002)) {
@@ -74,7 +84,7 @@ Cell::Cell(const CellSettings& settings)
   if (!(settings.payload_mass > 0)) throw std::invalid_argument("payload-mass: must be positive");
   if (!(settings.gripper_length >= 0)) throw std::invalid_argument("gripper-length: must not be negative");
   if (!(settings.friction >= 0)) throw std::invalid_argument("friction: must not be negative");
-  if (!(settings.contact_margin > 0 && settings.contact_margin <= 0.1 * settings.clearance + 1e-12)) {
+  if (!(settings.contact_margin > 0 && settings.contact_margin <= settings.clearance / 10)) {
     throw std::invalid_argument("contact-margin: must be positive and at most a tenth of the clearance");
   }
   for (int i = 0; i < 6; ++i) {

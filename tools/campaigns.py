@@ -46,6 +46,7 @@ def failure_trace(args, data, clearance):
             continue
         bad = next(x for x in r["runs"] if x.get("outcome") != "inserted")
         trace_dir = os.path.join(args.out, "traces", campaign_name(data["peg"], clearance))
+        os.makedirs(trace_dir, exist_ok=True)
         cmd = [args.armmon, "insert", "--peg", data["peg"], "--trials", str(data["trials"]), "--seed",
                str(data["seed"]), "--only", str(r["trial"]), "--timing", bad["timing"], "--trace-dir", trace_dir]
         if clearance != "default":
@@ -112,7 +113,14 @@ def report(args):
                          + (f" --clearance {clearance}" if clearance != "default" else "") + "`).")
             if png:
                 lines.append(f"  ![trace](figures/{os.path.basename(png)})")
-        lines.append("")
+        lines += ["", "Diagnosis (from the per-trial lines in the campaign logs): almost every paper-timing failure "
+                  "ends in the insertion stuck 2.3-3.4 mm deep (just below the 2 mm chamfer) with a yaw of 1.3-3.4 "
+                  "degrees, above the 0.4-0.7 degrees the clearance allows; the ideal-timing run of the same seed "
+                  "inserts. Orientation part 2 comes upright but does not turn the peg far enough in yaw under paper "
+                  "timing: the yaw gain derived from the 46 ms loop delay (gain x K x delay = 0.5) is about 12x "
+                  "smaller than under ideal timing, so the contact torques turn the peg too slowly in the time part 2 "
+                  "lasts. Trials whose estimate yaw error was small insert. A few pentagon trials failed in part 2 "
+                  "itself (peak ~41 N). See docs/strategy.md for what to try next.", ""]
     lines += ["Campaigns not listed here were not run (see docs/strategy.md, Status).", ""]
     with open(os.path.join(ROOT, "docs", "results.md"), "w") as f:
         f.write("\n".join(lines))

@@ -8,7 +8,9 @@
 #   STEP_MS=1      physics step, ms
 #   BUILD=build    the build directory holding armmon (built with the default RelWithDebInfo: optimised, symbols)
 #   OUT=$BUILD/profile  where callgrind.<scene>.out and <scene>.md go
-# Needs valgrind (callgrind_annotate) and python3. Instruction counts do not depend on the machine's load.
+# Needs valgrind (callgrind_annotate) and python3, and armmon built where valgrind's <valgrind/callgrind.h> was
+# installed (the bench's start/stop requests; without them nothing is instrumented and the summary says so).
+# Instruction counts do not depend on the machine's load.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${BUILD:-build}

@@ -13,9 +13,10 @@ endif()
 get_filename_component(ARMMON_FUZZ_ROOT ${CMAKE_CURRENT_SOURCE_DIR}/../.. ABSOLUTE)
 
 if(CMAKE_CXX_COMPILER_ID MATCHES Clang)
-  # The framer is compiled into the target, not linked from armmon_protocol, so it carries the coverage and
+  # The framer and the server's own reader of framed data (sexp_view) are compiled into the target, not linked from armmon_protocol, so it carries the coverage and
   # sanitizer instrumentation.
-  add_executable(fuzz_sexp_framer fuzz_sexp_framer.cc ${ARMMON_FUZZ_ROOT}/protocol/sexp_framer.cc)
+  add_executable(fuzz_sexp_framer fuzz_sexp_framer.cc ${ARMMON_FUZZ_ROOT}/protocol/sexp_framer.cc
+                                ${ARMMON_FUZZ_ROOT}/protocol/sexp_view.cc)
   target_include_directories(fuzz_sexp_framer PRIVATE ${ARMMON_FUZZ_ROOT})
   set(ARMMON_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   target_compile_options(fuzz_sexp_framer PRIVATE ${ARMMON_FUZZ_FLAGS} -g -O1)

@@ -1,7 +1,9 @@
 // libFuzzer target for the S-expression framer. Whatever the bytes: no crash, no sanitizer report, the same
 // outcome however the stream is cut into chunks (whole, byte by byte, or cuts drawn from the input's hash), the
-// buffer within its bound, and every complete datum framing to itself again.
+// buffer within its bound, every complete datum framing to itself again, and the server's own reader
+// (protocol/sexp_view.h) reading every complete datum as one datum.
 #include "protocol/sexp_framer.h"
+#include "protocol/sexp_view.h"
 
 #include <cstdint>
 #include <cstdio>
@@ -95,6 +97,11 @@ void check(std::string_view input, const FramerLimits& limits) {
     bool char_literal_tail = d.size() >= 3 && d.compare(d.size() - 3, 2, "#\\") == 0;
     if (is_space(d.front()) || (is_space(d.back()) && !char_literal_tail)) {
       fail("datum with surrounding whitespace");
+    }
+    std::string view_error;
+    if (!armmon::protocol::parse_sexp(d, &view_error)) {
+      std::fprintf(stderr, "datum: %s\nsexp_view: %s\n", d.c_str(), view_error.c_str());
+      fail("sexp_view refuses a datum the framer accepted");
     }
     Outcome again = frame(d + "\n", limits, [](std::size_t) { return std::size_t{1} << 20; });
     if (again.data.size() != 1 || again.data[0] != d || again.end != FrameStatus::incomplete) {

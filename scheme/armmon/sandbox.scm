@@ -166,7 +166,8 @@
   '(joint-angles tool-pose move-joints move-to move-straight move-relative set-speed! read-force zero-sensor!
     set-sensor-frame! locate-hole hole-pose sim-time peg-in-hole abort-motion! cell-info
     mcomply guarded-move completion-ref completion-reason identity-pose translate-pose
-    puma-fk puma-ik make-pose pose* pose-inverse pose-position pose-angles pose-rotate-about-line))
+    puma-fk puma-ik make-pose pose* pose-inverse pose-position pose-angles pose-rotate-about-line
+    target-point shape-info))
 
 (define (make-session-module)
   "A fresh module holding only the allow-list; a session's definitions live in it."

@@ -68,3 +68,4 @@ set_tests_properties(cli/trace-determinism PROPERTIES LABELS sim)
 add_test(NAME cli/plot COMMAND ${CMAKE_COMMAND} -DARMMON=${ARMMON} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/plot
          -P ${CMAKE_CURRENT_SOURCE_DIR}/plot.cmake)
 set_tests_properties(cli/plot PROPERTIES LABELS sim)
+include(${CMAKE_CURRENT_SOURCE_DIR}/insert.cmake OPTIONAL)

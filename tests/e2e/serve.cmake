@@ -24,10 +24,11 @@ endif()
 # The framer's fuzz target (libFuzzer, ASan, UBSan) for a short fixed run, where clang is installed
 # (Debian: clang and libclang-rt-14-dev). tools/run-fuzz.sh RUNS runs it longer by hand.
 find_program(ARMMON_CLANGXX clang++)
-if(ARMMON_CLANGXX)
+file(GLOB ARMMON_LIBFUZZER /usr/lib/llvm-*/lib/clang/*/lib/linux/libclang_rt.fuzzer-*.a)
+if(ARMMON_CLANGXX AND ARMMON_LIBFUZZER)
   add_test(NAME server/fuzz-framer COMMAND bash ${CMAKE_SOURCE_DIR}/tools/run-fuzz.sh 20000)
   set_tests_properties(server/fuzz-framer PROPERTIES LABELS server TIMEOUT 300
                        PASS_REGULAR_EXPRESSION "Done 20000 runs")
 else()
-  message(STATUS "server/fuzz-framer not added: clang++ not found")
+  message(STATUS "server/fuzz-framer not added: clang++ or libFuzzer (libclang-rt-14-dev) not found")
 endif()

@@ -46,6 +46,17 @@ TEST_CASE("sexp_view: strings, chars, comments and prefixes", "[quick]") {
   CHECK(c[7].text == "#:k");
 }
 
+TEST_CASE("sexp_view: characters that are delimiters", "[quick]") {
+  const auto n = parse_sexp("(list #\\ #\\) #\\( #\\space #\\x41 #\\\xce\xbb)");
+  REQUIRE(n);
+  REQUIRE(n->children.size() == 7);
+  CHECK(n->children[1].text == "#\\ ");
+  CHECK(n->children[2].text == "#\\)");
+  CHECK(n->children[3].text == "#\\(");
+  CHECK(n->children[4].text == "#\\space");
+  CHECK(n->children[6].text == "#\\\xce\xbb");
+}
+
 TEST_CASE("sexp_view: dotted lists have no head", "[quick]") {
   const auto n = parse_sexp("(ping . 1)");
   REQUIRE(n);

@@ -274,6 +274,7 @@ class Client:
 
 
 failures = []
+passes = []
 
 
 def check(name, condition, detail=""):
@@ -281,6 +282,8 @@ def check(name, condition, detail=""):
     print("%s %s%s" % (status, name, (": " + str(detail)) if detail and not condition else ""), flush=True)
     if not condition:
         failures.append(name)
+    else:
+        passes.append(name)
 
 
 def error_key(reply):
@@ -292,7 +295,7 @@ def error_key(reply):
 
 
 def finish():
-    print("%d failed" % len(failures))
+    print("%d passed, %d failed" % (len(passes), len(failures)))
     if failures:
         print("failed: " + ", ".join(failures))
     sys.exit(1 if failures else 0)

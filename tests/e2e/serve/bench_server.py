@@ -154,7 +154,7 @@ def main():
         requests, clients, seconds + 3, requests / (seconds + 3), moves[1] if moves[0] == "ok" else -1,
         ms(steps["p99"]), errors or "none"))
     ok = not errors and moves[0] == "ok" and loaded and alone
-    print("0 failed" if ok else "1 failed")
+    print("1 passed, 0 failed" if ok else "0 passed, 1 failed")
     sys.exit(0 if ok else 1)
 
 

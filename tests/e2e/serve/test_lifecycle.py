@@ -4,6 +4,7 @@ timeout; `armmon client` from arguments and standard input; `armmon repl --conne
 socket. Usage: test_lifecycle.py ARMMON"""
 
 import os
+import shutil
 import signal
 import socket
 import subprocess
@@ -119,4 +120,5 @@ with Server(ARMMON, "--repl-server", sock_path) as server:
     check("with the robot API loaded", "431.8" in text, text[-300:])
     s.close()
 
+shutil.rmtree(work, ignore_errors=True)
 finish()

@@ -1,0 +1,71 @@
+;;; The oriented-insertion strategy (scheme/armmon/strategy.scm), stage by stage, in one cell.
+;;;   armmon run --peg SHAPE [--timing T] [--seed S] tests/scheme/test-strategy.scm SHAPE
+;;; Each stage runs alone and is checked against ground truth; then the errors a bad shape or clearance raise.
+(add-to-load-path (dirname (cadr (command-line))))
+(use-modules (check) (armmon strategy))
+
+(define args (cddr (command-line)))
+(define shape-text (if (null? args) "square" (car args)))
+(define shape (if (char=? (string-ref shape-text 0) #\() (with-input-from-string shape-text read) shape-text))
+(define plan (strategy-plan shape))
+(define (vref v i) (vector-ref v i))
+
+;; The plan follows from the shape: the shift covers the target point's error inside its corner.
+(let* ((alpha (plan-ref plan 'interior-angle))
+       (s (plan-ref plan 'shift)))
+  (check-true "plan: the shift at least covers the target point's error"
+              (>= (* s (sin (* (/ (min alpha 180) 2) (/ 3.141592653589793 180)))) (plan-ref plan 'target-error)))
+  (check-true "plan: a tilt between 3 and 25 degrees" (< 3 (plan-ref plan 'tilt) 25))
+  (check-true "plan: stable gains (gain*K*delay <= 0.5 along the pressed axis)"
+              (<= (* (plan-ref plan 'gain-z) 200 (plan-ref plan 'delay)) 0.5001)))
+
+(define hole (locate-hole))
+
+;; Approach: the target point ends inside the true hole's outline, below the top face, on a force stop.
+(define a (approach plan hole))
+(define (corner-distance)
+  (let ((tp (target-point-in-hole plan)) (p (plan-ref plan 'target-point)))
+    (sqrt (+ (expt (- (vref tp 0) (vref p 0)) 2) (expt (- (vref tp 1) (vref p 1)) 2)))))
+(define distance-after-approach (corner-distance))
+(let ((tp (target-point-in-hole plan)))
+  (check-equal "approach: stopped on contact" 'force (assq-ref a 'reason))
+  (check-true "approach: the target point is inside the hole" (assq-ref a 'target-in-hole))
+  (check-true (format #f "approach: the target point dipped below the top face (~,2f mm)" (vref tp 2)) (> (vref tp 2) 0.5)))
+
+;; Orientation, part 1: the push stops on force along the travel, with the target point driven toward its
+;; corner (measured: it ends against one wall a few mm short of the corner, docs/strategy.md) and the yaw no
+;; worse than the vision's bound. The yaw is corrected in part 2, not here (measured; docs/strategy.md).
+(define o1 (orient-to-corner plan hole))
+(let ((d (corner-distance)))
+  (check-equal "orient-1: ended on the corner's force" 'force (assq-ref o1 'reason))
+  (check-equal "orient-1: along the travel" 0 (assq-ref o1 'axis))
+  (check-true (format #f "orient-1: target point closer to its corner (~,2f mm, was ~,2f)" d distance-after-approach)
+              (< d distance-after-approach))
+  (check-true (format #f "orient-1: yaw within the vision bound (~,2f deg)" (assq-ref o1 'yaw)) (< (abs (assq-ref o1 'yaw)) 5)))
+
+;; Orientation, part 2: upright, and tilt and yaw within what the clearance allows.
+(define o2 (rotate-upright plan hole))
+(check-equal "orient-2: ended on its rotation constraint" 'constraint (assq-ref o2 'reason))
+(check-true (format #f "orient-2: yaw ~,3f within the clearance's ~,3f deg" (assq-ref o2 'yaw) (plan-ref plan 'allowed-yaw))
+            (<= (abs (assq-ref o2 'yaw)) (* 1.05 (plan-ref plan 'allowed-yaw))))
+(check-true (format #f "orient-2: tilt ~,2f under 2 deg" (assq-ref o2 'tilt)) (< (assq-ref o2 'tilt) 2))
+
+;; Insertion: seated.
+(define i (insert-to-bottom plan hole))
+(check-equal "insert: stopped on the bottom's force" 'force (assq-ref i 'reason))
+(check-true (format #f "insert: seated within 1 mm of the bottom (depth ~,2f)" (assq-ref i 'depth))
+            (> (assq-ref i 'depth) (- (plan-ref plan 'hole-depth) 1)))
+(check-true (format #f "insert: tilt ~,2f under 1 deg" (assq-ref i 'tilt)) (< (assq-ref i 'tilt) 1))
+
+;; Errors: each a clear message, and nothing moves.
+(check-error "non-convex polygon" 'bad-shape
+             (lambda () (strategy-plan '(polygon (0 0) (40 0) (20 5) (40 40) (0 40)))) "non-convex")
+(check-error "degenerate polygon" 'bad-shape (lambda () (strategy-plan '(polygon (0 0) (10 0) (20 0)))) "collinear")
+(check-error "no usable target point" 'bad-shape (lambda () (strategy-plan '(regular 400 50))) "no usable target point")
+(check-error "clearance too small for the contact margins" 'bad-clearance
+             (lambda () (strategy-plan shape #:clearance 0.01)) "contact margins")
+(check-error "a peg too small for the vision error" 'bad-shape
+             (lambda () (strategy-plan '(rectangle 8 8))) "cannot be placed surely inside the hole")
+(check-true "oriented-insert is documented" (procedure-documentation oriented-insert))
+
+(check-summary)
