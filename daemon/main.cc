@@ -29,13 +29,14 @@ const char* kUsage =
     "  eval 'EXPR'               evaluate EXPR, print its value with write, exit 0 (1 on an error)\n"
     "  bench                     real-time factor of the simulation on this machine\n"
     "  plot TRACE.csv -o FILE.png  force and position against time from a trace\n"
+    "  insert --peg SHAPE        campaigns of oriented insertions (armmon insert --help)\n"
     "  serve                     the daemon: TCP clients send S-expressions (docs/protocol.md)\n"
     "  client [EXPR...]          send expressions to a running daemon and print the replies\n"
     "\n"
     "cell options (repl, run, eval):\n"
     "  --peg SHAPE          library name (round, square, rectangle, triangle, equilateral, pentagon, hexagon,\n"
-    "                       ellipse) or a shape in mm: '(circle 25)' '(ellipse 50 30)' '(rectangle 40 20)'\n"
-    "                       '(regular 6 50)' '(polygon (0 0) (50 0) (25 40))'   [round]\n"
+    "                       ellipse, d) or a shape in mm: '(circle 25)' '(ellipse 50 30)' '(rectangle 40 20)'\n"
+    "                       '(regular 6 50)' '(polygon (0 0) (50 0) (25 40))' '(d 40 50)'   [round]\n"
     "  --clearance MM       radial clearance between peg and hole                [0.25]\n"
     "  --depth MM           hole depth                                           [25]\n"
     "  --seed N             seed of every random draw in the cell                [1]\n"
@@ -153,8 +154,11 @@ int main(int argc, char** argv) {
     if (command == "serve") {
       if (wants_help(args)) {
         std::puts("usage: armmon serve [CELL OPTIONS] [--bind ADDR] [--port N] [--token-file F] [--max-clients N]\n"
-                  "                    [--repl-server PORT|PATH]\n  The daemon for TCP clients sending S-expressions "
-                  "(docs/protocol.md).");
+                  "                    [--repl-server PORT|PATH]\n"
+                  "  The daemon for TCP clients sending S-expressions (docs/protocol.md). It binds 127.0.0.1 by\n"
+                  "  default (--port 0 picks a free port and prints it); any other address needs --token-file, and\n"
+                  "  clients then send (auth TOKEN) first. --repl-server starts Guile's own REPL server, full Scheme,\n"
+                  "  on loopback or a Unix socket only. The pace defaults to realtime.");
         return 0;
       }
       std::vector<std::string> cell_args, server_args;
