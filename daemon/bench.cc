@@ -142,15 +142,16 @@ void start_push(World& world, Result* r, double physics_step) {
   const std::int64_t approach_end = world.cell.steps() + steps_in(10.0, physics_step);
   while (world.controller.busy() && world.cell.steps() < approach_end) step(world, r, false);
   if (world.controller.busy() || world.controller.last_completion().outcome != Outcome::reached)
-    throw std::runtime_error("the approach to the opening did not arrive: " + world.controller.last_completion().detail);
+    throw std::runtime_error("the approach to the opening did not arrive: " +
+                             world.controller.last_completion().detail);
   const std::int64_t settled = world.cell.steps() + steps_in(0.3, physics_step);  // the payload settles on its spring
   while (world.cell.steps() < settled) step(world, r, false);
   world.cell.sensor().tare();
 
   MComplyParameters p;
   const double rotation_gain = 0.01 * M_PI / 180 * 1e3;  // .01 (deg/s)/(N mm) in (rad/s)/(N m)
-  p.accommodation =
-      accommodation_from_gains((Vector6() << 1e-3, 1e-3, kPushGain, rotation_gain, rotation_gain, rotation_gain).finished());
+  p.accommodation = accommodation_from_gains(
+      (Vector6() << 1e-3, 1e-3, kPushGain, rotation_gain, rotation_gain, rotation_gain).finished());
   p.bias << -kWallSpeed, kWallSpeed, kPushSpeed, 0, 0, 0;
   p.timeout = 0;  // none: the push goes on against the bottom
   world.controller.start(std::make_unique<MComplyMotion>(p, Pose::Identity()));
@@ -186,7 +187,8 @@ Result run_scene(const Scene& scene, double seconds, double physics_step) {
   if (scene.push && !world.controller.busy() && r.note.empty()) {
     const Completion& done = world.controller.last_completion();
     char when[64];
-    std::snprintf(when, sizeof when, "%.2f s into the window", done.end_time - static_cast<double>(start) * physics_step);
+    const double window_start = static_cast<double>(start) * physics_step;
+    std::snprintf(when, sizeof when, "%.2f s into the window", done.end_time - window_start);
     r.note = std::string("MCOMPLY ended ") + when + " (" + to_string(done.outcome) + "): " + done.detail;
   }
   return r;
@@ -304,9 +306,9 @@ int run_bench(const std::vector<std::string>& args) {
     std::fflush(stdout);
   }
   std::printf(
-      "real_time_x: simulated s per wall s, median of the runs; best_x: the fastest run; cpu_x: simulated s per CPU s\n"
-      "of the thread (well above real_time_x: the machine was busy). wall_s, cpu_s, us/step: medians. pieces: children\n"
-      "of the block's compound shape. contact: timed steps with a peg-block contact point (the cell's ground truth:\n"
+      "real_time_x: simulated s per wall s, median of the runs; best_x: the fastest run; cpu_x: simulated s per CPU\n"
+      "s of the thread (well above real_time_x: the machine was busy). wall_s, cpu_s, us/step: medians. pieces:\n"
+      "children of the block's compound shape. contact: timed steps with a peg-block contact point (the cell's ground truth:\n"
       "penetrating, or touching and pushing); points: their mean count per step; deepest_um: deepest penetration;\n"
       "depth_mm: the tip below the top face at the end. Pushes are timed from their first contact.\n");
   return status;

@@ -77,8 +77,10 @@ std::vector<Vec3> inset_vertices(const std::vector<HalfSpace>& faces, double ins
 btConvexHullShape* make_hull(const std::vector<Vec3>& points, double margin, ShapeStore& store) {
   auto* hull = store.make<btConvexHullShape>();
   for (const Vec3& p : points) hull->addPoint(bt(p), false);
-  hull->recalcLocalAabb();
+  // The margin first: the cached bounding box includes the margin it was computed with (Bullet's default is 4 cm,
+  // which made the broad phase test every hull piece against the peg).
   hull->setMargin(margin);
+  hull->recalcLocalAabb();
   return hull;
 }
 

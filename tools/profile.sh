@@ -26,7 +26,8 @@ for scene in "${scenes[@]}"; do
   profile=$out/callgrind.$scene.out
   echo "== $scene: ${seconds} s simulated at ${step_ms} ms under callgrind -> $profile" >&2
   valgrind --tool=callgrind --instr-atstart=no --callgrind-out-file="$profile" \
-    "$build/armmon" bench --scene "$scene" --seconds "$seconds" --step "$step_ms" --repeat 1 >"$out/bench.$scene.txt" 2>"$out/valgrind.$scene.log" \
+    "$build/armmon" bench --scene "$scene" --seconds "$seconds" --step "$step_ms" --repeat 1 \
+    >"$out/bench.$scene.txt" 2>"$out/valgrind.$scene.log" \
     || echo "profile.sh: the bench exited with status $? (see $out/bench.$scene.txt)" >&2
   {
     echo "### $scene"

@@ -799,3 +799,28 @@ TEST_CASE("a square peg falls into its hole and rests on the bottom", "[quick][g
     CHECK(r.max_penetration < 0.8e-3);
   }
 }
+
+TEST_CASE("hull pieces have tight bounding boxes: their points plus the margin", "[quick][geometry]") {
+  using namespace armmon::sim;
+  ShapeStore store;
+  const PegGeometry peg{Section::make(Polygon{{{0, 0}, {0.03, 0}, {0.015, 0.055}}}), 0.08, 0.0015};
+  btCompoundShape* compound = build_peg_shape(peg, btTransform::getIdentity(), 1e-5, store);
+  int hulls = 0;
+  for (int i = 0; i < compound->getNumChildShapes(); ++i) {
+    auto* hull = dynamic_cast<btConvexHullShape*>(compound->getChildShape(i));
+    if (!hull) continue;
+    ++hulls;
+    btVector3 lo(1e9, 1e9, 1e9), hi(-1e9, -1e9, -1e9);
+    for (int k = 0; k < hull->getNumPoints(); ++k) {
+      lo.setMin(hull->getUnscaledPoints()[k]);
+      hi.setMax(hull->getUnscaledPoints()[k]);
+    }
+    btVector3 aabb_lo, aabb_hi;
+    hull->getAabb(btTransform::getIdentity(), aabb_lo, aabb_hi);
+    for (int axis = 0; axis < 3; ++axis) {
+      CHECK(aabb_lo[axis] >= lo[axis] - 2e-5 - 1e-9);
+      CHECK(aabb_hi[axis] <= hi[axis] + 2e-5 + 1e-9);
+    }
+  }
+  CHECK(hulls > 0);
+}
