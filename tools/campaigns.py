@@ -120,8 +120,12 @@ def report(args):
                   "timing: the yaw gain derived from the 46 ms loop delay (gain x K x delay = 0.5) is about 12x "
                   "smaller than under ideal timing, so the contact torques turn the peg too slowly in the time part 2 "
                   "lasts. Trials whose estimate yaw error was small insert. A few pentagon trials failed in part 2 "
-                  "itself (peak ~41 N). See docs/strategy.md for what to try next.", ""]
-    lines += ["Campaigns not listed here were not run (see docs/strategy.md, Status).", ""]
+                  "itself (peak ~41 N), and two ellipse trials in the approach. The round peg needs no "
+                  "orientation and the triangle's 30-degree apex leads into its corner best: those two reach "
+                  "95-100%. See docs/strategy.md for what to try next. This paragraph is written by hand from the "
+                  "campaign logs of the last full run; the table above is generated.", ""]
+    lines += ["Campaigns not listed here were not run (see docs/strategy.md, Status): in particular no campaign of "
+              "100 or more trials and none at 0.05 mm clearance yet.", ""]
     with open(os.path.join(ROOT, "docs", "results.md"), "w") as f:
         f.write("\n".join(lines))
     datfile = os.path.join(args.out, "rates.dat")
