@@ -229,6 +229,27 @@ bool StraightMove::cycle(ValController& controller, bool abort_requested) {
   return false;
 }
 
+// ---------------------------------------------------------------- DELAY
+
+void Dwell::start(ValController& controller) {
+  if (!(seconds_ >= 0) || !std::isfinite(seconds_)) throw MotionError("wrong-type-arg", "a dwell needs a finite time >= 0 s");
+  start_time_ = controller.time();
+  cycles_ = 0;
+}
+
+bool Dwell::cycle(ValController& controller, bool abort_requested) {
+  const double elapsed = controller.time() - start_time_;
+  if (abort_requested || elapsed >= seconds_ - 1e-9) {
+    completion_.outcome = abort_requested ? Outcome::abort : Outcome::reached;
+    completion_.cycles = cycles_;
+    completion_.elapsed = elapsed;
+    completion_.end_time = controller.time();
+    return true;
+  }
+  ++cycles_;
+  return false;
+}
+
 // ---------------------------------------------------------------- MOVE
 
 JointMove::JointMove(const JointVector& q_target) : q_target_(q_target) {}

@@ -85,6 +85,21 @@ class JointMove : public Motion {
   Completion completion_;
 };
 
+/// Holds the arm still for a while (VAL II's DELAY): the set-point does not move; ends early only on an abort.
+class Dwell : public Motion {
+ public:
+  explicit Dwell(double seconds) : seconds_(seconds) {}
+  void start(ValController& controller) override;
+  bool cycle(ValController& controller, bool abort_requested) override;
+  Completion completion() const override { return completion_; }
+
+ private:
+  double seconds_;
+  double start_time_ = 0;
+  std::int64_t cycles_ = 0;
+  Completion completion_;
+};
+
 /// Quintic time scaling on [0, 1]: zero velocity and acceleration at both ends; peak rate 1.875.
 double smooth_profile(double s);
 

@@ -204,9 +204,7 @@ ARMMON_DEFINE(zero_sensor, "zero-sensor!", 0, 0, 0, (),
               "the sensor with the mean of the last 0.1 s of samples. Returns the subtracted wrench (N, N·mm, in "
               "the sensing element's frame).") {
   return guarded("zero-sensor!", [&] {
-    wait_interruptibly(robot().start_motion([](World& w) {
-      return std::make_unique<StraightMove>(w.controller.X_WT_command(), Vector6::Zero(), Pose::Identity(), kSettle);
-    }));
+    wait_interruptibly(robot().start_motion([](World&) { return std::make_unique<Dwell>(kSettle); }));
     const Vector6 offset = on_control_thread([](World& w) {
       const double period = w.cell.sensor().settings().period;
       const auto samples = static_cast<std::size_t>(std::ceil(kAverage / period));
@@ -214,6 +212,16 @@ ARMMON_DEFINE(zero_sensor, "zero-sensor!", 0, 0, 0, (),
       return w.cell.sensor().tare_offset_E();
     });
     return vector6_to_scm(to_paper_wrench(offset));
+  });
+}
+
+ARMMON_DEFINE(dwell, "dwell", 1, 0, 0, (SCM seconds),
+              "(dwell S): VAL II's DELAY: hold the arm still for S seconds of simulated time. Returns a completion "
+              "(reached, or abort).") {
+  return guarded("dwell", [&] {
+    const double s = number_arg(seconds, 1, "time in s");
+    if (s < 0) throw SchemeError("wrong-type-arg", "argument 1 (time in s): must not be negative");
+    return run_motion([s](World&) { return std::make_unique<Dwell>(s); });
   });
 }
 

@@ -113,17 +113,20 @@ def report(args):
                          + (f" --clearance {clearance}" if clearance != "default" else "") + "`).")
             if png:
                 lines.append(f"  ![trace](figures/{os.path.basename(png)})")
-        lines += ["", "Diagnosis (from the per-trial lines in the campaign logs): almost every paper-timing failure "
-                  "ends in the insertion stuck 2.3-3.4 mm deep (just below the 2 mm chamfer) with a yaw of 1.3-3.4 "
-                  "degrees, above the 0.4-0.7 degrees the clearance allows; the ideal-timing run of the same seed "
-                  "inserts. Orientation part 2 comes upright but does not turn the peg far enough in yaw under paper "
-                  "timing: the yaw gain derived from the 46 ms loop delay (gain x K x delay = 0.5) is about 12x "
-                  "smaller than under ideal timing, so the contact torques turn the peg too slowly in the time part 2 "
-                  "lasts. Trials whose estimate yaw error was small insert. A few pentagon trials failed in part 2 "
-                  "itself (peak ~41 N), and two ellipse trials in the approach. The round peg needs no "
-                  "orientation and the triangle's 30-degree apex leads into its corner best: those two reach "
-                  "95-100%. See docs/strategy.md for what to try next. This paragraph is written by hand from the "
-                  "campaign logs of the last full run; the table above is generated.", ""]
+        lines += ["", "Diagnosis (from the per-trial lines in the campaign logs): before the insertion's jam dwell, "
+                  "almost every paper-timing failure ended in the insertion stuck 2.3-3.4 mm deep (just below the 2 mm "
+                  "chamfer) with a yaw of 1.3-3.4 degrees, above the 0.4-0.7 degrees the clearance allows, while the "
+                  "ideal-timing run of the same seed inserted: the yaw gain derived from the 46 ms loop delay "
+                  "(gain x K x delay = 0.5) is about 12x smaller than under ideal timing, so the contact torques turn "
+                  "the peg too slowly in the time part 2 lasts. The insertion now treats a force stop short of the "
+                  "bottom (the arm's own depth in the estimate) as a jam and dwells pressing down, compliant in yaw, "
+                  "for a time derived from the yaw gain (docs/strategy.md, step 4); in 20-trial runs (seeds 1 and 2) "
+                  "that removed the insertion jams under paper timing and changed nothing under ideal timing, at the "
+                  "cost of 10-30 s on the trials that jam. What is left: pentagon trials that fail in part 2 itself "
+                  "(peak ~41 N), a pentagon that sinks to 24.4 mm but stays tilted 1.5 degrees, a pentagon that "
+                  "meets the insertion with its tip still on the top face (4 degrees of yaw, three dwells do not "
+                  "turn it), and ellipse trials that fail in the approach. This paragraph is written by hand; the "
+                  "table above is generated and may predate the dwell until the campaigns are re-run.", ""]
     lines += ["Campaigns not listed here were not run (see docs/strategy.md, Status): in particular no campaign of "
               "100 or more trials and none at 0.05 mm clearance yet.", ""]
     with open(os.path.join(ROOT, "docs", "results.md"), "w") as f:

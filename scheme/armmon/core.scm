@@ -5,7 +5,7 @@
   #:use-module (ice-9 optargs)
   #:re-export (puma-fk puma-ik make-pose pose* pose-inverse pose-position pose-angles pose-rotate-about-line
                joint-angles tool-pose move-joints move-to move-straight move-relative set-speed!
-               read-force zero-sensor! set-sensor-frame! locate-hole hole-pose sim-time peg-in-hole
+               read-force zero-sensor! dwell set-sensor-frame! locate-hole hole-pose sim-time peg-in-hole
                abort-motion! cell-info target-point shape-info)
   #:export (mcomply guarded-move with-trace completion-ref completion-reason
             identity-pose translate-pose))

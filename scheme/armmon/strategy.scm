@@ -103,7 +103,12 @@ period. Raises `bad-shape` for a non-convex or degenerate shape or one with no u
            (v-rotate (min 5.0 (rad->deg (/ overshoot (* k-axial delay (+ r-target circumradius))))))
            (insert-force 15.0)                                 ; N: the bottom (the paper used 30 N at 10 mm/s)
            (v-insert (min 10.0 (/ (* 1.5 insert-force) (* k-axial delay))))
-           (hole-depth (cell-ref 'depth)))
+           (hole-depth (cell-ref 'depth))
+           ;; Unjamming: the press on the chamfer turns the peg at about gain-yaw x press x (min-width / 2);
+           ;; dwell long enough for that to undo the estimate's yaw error, at most 3 times.
+           (press-unjam insert-force)
+           (dwell-time (/ e-yaw (* g-yaw press-unjam (/ min-width 2))))
+           (unjam-tries 3))
       `((shape . ,shape) (clearance . ,clearance) (vision-error . ,vision-error)
         (target-point . ,p) (direction . ,d) (target-radius . ,r-target) (interior-angle . ,alpha)
         (radius-of-curvature . ,rho) (circumradius . ,circumradius) (min-width . ,min-width)
@@ -113,6 +118,7 @@ period. Raises `bad-shape` for a non-convex or degenerate shape or one with no u
         (press . ,press) (contact-force . ,contact-force) (corner-force . ,corner-force)
         (v-approach . ,v-approach) (v-corner . ,v-corner) (v-rotate . ,v-rotate) (v-insert . ,v-insert)
         (insert-force . ,insert-force) (hole-depth . ,hole-depth)
+        (press-unjam . ,press-unjam) (dwell-time . ,dwell-time) (unjam-tries . ,unjam-tries)
         (corner-travel . ,(+ shift e-target 3.0))
         (allowed-yaw . ,(rad->deg (atan clearance (/ min-width 2))))
         (outline . ,(assq-ref info 'outline))))))
@@ -224,20 +230,45 @@ travel, back to vertical, keeping a constant force into the corner and into the 
     (stage-result 'orient-2 (eq? (completion-reason c) 'constraint) c
                   (cons 'allowed-yaw (plan-ref plan 'allowed-yaw)))))
 
-(define (insert-to-bottom plan hole)
-  "Insertion: as for the round peg, compliant laterally and in tilt, down until the bottom pushes back."
+(define (depth-in-estimate hole)
+  "The tip's depth below the estimate's top face (mm), from the arm's own pose: the vision error is in-plane, so
+the estimate's top face is where the true one is."
+  (vz (pose-position (pose* (pose-inverse hole) (tool-pose)))))
+
+(define (unjam plan)
+  "A yaw dwell on a jam: press down with the constant force `press-unjam`, compliant laterally, in tilt and in yaw,
+so that the chamfer's torques turn the peg into line at the rate the yaw gain allows. Ends when the peg has sunk
+`chamfer` mm (it is in line) or after `dwell-time`."
   (let* ((g (plan-ref plan 'gain-lateral)) (gt (plan-ref plan 'gain-tilt)) (gy (plan-ref plan 'gain-yaw))
-         (v (plan-ref plan 'v-insert))
-         (c (mcomply (vector g g 0 gt gt gy)
-                     (vector 0 0 v 0 0 0)
-                     (vector 0 0 (plan-ref plan 'insert-force) 0 0 0)
-                     (vector 0 0 (+ (plan-ref plan 'hole-depth) 10) 0 0 0)
-                     #:timeout (+ 10 (* 2 (/ (+ (plan-ref plan 'hole-depth) 10) v)))))
-         (t (peg-in-hole)))
-    (stage-result 'insert (and (eq? (completion-reason c) 'force)
-                               (> (assq-ref t 'depth) (- (plan-ref plan 'hole-depth) 1))
-                               (< (assq-ref t 'tilt) 1))
-                  c)))
+         (gz (plan-ref plan 'gain-z)) (f (plan-ref plan 'press-unjam)))
+    (mcomply (vector g g gz gt gt gy)
+             (vector 0 0 (* gz f) 0 0 0)
+             (vector 0 0 40 0 0 0)
+             (vector 0 0 chamfer 0 0 0)
+             #:timeout (plan-ref plan 'dwell-time))))
+
+(define (insert-to-bottom plan hole)
+  "Insertion: as for the round peg, compliant laterally, in tilt and in yaw, down until the bottom pushes back.
+A stop short of the bottom (the arm's own depth in the estimate) is a jam on a yaw error: dwell pressing down,
+compliant in yaw (`unjam`), and go on down, at most `unjam-tries` times."
+  (let* ((g (plan-ref plan 'gain-lateral)) (gt (plan-ref plan 'gain-tilt)) (gy (plan-ref plan 'gain-yaw))
+         (v (plan-ref plan 'v-insert)) (depth (plan-ref plan 'hole-depth))
+         (down (lambda ()
+                 (mcomply (vector g g 0 gt gt gy)
+                          (vector 0 0 v 0 0 0)
+                          (vector 0 0 (plan-ref plan 'insert-force) 0 0 0)
+                          (vector 0 0 (+ depth 10) 0 0 0)
+                          #:timeout (+ 10 (* 2 (/ (+ depth 10) v)))))))
+    (let loop ((c (down)) (tries 0) (dwells '()))
+      (if (and (eq? (completion-reason c) 'force) (< tries (plan-ref plan 'unjam-tries))
+               (< (depth-in-estimate hole) (- depth 1)))
+          (let ((d (unjam plan)))
+            (loop (down) (+ tries 1) (cons (completion-reason d) dwells)))
+          (let ((t (peg-in-hole)))
+            (stage-result 'insert (and (eq? (completion-reason c) 'force)
+                                       (> (assq-ref t 'depth) (- depth 1))
+                                       (< (assq-ref t 'tilt) 1))
+                          c (cons 'unjam (reverse dwells))))))))
 
 (define* (oriented-insert shape hole #:key (vision-error '(6.35 5)))
   "(oriented-insert SHAPE HOLE-ESTIMATE [#:vision-error (MM DEG)]): the paper's oriented insertion of the peg

@@ -9,6 +9,15 @@
 ;; Up and clear of the block first.
 (check-equal "move-relative up" 'reached (completion-reason (move-relative 0 0 -30 0 0 0)))
 
+;; zero-sensor! lets the payload settle after a move before it tares: no bias is left to drift the arm.
+(move-straight (translate-pose (tool-pose) 5 -5 0))
+(zero-sensor!)
+(check-equal "dwell holds and reports reached" 'reached (completion-reason (dwell 0.3)))
+(let ((f (read-force)))
+  (check-close "no lateral bias after the tare (x)" 0 (x-of f) 0.2)
+  (check-close "no lateral bias after the tare (y)" 0 (y-of f) 0.2))
+(check-error "dwell negative" 'wrong-type-arg (lambda () (dwell -1)) "negative")
+
 ;; The bias alone, in the paper's units: 10 mm/s for 1 s is 10 mm (within one 28 ms cycle).
 (let ((c (mcomply #(0 0 0 0 0 0) #(0 0 10 0 0 0) #(0 0 0 0 0 0) #(0 0 0 0 0 0) #:timeout 1)))
   (check-equal "timeout" 'timeout (completion-reason c))
