@@ -128,10 +128,7 @@ bool MComplyMotion::cycle(ValController& controller, bool abort_requested) {
     } else if (cause == ProtectiveCause::unreachable || ik.status == sim::IkStatus::joint_limit) {
       detail = controller.describe_ik_failure(ik);
     } else if (cause == ProtectiveCause::joint_limit) {
-      const auto& dh = sim::puma560_dh()[static_cast<std::size_t>(axis)];
-      detail = "joint " + std::to_string(axis + 1) + " would pass its limits " +
-               std::to_string(static_cast<int>(std::lround(dh.q_min * 180 / M_PI))) + ".." +
-               std::to_string(static_cast<int>(std::lround(dh.q_max * 180 / M_PI))) + " deg";
+      detail = describe_joint_limit(axis, "would turn");
     } else if (cause == ProtectiveCause::singularity) {
       detail = "the arm is at a singular configuration";
     } else {
@@ -184,8 +181,7 @@ void StraightMove::start(ValController& controller) {
       throw MotionError("singularity", "the straight line to the target passes through a singular configuration");
     }
     if (cause == ProtectiveCause::joint_limit) {
-      throw MotionError("joint-limit", "the straight line to the target would take joint " + std::to_string(joint + 1) +
-                                           " beyond its limits");
+      throw MotionError("joint-limit", "the straight line to the target: " + describe_joint_limit(joint, "would turn"));
     }
     q = ik.q;
     path_.push_back(q);
@@ -257,11 +253,9 @@ JointMove::JointMove(const JointVector& q_target) : q_target_(q_target) {}
 void JointMove::start(ValController& controller) {
   int joint = -1;
   if (!sim::within_limits(q_target_, &joint)) {
-    const auto& dh = sim::puma560_dh()[static_cast<std::size_t>(joint)];
-    std::ostringstream out;
-    out << "joint " << joint + 1 << " target " << q_target_[joint] * 180 / M_PI << " deg is beyond its limits "
-        << dh.q_min * 180 / M_PI << ".." << dh.q_max * 180 / M_PI << " deg";
-    throw MotionError("joint-limit", out.str());
+    std::ostringstream target;
+    target << "target " << q_target_[joint] * 180 / M_PI << " deg is";
+    throw MotionError("joint-limit", describe_joint_limit(joint, target.str()));
   }
   q_start_ = controller.q_command();
   const double largest = (q_target_ - q_start_).cwiseAbs().maxCoeff();

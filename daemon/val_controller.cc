@@ -31,16 +31,21 @@ sim::IkResult ValController::solve_tool_ik(const Pose& X_WT, const JointVector& 
   return sim::puma_ik_near(X_0F, configuration_, q_near);
 }
 
-std::string ValController::describe_ik_failure(const sim::IkResult& result) const {
+std::string describe_joint_limit(int joint, const std::string& what) {
+  const auto& dh = sim::puma560_dh()[static_cast<std::size_t>(joint)];
   std::ostringstream out;
-  if (result.status == sim::IkStatus::unreachable) {
-    out << "the pose is out of the arm's reach in configuration " << sim::configuration_name(configuration_);
-  } else {
-    const auto& dh = sim::puma560_dh()[static_cast<std::size_t>(result.joint)];
-    out << "joint " << result.joint + 1 << " would be at " << result.q[result.joint] * 180 / M_PI
-        << " deg, beyond its limits " << dh.q_min * 180 / M_PI << ".." << dh.q_max * 180 / M_PI << " deg";
-  }
+  out << "joint " << joint + 1 << ' ' << what << " beyond its limits " << dh.q_min * 180 / M_PI << ".."
+      << dh.q_max * 180 / M_PI << " deg";
   return out.str();
+}
+
+std::string ValController::describe_ik_failure(const sim::IkResult& result) const {
+  if (result.status == sim::IkStatus::unreachable) {
+    return "the pose is out of the arm's reach in configuration " + sim::configuration_name(configuration_);
+  }
+  std::ostringstream at;
+  at << "would be at " << result.q[result.joint] * 180 / M_PI << " deg,";
+  return describe_joint_limit(result.joint, at.str());
 }
 
 ProtectiveCause ValController::check_joints(const JointVector& q, int* joint) const {

@@ -39,6 +39,10 @@ struct CycleReport {
 
 class ValController;
 
+/// "joint J ... its limits LO..HI deg": the one wording of a joint-limit error; `what` says what is beyond them,
+/// e.g. "would be at 231 deg," (J is 0-based here, 1-based in the text).
+std::string describe_joint_limit(int joint, const std::string& what);
+
 /// One motion command. The controller calls start() at the first cycle and cycle() at every one after it.
 class Motion {
  public:
