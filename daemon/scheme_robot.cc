@@ -274,8 +274,8 @@ ARMMON_DEFINE(peg_in_hole, "peg-in-hole", 0, 0, 0, (),
               "(peg-in-hole): ground truth of the peg against the hole: an alist with depth (mm from the top face "
               "to the tip's centre, positive into the hole), lateral (mm off the axis), tilt and yaw (degrees; yaw "
               "modulo the shape's symmetry), contacts, penetration (mm), the contact wrench (N, N·mm, in T), "
-              "on-bottom, bottom-touches (how often it came down onto the bottom: bounces + 1) and "
-              "first-bottom-time (simulated s, or #f).") {
+              "on-bottom, bottom-touches (how often it came down onto the bottom: bounces + 1), "
+              "first-bottom-time (simulated s, or #f) and pose (the peg's tip frame in the true hole frame, mm).") {
   return guarded("peg-in-hole", [&] {
     struct Truth {
       sim::PegInHole peg;
@@ -296,7 +296,8 @@ ARMMON_DEFINE(peg_in_hole, "peg-in-hole", 0, 0, 0, (),
                   {"contact-wrench", vector6_to_scm(to_paper_wrench(truth.contact.wrench_T))},
                   {"on-bottom", scm_from_bool(truth.contact.bottom)},
                   {"bottom-touches", scm_from_int(truth.bottom_touches)},
-                  {"first-bottom-time", truth.first_bottom_time >= 0 ? scm_from_double(truth.first_bottom_time) : SCM_BOOL_F}});
+                  {"first-bottom-time", truth.first_bottom_time >= 0 ? scm_from_double(truth.first_bottom_time) : SCM_BOOL_F},
+                  {"pose", pose_to_scm(pose_to_mm(p.X_HT))}});
   });
 }
 

@@ -311,6 +311,7 @@ Pose Cell::locate_hole(double position_error_radius, double yaw_error) {
 PegInHole Cell::peg_in_hole() const {
   const Pose X_HT = X_WH_.inverse() * X_WT_peg();
   PegInHole truth;
+  truth.X_HT = X_HT;
   truth.depth = X_HT.translation().z();
   truth.lateral_H = X_HT.translation().head<2>();
   truth.lateral = truth.lateral_H.norm();

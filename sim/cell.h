@@ -85,6 +85,7 @@ struct PegInHole {
   Eigen::Vector2d lateral_H = Eigen::Vector2d::Zero();  ///< m, its x y in H
   double tilt = 0;           ///< rad between the peg's axis and the hole's
   double yaw = 0;            ///< rad about the hole's axis, wrapped into the shape's symmetry (-s/2, s/2]
+  Pose X_HT = Pose::Identity();  ///< the peg's tip frame in the true hole frame (unwrapped; for drawings and checks)
 };
 
 class Cell {

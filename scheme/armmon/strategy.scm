@@ -100,7 +100,12 @@ period. Raises `bad-shape` for a non-convex or degenerate shape or one with no u
            ;; Along the push the stall force bias/gain must exceed the corner threshold (twice it), so the gain
            ;; there is the smaller of the stability bound and v-corner / (2 corner-force).
            (g-push (min g-lat (/ v-corner (* 2 corner-force))))
-           (v-rotate (min 5.0 (rad->deg (/ overshoot (* k-axial delay (+ r-target circumradius))))))
+           ;; Part 2 turns the far side of the tip down, on a lever up to r-target + circumradius; where it lands
+           ;; on the top face the press holds it at press + speed/gain-z, so that speed is kept to rotate-force.
+           (lever (+ r-target circumradius))
+           (rotate-force 20.0)                                 ; N: half the 40 N stop on the press axis
+           (v-rotate (min 5.0 (rad->deg (/ (min (/ overshoot (* k-axial delay)) (* g-z (- rotate-force press)))
+                                           lever))))
            (insert-force 15.0)                                 ; N: the bottom (the paper used 30 N at 10 mm/s)
            (v-insert (min 10.0 (/ (* 1.5 insert-force) (* k-axial delay))))
            (hole-depth (cell-ref 'depth))
@@ -194,7 +199,9 @@ tilt it so the target point leads, and come down in a guarded move until contact
          (tp (target-point-in-hole plan))
          (inside (point-in-outline? (plan-ref plan 'outline) (vx tp) (vy tp) 0)))
     (set-speed! 50)
-    (stage-result 'approach (eq? (completion-reason c) 'force) c
+    ;; Reaching the goal without the contact force means the tip slid down the chamfer past the planned dip:
+    ;; the target point is below the top face, so in the hole, which is all the approach is for.
+    (stage-result 'approach (and (memq (completion-reason c) '(force reached)) #t) c
                   (cons 'target-in-hole inside) (cons 'target-depth (vz tp)))))
 
 (define (corner-frame plan)

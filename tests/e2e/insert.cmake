@@ -9,19 +9,25 @@ foreach(peg square hexagon)
                        FAIL_REGULAR_EXPRESSION "FAIL:" ENVIRONMENT "GUILE_AUTO_COMPILE=0" TIMEOUT 120)
 endforeach()
 
-# A few trials per library peg, so a regression shows. Under `ideal` timing the strategy is reliable for these
-# seeds; under `paper` timing it is not yet (45-75% in docs/results.md), so paper-timing campaigns run from
-# tools/campaigns.py, not here. The rectangle and the d fail one of these two ideal trials today (a stage-by-stage
-# account is in docs/results.md): for them the test only asks that the campaign runs and reports.
-foreach(peg square triangle equilateral pentagon hexagon ellipse round)
-  add_test(NAME insert/${peg} COMMAND ${ARMMON} insert --peg ${peg} --trials 2 --jobs 2 --seed 7 --timing ideal)
-  set_tests_properties(insert/${peg} PROPERTIES LABELS sim PASS_REGULAR_EXPRESSION "inserted 2/2" TIMEOUT 600)
-endforeach()
-foreach(peg rectangle d)
-  add_test(NAME insert/${peg} COMMAND ${ARMMON} insert --peg ${peg} --trials 2 --jobs 2 --seed 7 --timing ideal)
-  set_tests_properties(insert/${peg} PROPERTIES LABELS sim PASS_REGULAR_EXPRESSION "${peg}: inserted [0-2]/2 \\(ideal"
+# A few trials per library peg, so a regression shows: each trial under both timings, as the campaigns count them.
+foreach(peg round square rectangle triangle equilateral pentagon hexagon ellipse d)
+  add_test(NAME insert/${peg} COMMAND ${ARMMON} insert --peg ${peg} --trials 2 --jobs 2 --seed 7)
+  set_tests_properties(insert/${peg} PROPERTIES LABELS sim PASS_REGULAR_EXPRESSION "${peg}: inserted 2/2 \\(paper 2/2, ideal 2/2\\)"
                        TIMEOUT 600)
 endforeach()
+# And at the tight clearance, one trial of a sharp corner, a blunt one and a smooth end.
+foreach(peg triangle hexagon ellipse)
+  add_test(NAME insert/${peg}-0.05mm COMMAND ${ARMMON} insert --peg ${peg} --clearance 0.05 --trials 1 --seed 7)
+  set_tests_properties(insert/${peg}-0.05mm PROPERTIES LABELS sim
+                       PASS_REGULAR_EXPRESSION "${peg}: inserted 1/1 \\(paper 1/1, ideal 1/1\\)" TIMEOUT 600)
+endforeach()
+
+# The stage drawings of docs/strategy.md: the script reports the peg's true pose after every stage, and the
+# renderer draws one figure per stage from it.
+add_test(NAME insert/stage-drawings COMMAND python3 ${CMAKE_SOURCE_DIR}/tools/strategy_figures.py --armmon ${ARMMON}
+         --peg triangle --seed 2 --out ${CMAKE_CURRENT_BINARY_DIR}/stage-drawings)
+set_tests_properties(insert/stage-drawings PROPERTIES LABELS sim TIMEOUT 300
+                     PASS_REGULAR_EXPRESSION "approach force.*stage-approach.png.*orient-1 force.*stage-orient-1.png.*orient-2 constraint.*stage-orient-2.png.*insert force: tip 2[45][.][0-9] mm deep, tilt 0[.].*stage-insert.png")
 
 # Usage errors: exit 2 and a message that says what is wrong.
 add_test(NAME insert/no-peg COMMAND ${CMAKE_COMMAND} -DARMMON=${ARMMON} -DEXPECT_STATUS=2

@@ -43,7 +43,9 @@
 (check-close "sim-time starts at 0" 0 (sim-time) 1e-9)
 (let ((truth (peg-in-hole)))
   (check-close "the peg starts 30 mm above the block" -30 (assq-ref truth 'depth) 0.5)
-  (check-close "over the hole's centre" 0 (assq-ref truth 'lateral) 0.1))
+  (check-close "over the hole's centre" 0 (assq-ref truth 'lateral) 0.1)
+  (check-close "its pose in the hole frame carries the same depth" -30
+               (vref (pose-position (assq-ref truth 'pose)) 2) 0.5))
 (check-equal "read-force is a 6-vector" 6 (vector-length (read-force)))
 (check-equal "cell-info seed" 1 (assq-ref (cell-info) 'seed))
 

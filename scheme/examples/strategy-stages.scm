@@ -1,0 +1,40 @@
+;;; The oriented insertion stage by stage, printing where the peg is after each: the data behind the drawings
+;;; in docs/strategy.md (tools/strategy_figures.py renders them).
+;;;   armmon run --peg SHAPE [--timing T] [--seed S] scheme/examples/strategy-stages.scm SHAPE
+;;; Prints, in mm and in the TRUE hole frame (ground truth; z into the hole):
+;;;   outline X Y X Y ...        the peg's section (the hole's, less the clearance), counter-clockwise
+;;;   target X Y  direction DX DY  clearance C  depth D  peg-length L
+;;;   estimate X Y YAW           where the vision system put the hole (its error)
+;;;   stage NAME REASON OK T  X Y Z  R00 R01 R02 R10 R11 R12 R20 R21 R22   the peg's tip frame after the stage
+(use-modules (armmon strategy) (ice-9 format))
+
+(define args (cddr (command-line)))
+(define shape-text (if (null? args) "triangle" (car args)))
+(define shape (if (char=? (string-ref shape-text 0) #\() (with-input-from-string shape-text read) shape-text))
+(define plan (strategy-plan shape))
+(define hole (locate-hole))
+
+(define (numbers . xs) (string-join (map (lambda (x) (format #f "~,4f" x)) xs) " "))
+(define (v v i) (vector-ref v i))
+
+(format #t "outline ~a\n"
+        (string-join (map (lambda (p) (numbers (v p 0) (v p 1))) (plan-ref plan 'outline)) " "))
+(let ((p (plan-ref plan 'target-point)) (d (plan-ref plan 'direction)))
+  (format #t "target ~a direction ~a clearance ~a depth ~a peg-length 80\n"
+          (numbers (v p 0) (v p 1)) (numbers (v d 0) (v d 1))
+          (numbers (plan-ref plan 'clearance)) (numbers (plan-ref plan 'hole-depth))))
+(let* ((E (pose* (pose-inverse (hole-pose)) hole)) (xyz (pose-position E)))
+  (format #t "estimate ~a\n" (numbers (v xyz 0) (v xyz 1) (vector-ref (pose-angles E) 2))))
+
+(define (print-stage r)
+  (let* ((X (assq-ref (peg-in-hole) 'pose)) (row (lambda (i) (v X i))))
+    (format #t "stage ~a ~a ~a ~a  ~a  ~a\n" (assq-ref r 'stage) (assq-ref r 'reason) (if (assq-ref r 'ok) 1 0)
+            (numbers (sim-time))
+            (numbers (v (row 0) 3) (v (row 1) 3) (v (row 2) 3))
+            (string-join (map (lambda (i) (numbers (v (row i) 0) (v (row i) 1) (v (row i) 2))) '(0 1 2)) " "))))
+
+(let loop ((stages (list approach orient-to-corner rotate-upright insert-to-bottom)))
+  (unless (null? stages)
+    (let ((r ((car stages) plan hole)))
+      (print-stage r)
+      (when (assq-ref r 'ok) (loop (cdr stages))))))
