@@ -371,20 +371,29 @@ ARMMON_DEFINE(abort_motion, "abort-motion!", 0, 0, 0, (),
 }
 
 ARMMON_DEFINE(cell_info, "cell-info", 0, 0, 0, (),
-              "(cell-info): the cell's settings as an alist (seed, timing, pace, peg, clearance, depth in mm).") {
+              "(cell-info): the cell's settings as an alist: seed, timing, pace, clearance, depth, hole-chamfer, "
+              "peg-tip-chamfer and peg-length (mm; chamfers as their horizontal width at 45 degrees), alter-period "
+              "and sensor-period (s).") {
   return guarded("cell-info", [&] {
-    const auto info = on_control_thread([](World& w) {
-      return std::make_tuple(w.cell.settings().seed, w.settings.timing.name, std::string(to_string(w.settings.pace)),
-                             w.cell.settings().clearance, w.cell.settings().hole_depth, w.controller.period(),
-                             w.cell.sensor().settings().period);
+    struct Info {
+      sim::CellSettings cell;
+      std::string timing, pace;
+      double alter_period, sensor_period;
+    };
+    const Info info = on_control_thread([](World& w) {
+      return Info{w.cell.settings(), w.settings.timing.name, std::string(to_string(w.settings.pace)),
+                  w.controller.period(), w.cell.sensor().settings().period};
     });
-    return alist({{"seed", scm_from_uint64(std::get<0>(info))},
-                  {"timing", symbol(std::get<1>(info).c_str())},
-                  {"pace", symbol(std::get<2>(info).c_str())},
-                  {"clearance", scm_from_double(to_mm(std::get<3>(info)))},
-                  {"depth", scm_from_double(to_mm(std::get<4>(info)))},
-                  {"alter-period", scm_from_double(std::get<5>(info))},
-                  {"sensor-period", scm_from_double(std::get<6>(info))}});
+    return alist({{"seed", scm_from_uint64(info.cell.seed)},
+                  {"timing", symbol(info.timing.c_str())},
+                  {"pace", symbol(info.pace.c_str())},
+                  {"clearance", scm_from_double(to_mm(info.cell.clearance))},
+                  {"depth", scm_from_double(to_mm(info.cell.hole_depth))},
+                  {"hole-chamfer", scm_from_double(to_mm(info.cell.hole_chamfer))},
+                  {"peg-tip-chamfer", scm_from_double(to_mm(info.cell.peg_tip_chamfer))},
+                  {"peg-length", scm_from_double(to_mm(info.cell.peg_length))},
+                  {"alter-period", scm_from_double(info.alter_period)},
+                  {"sensor-period", scm_from_double(info.sensor_period)}});
   });
 }
 

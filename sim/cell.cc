@@ -54,11 +54,14 @@ double wrap_angle(double angle, double period) {
   return angle;
 }
 
+constexpr std::uint64_t kVisionStream = 0x766973696f6e;  // "vision"
+
 }  // namespace
 
 Cell::Cell(const CellSettings& settings)
     : settings_(settings),
       rng_(settings.seed),
+      vision_rng_(rng_.derive(kVisionStream)),
       peg_{Section::make(settings.peg_shape), settings.peg_length, settings.peg_tip_chamfer},
       hole_{Section::make(settings.peg_shape), settings.clearance, settings.hole_depth, settings.hole_chamfer,
             settings.block_half_width, settings.block_height} {
@@ -300,9 +303,9 @@ Pose Cell::locate_hole() { return locate_hole(settings_.vision.position_error_ra
 
 Pose Cell::locate_hole(double position_error_radius, double yaw_error) {
   // Uniform in a disc: the radius goes as the square root of a uniform draw.
-  const double radius = position_error_radius * std::sqrt(rng_.uniform01());
-  const double direction = rng_.uniform(-M_PI, M_PI);
-  const double yaw = rng_.uniform(-yaw_error, yaw_error);
+  const double radius = position_error_radius * std::sqrt(vision_rng_.uniform01());
+  const double direction = vision_rng_.uniform(-M_PI, M_PI);
+  const double yaw = vision_rng_.uniform(-yaw_error, yaw_error);
   const Pose X_KK_estimate = Pose(Eigen::Translation3d(radius * std::cos(direction), radius * std::sin(direction), 0)) *
                              Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ());
   return X_WK_ * X_KK_estimate * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX());

@@ -119,7 +119,8 @@ class Cell {
   Pose X_WT_peg() const;
   /// True hole frame H in W.
   const Pose& X_WH() const { return X_WH_; }
-  /// The vision system: the hole's pose with an error drawn from the cell's generator, within the settings' bounds.
+  /// The vision system: the hole's pose with an error drawn from its own stream of the cell's seed (so the n-th
+  /// estimate is the same under any timing, whatever the sensor's noise has drawn), within the settings' bounds.
   Pose locate_hole();
   /// The same, within tighter bounds (m, rad): a better-placed camera, as in the paper's round-peg demonstration.
   Pose locate_hole(double position_error_radius, double yaw_error);
@@ -141,6 +142,7 @@ class Cell {
 
   CellSettings settings_;
   Rng rng_;
+  Rng vision_rng_;  // its own stream: the sensor's draws depend on the timing, the vision error must not
   PegGeometry peg_;
   HoleGeometry hole_;
   Pose X_FT_, X_FE_, X_BE_, X_BT_, X_WH_, X_WK_;

@@ -16,6 +16,7 @@ import os
 import subprocess
 import sys
 
+STAGES = ["approach", "orient-1", "orient-2", "insert"]
 LIBRARY = ["round", "square", "rectangle", "triangle", "equilateral", "pentagon", "hexagon", "ellipse", "d"]
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
@@ -62,6 +63,39 @@ def failure_trace(args, data, clearance):
     return None
 
 
+def yaw_by_stage(rows):
+    """The peg's true yaw after each stage (the stage lines' third field), per timing, over every run."""
+    out = ["## The yaw, stage by stage", "",
+           "Median and largest |yaw| (degrees, ground truth, modulo the shape's symmetry) after each stage, over every "
+           "run of every campaign above that reached it (the round peg excluded: it has no yaw), and how often "
+           "orientation part 1 left the yaw smaller than the approach did.", "",
+           "| timing | runs | after approach | after orient-1 | after orient-2 | after insert | part 1 shrank the yaw |",
+           "| --- | --- | --- | --- | --- | --- | --- |"]
+    for timing in ("paper", "ideal"):
+        yaws = {st: [] for st in STAGES}
+        shrank = both = runs = 0
+        for data, _, _ in rows:
+            if data["peg"] == "round":
+                continue
+            for r in data["results"]:
+                for x in r["runs"]:
+                    if x.get("timing") != timing or not x.get("ran"):
+                        continue
+                    runs += 1
+                    got = {st: abs(float(x[st].split("/")[2])) for st in STAGES if st in x}
+                    for st, v in got.items():
+                        yaws[st].append(v)
+                    if "approach" in got and "orient-1" in got:
+                        both += 1
+                        shrank += got["orient-1"] < got["approach"]
+        if not runs:
+            continue
+        cell = lambda v: f"{sorted(v)[len(v) // 2]:.2f} / {max(v):.2f}" if v else "-"
+        out.append(f"| {timing} | {runs} | " + " | ".join(cell(yaws[st]) for st in STAGES) +
+                   f" | {shrank} of {both} |")
+    return out + [""]
+
+
 def report(args):
     rows = []
     for path in sorted(glob.glob(os.path.join(args.out, "*.json"))):
@@ -98,37 +132,52 @@ def report(args):
                      f"{100.0 * k / n:.0f}% | {f(data['time_median_s'])} | {f(data['time_worst_s'])} | "
                      f"{f(data['peak_force_median_N'])} | {f(data['peak_force_worst_N'])} | {fails} |")
         dat.append((f"{data['peg']}/{'0.25' if clearance == 'default' else clearance}", 100.0 * k / n))
+    for c in sorted({c for _, c, _ in rows}, key=lambda c: (c != "default", c)):
+        n = sum(d["trials"] for d, cc, _ in rows if cc == c)
+        k = sum(d["inserted"] for d, cc, _ in rows if cc == c)
+        lines.append(f"| **all** | {c if c != 'default' else '0.25 (default)'} | {n} | {k} | {100.0 * k / n:.1f}% | | | | | |")
     lines += ["", "![Success rate per shape and clearance](figures/insert-rates.png)", ""]
+    lines += yaw_by_stage(rows)
     short = [(d, c) for d, c, _ in rows if d["inserted"] < d["trials"]]
     if short:
-        lines += ["## Where a shape fell short", ""]
+        lines += ["## Where a shape fell short", "",
+                  "Every failing run, with its stages' ends (reason / stage time in s / yaw after it, degrees) and "
+                  "the final ground truth; the first failing trial of each campaign is re-run with its trace and "
+                  "plotted.", ""]
         for data, clearance in short:
+            lines.append(f"- **{data['peg']}**, clearance {clearance}:")
+            for r in data["results"]:
+                for x in r["runs"]:
+                    if x.get("outcome") == "inserted":
+                        continue
+                    if not x.get("ran"):
+                        lines.append(f"  - trial {r['trial']} ({x['timing']}): did not run: {x.get('error')}")
+                        continue
+                    ends = ", ".join(f"{st} {x[st]}" for st in STAGES if st in x)
+                    lines.append(f"  - trial {r['trial']} ({x['timing']}): failed at `{x.get('failed_stage')}`; "
+                                 f"{ends}; depth {x.get('depth_mm')} mm, tilt {x.get('tilt_deg')} deg, yaw "
+                                 f"{x.get('yaw_deg')} deg, lateral {x.get('lateral_mm')} mm, peak {x.get('peak_force_N')} N")
             got = failure_trace(args, data, clearance)
-            if not got:
-                continue
-            trial, stage, timing, png = got
-            lines.append(f"- **{data['peg']}**, clearance {clearance}: first failing trial {trial} failed at `{stage}` "
-                         f"under {timing} timing (re-run: `armmon insert --peg {data['peg']} --trials {data['trials']} "
-                         f"--seed {data['seed']} --only {trial} --timing {timing}"
-                         + (f" --clearance {clearance}" if clearance != "default" else "") + "`).")
-            if png:
-                lines.append(f"  ![trace](figures/{os.path.basename(png)})")
-        lines += ["", "Diagnosis (from the per-trial lines in the campaign logs): before the insertion's jam dwell, "
-                  "almost every paper-timing failure ended in the insertion stuck 2.3-3.4 mm deep (just below the 2 mm "
-                  "chamfer) with a yaw of 1.3-3.4 degrees, above the 0.4-0.7 degrees the clearance allows, while the "
-                  "ideal-timing run of the same seed inserted: the yaw gain derived from the 46 ms loop delay "
-                  "(gain x K x delay = 0.5) is about 12x smaller than under ideal timing, so the contact torques turn "
-                  "the peg too slowly in the time part 2 lasts. The insertion now treats a force stop short of the "
-                  "bottom (the arm's own depth in the estimate) as a jam and dwells pressing down, compliant in yaw, "
-                  "for a time derived from the yaw gain (docs/strategy.md, step 4); in 20-trial runs (seeds 1 and 2) "
-                  "that removed the insertion jams under paper timing and changed nothing under ideal timing, at the "
-                  "cost of 10-30 s on the trials that jam. What is left: pentagon trials that fail in part 2 itself "
-                  "(peak ~41 N), a pentagon that sinks to 24.4 mm but stays tilted 1.5 degrees, a pentagon that "
-                  "meets the insertion with its tip still on the top face (4 degrees of yaw, three dwells do not "
-                  "turn it), and ellipse trials that fail in the approach. This paragraph is written by hand; the "
-                  "table above is generated and may predate the dwell until the campaigns are re-run.", ""]
-    lines += ["Campaigns not listed here were not run (see docs/strategy.md, Status): in particular no campaign of "
-              "100 or more trials and none at 0.05 mm clearance yet.", ""]
+            if got:
+                trial, stage, timing, png = got
+                lines.append(f"  - re-run of trial {trial}: `armmon insert --peg {data['peg']} --trials {data['trials']} "
+                             f"--seed {data['seed']} --only {trial} --timing {timing}"
+                             + (f" --clearance {clearance}" if clearance != "default" else "") + "`")
+                if png:
+                    lines.append(f"\n  ![trace](figures/{os.path.basename(png)})\n")
+        lines.append("")
+    notes = os.path.join(ROOT, "docs", "results-diagnosis.md")
+    if os.path.exists(notes):
+        with open(notes) as f:
+            lines += ["## Diagnosis", "", f"(Written by hand from the runs above: `{os.path.relpath(notes, os.path.join(ROOT, 'docs'))}`.)", "",
+                      f.read().strip(), ""]
+    have = {(d["peg"], c) for d, c, _ in rows}
+    missing = [f"{s} at {c}" for c in args.clearances.split(",") for s in LIBRARY if (s, c) not in have]
+    smallest = min((d["trials"] for d, _, _ in rows), default=0)
+    lines += ["## Coverage", "",
+              (f"Every library shape at clearances {', '.join(args.clearances.split(','))}; the smallest campaign has "
+               f"{smallest} trials." if not missing else
+               "Not run (no campaign JSON in the output directory): " + ", ".join(missing) + "."), ""]
     with open(os.path.join(ROOT, "docs", "results.md"), "w") as f:
         f.write("\n".join(lines))
     datfile = os.path.join(args.out, "rates.dat")

@@ -125,10 +125,34 @@ period. Raises `bad-shape` for a non-convex or degenerate shape or one with no u
         (insert-force . ,insert-force) (hole-depth . ,hole-depth)
         (press-unjam . ,press-unjam) (dwell-time . ,dwell-time) (unjam-tries . ,unjam-tries)
         (corner-travel . ,(+ shift e-target 3.0))
-        (allowed-yaw . ,(rad->deg (atan clearance (/ min-width 2))))
+        ;; The tip's depth at which the peg's full section is between the hole's walls: past both chamfers, and 0.5 mm.
+        (in-line-depth . ,(+ (cell-ref 'hole-chamfer) (cell-ref 'peg-tip-chamfer) 0.5))
+        (allowed-yaw . ,(allowed-yaw (assq-ref info 'outline) clearance))
         (outline . ,(assq-ref info 'outline))))))
 
 ;;; --- geometry ---------------------------------------------------------------------------------------------
+
+(define (allowed-yaw outline clearance)
+  "The yaw (degrees) the clearance lets the seated peg turn about its centroid: turning by a small angle moves a
+boundary point p with unit normal n into the wall by the angle times |p x n|, p's distance along the boundary's
+tangent from the centroid's foot; the largest such lever bounds the angle. At a corner both edges' normals count;
+where the outline samples a curve (the edges turn by under 15 degrees) the curve's own normal does."
+  (let* ((n (length outline))
+         (pt (lambda (i) (list-ref outline (modulo i n))))
+         (unit (lambda (a b) (let* ((ex (- (vx b) (vx a))) (ey (- (vy b) (vy a))) (len (sqrt (+ (* ex ex) (* ey ey)))))
+                               (vector (/ ex len) (/ ey len)))))
+         (along (lambda (p t) (abs (+ (* (vx p) (vx t)) (* (vy p) (vy t))))))
+         (lever
+          (let loop ((i 0) (worst 0.0))
+            (if (= i n)
+                worst
+                (let* ((v (pt i)) (t-in (unit (pt (- i 1)) v)) (t-out (unit v (pt (+ i 1))))
+                       (turn (acos (min 1.0 (+ (* (vx t-in) (vx t-out)) (* (vy t-in) (vy t-out))))))
+                       (here (if (< turn (deg->rad 15))
+                                 (along v (unit #(0 0) (vector (+ (vx t-in) (vx t-out)) (+ (vy t-in) (vy t-out)))))
+                                 (max (along v t-in) (along v t-out)))))
+                  (loop (+ i 1) (max worst here)))))))
+    (if (< lever 1e-9) 90.0 (min 90.0 (rad->deg (atan clearance lever))))))
 
 (define (transform-point X p)
   "X (4x4) applied to p #(x y z)."
@@ -233,25 +257,34 @@ travel, back to vertical, keeping a constant force into the corner and into the 
                      (vector (* g press) 0 (* gz press) 0 (plan-ref plan 'v-rotate) 0)
                      (vector 0 0 40 0 0 0)
                      (vector 0 0 0 0 tilt 0)
-                     #:frame (corner-frame plan) #:timeout (+ 10 (* 3 (/ tilt (plan-ref plan 'v-rotate)))))))
-    (stage-result 'orient-2 (eq? (completion-reason c) 'constraint) c
-                  (cons 'allowed-yaw (plan-ref plan 'allowed-yaw)))))
+                     #:frame (corner-frame plan) #:timeout (+ 10 (* 3 (/ tilt (plan-ref plan 'v-rotate))))))
+         (in-line (plan-ref plan 'in-line-depth)))
+    ;; Upright but still on the chamfers (the walls not yet reached): the yaw may not be corrected yet, so dwell
+    ;; pressing down, compliant in yaw, until the section is between the walls, as the insertion does on a jam.
+    (let settle ((tries 0) (dwells '()))
+      (let ((depth (depth-in-estimate hole)))
+        (if (and (eq? (completion-reason c) 'constraint) (< depth in-line) (< tries (plan-ref plan 'unjam-tries)))
+            (let ((d (unjam plan (- in-line depth))))
+              (settle (+ tries 1) (cons (completion-reason d) dwells)))
+            (stage-result 'orient-2 (eq? (completion-reason c) 'constraint) c
+                          (cons 'settle (reverse dwells))
+                          (cons 'allowed-yaw (plan-ref plan 'allowed-yaw))))))))
 
 (define (depth-in-estimate hole)
   "The tip's depth below the estimate's top face (mm), from the arm's own pose: the vision error is in-plane, so
 the estimate's top face is where the true one is."
   (vz (pose-position (pose* (pose-inverse hole) (tool-pose)))))
 
-(define (unjam plan)
+(define (unjam plan sink)
   "A yaw dwell on a jam: press down with the constant force `press-unjam`, compliant laterally, in tilt and in yaw,
 so that the chamfer's torques turn the peg into line at the rate the yaw gain allows. Ends when the peg has sunk
-`chamfer` mm (it is in line) or after `dwell-time`."
+SINK mm (it is in line) or after `dwell-time`."
   (let* ((g (plan-ref plan 'gain-lateral)) (gt (plan-ref plan 'gain-tilt)) (gy (plan-ref plan 'gain-yaw))
          (gz (plan-ref plan 'gain-z)) (f (plan-ref plan 'press-unjam)))
     (mcomply (vector g g gz gt gt gy)
              (vector 0 0 (* gz f) 0 0 0)
              (vector 0 0 40 0 0 0)
-             (vector 0 0 chamfer 0 0 0)
+             (vector 0 0 sink 0 0 0)
              #:timeout (plan-ref plan 'dwell-time))))
 
 (define (insert-to-bottom plan hole)
@@ -269,7 +302,7 @@ compliant in yaw (`unjam`), and go on down, at most `unjam-tries` times."
     (let loop ((c (down)) (tries 0) (dwells '()))
       (if (and (eq? (completion-reason c) 'force) (< tries (plan-ref plan 'unjam-tries))
                (< (depth-in-estimate hole) (- depth 1)))
-          (let ((d (unjam plan)))
+          (let ((d (unjam plan chamfer)))
             (loop (down) (+ tries 1) (cons (completion-reason d) dwells)))
           (let ((t (peg-in-hole)))
             (stage-result 'insert (and (eq? (completion-reason c) 'force)

@@ -2,10 +2,15 @@
 # The full campaigns run from tools/campaigns.py (docs/results.md); here a few trials per library peg, so a
 # regression shows. Labels: `sim` (seconds to a minute each), `quick` for the usage errors.
 
-# Each stage alone, checked against ground truth, then the strategy's errors (square, paper timing).
-foreach(peg square hexagon)
-  add_test(NAME scheme/strategy-${peg} COMMAND ${ARMMON} run --peg ${peg} --seed 3 ${SCHEME_TESTS}/test-strategy.scm ${peg})
-  set_tests_properties(scheme/strategy-${peg} PROPERTIES LABELS sim PASS_REGULAR_EXPRESSION " 0 failed"
+# Each stage alone, checked against ground truth, then the strategy's errors: sharp, right and blunt corners and a
+# smooth end under paper timing, two more under ideal timing.
+foreach(case square:paper triangle:paper hexagon:paper ellipse:paper pentagon:ideal d:ideal)
+  string(REPLACE ":" ";" parts ${case})
+  list(GET parts 0 peg)
+  list(GET parts 1 timing)
+  add_test(NAME scheme/strategy-${peg}-${timing}
+           COMMAND ${ARMMON} run --peg ${peg} --seed 3 --timing ${timing} ${SCHEME_TESTS}/test-strategy.scm ${peg})
+  set_tests_properties(scheme/strategy-${peg}-${timing} PROPERTIES LABELS sim PASS_REGULAR_EXPRESSION " 0 failed"
                        FAIL_REGULAR_EXPRESSION "FAIL:" ENVIRONMENT "GUILE_AUTO_COMPILE=0" TIMEOUT 120)
 endforeach()
 

@@ -19,6 +19,16 @@
   (check-true "plan: stable gains (gain*K*delay <= 0.5 along the pressed axis)"
               (<= (* (plan-ref plan 'gain-z) 200 (plan-ref plan 'delay)) 0.5001)))
 
+;; The yaw the clearance allows, from the outline: a square turns until its corners (half a side along each edge
+;; from the centroid's foot) meet the walls, a hexagon's corners are half an edge along, an ellipse's lever is a - b.
+(let ((allowed (lambda (s c) (plan-ref (strategy-plan s #:clearance c) 'allowed-yaw)))
+      (deg (lambda (c lever) (* (/ 180 3.141592653589793) (atan c lever)))))
+  (check-close "allowed yaw: square 40 mm" (deg 0.25 20) (allowed 'square 0.25) 1e-6)
+  (check-close "allowed yaw: hexagon of radius 25 mm" (deg 0.25 12.5) (allowed 'hexagon 0.25) 1e-6)
+  (check-close "allowed yaw: ellipse 50 x 30 mm (lever a - b)" (deg 0.05 10) (allowed 'ellipse 0.05) 0.02)
+  (check-close "allowed yaw: a kite (its long edges' far ends)" (deg 0.25 (/ 1600 (sqrt 2000)))
+               (allowed '(polygon (0 -40) (20 0) (0 40) (-20 0)) 0.25) 1e-6))
+
 (define hole (locate-hole))
 
 ;; Approach: the target point ends inside the true hole's outline, below the top face, on a force stop.
@@ -49,6 +59,9 @@
 (check-true (format #f "orient-2: yaw ~,3f within the clearance's ~,3f deg" (assq-ref o2 'yaw) (plan-ref plan 'allowed-yaw))
             (<= (abs (assq-ref o2 'yaw)) (* 1.05 (plan-ref plan 'allowed-yaw))))
 (check-true (format #f "orient-2: tilt ~,2f under 2 deg" (assq-ref o2 'tilt)) (< (assq-ref o2 'tilt) 2))
+(check-true (format #f "orient-2: the section is between the walls (tip ~,2f mm deep, in line at ~,2f)"
+                    (assq-ref o2 'depth) (plan-ref plan 'in-line-depth))
+            (> (assq-ref o2 'depth) (- (plan-ref plan 'in-line-depth) 0.5)))
 
 ;; Insertion: seated.
 (define i (insert-to-bottom plan hole))

@@ -137,6 +137,15 @@ TEST_CASE("the vision system: errors within the paper's 1/4 inch and 5 degrees, 
   const Pose a = same.locate_hole(), b = sim::Cell(sim::CellSettings{}).locate_hole(), c = other.locate_hole();
   CHECK(a.isApprox(b, 0));
   CHECK_FALSE(a.isApprox(c, 1e-9));
+
+  // A trial is judged under both timings with one vision error: the estimate must not depend on how many noisy
+  // sensor samples (or random phases) were drawn before it.
+  sim::CellSettings other_timing;
+  other_timing.sensor.period = 0.001;
+  other_timing.random_sensor_phase = !other_timing.random_sensor_phase;
+  sim::Cell stepped(other_timing);
+  for (int i = 0; i < 100; ++i) stepped.step();
+  CHECK(stepped.locate_hole().isApprox(b, 0));
 }
 
 TEST_CASE("determinism: the same seed and commands give identical samples and poses", "[sim][cell]") {
