@@ -69,11 +69,11 @@ def yaw_by_stage(rows):
            "Median and largest |yaw| (degrees, ground truth, modulo the shape's symmetry) after each stage, over every "
            "run of every campaign above that reached it (the round peg excluded: it has no yaw), and how often "
            "orientation part 1 left the yaw smaller than the approach did.", "",
-           "| timing | runs | after approach | after orient-1 | after orient-2 | after insert | part 1 shrank the yaw |",
-           "| --- | --- | --- | --- | --- | --- | --- |"]
+           "| timing | runs | after approach | after orient-1 | after orient-2 | after insert | part 1 shrank the yaw | runs with yaw dwells in part 2 / in the insertion |",
+           "| --- | --- | --- | --- | --- | --- | --- | --- |"]
     for timing in ("paper", "ideal"):
         yaws = {st: [] for st in STAGES}
-        shrank = both = runs = 0
+        shrank = both = runs = dwelled2 = dwelled4 = 0
         for data, _, _ in rows:
             if data["peg"] == "round":
                 continue
@@ -83,6 +83,9 @@ def yaw_by_stage(rows):
                         continue
                     runs += 1
                     got = {st: abs(float(x[st].split("/")[2])) for st in STAGES if st in x}
+                    dwells = lambda st: int(x[st].split("/")[3]) if st in x and len(x[st].split("/")) > 3 else 0
+                    dwelled2 += dwells("orient-2") > 0
+                    dwelled4 += dwells("insert") > 0
                     for st, v in got.items():
                         yaws[st].append(v)
                     if "approach" in got and "orient-1" in got:
@@ -92,7 +95,7 @@ def yaw_by_stage(rows):
             continue
         cell = lambda v: f"{sorted(v)[len(v) // 2]:.2f} / {max(v):.2f}" if v else "-"
         out.append(f"| {timing} | {runs} | " + " | ".join(cell(yaws[st]) for st in STAGES) +
-                   f" | {shrank} of {both} |")
+                   f" | {shrank} of {both} | {dwelled2} / {dwelled4} |")
     return out + [""]
 
 

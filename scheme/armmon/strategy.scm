@@ -194,9 +194,16 @@ where the outline samples a curve (the edges turn by under 15 degrees) the curve
     (sqrt (+ (* (vx w) (vx w)) (* (vy w) (vy w)) (* (vz w) (vz w))))))
 
 (define (stage-result name ok completion . extra)
-  `((stage . ,name) (ok . ,ok) (reason . ,(completion-reason completion))
-    (axis . ,(completion-ref completion 'axis)) (peak-force . ,(peak-force completion))
-    (time . ,(completion-ref completion 'time)) ,@extra ,@(truth-summary)))
+  (apply stage-result/dwells name ok completion '() '() extra))
+
+(define (stage-result/dwells name ok completion earlier dwells . extra)
+  "A stage's result: COMPLETION is the command that ended it; EARLIER the stage's other commands and DWELLS its yaw
+dwells (lists of completions), which count in its peak force and time; `dwells` lists the dwells' reasons."
+  (let ((all (cons completion (append earlier dwells))))
+    `((stage . ,name) (ok . ,ok) (reason . ,(completion-reason completion))
+      (axis . ,(completion-ref completion 'axis)) (peak-force . ,(apply max (map peak-force all)))
+      (time . ,(apply + (map (lambda (c) (or (completion-ref c 'time) 0)) all)))
+      (dwells . ,(map completion-reason dwells)) ,@extra ,@(truth-summary))))
 
 ;;; --- the stages ---------------------------------------------------------------------------------------------
 
@@ -264,11 +271,9 @@ travel, back to vertical, keeping a constant force into the corner and into the 
     (let settle ((tries 0) (dwells '()))
       (let ((depth (depth-in-estimate hole)))
         (if (and (eq? (completion-reason c) 'constraint) (< depth in-line) (< tries (plan-ref plan 'unjam-tries)))
-            (let ((d (unjam plan (- in-line depth))))
-              (settle (+ tries 1) (cons (completion-reason d) dwells)))
-            (stage-result 'orient-2 (eq? (completion-reason c) 'constraint) c
-                          (cons 'settle (reverse dwells))
-                          (cons 'allowed-yaw (plan-ref plan 'allowed-yaw))))))))
+            (settle (+ tries 1) (cons (unjam plan (- in-line depth)) dwells))
+            (stage-result/dwells 'orient-2 (eq? (completion-reason c) 'constraint) c '() (reverse dwells)
+                                 (cons 'allowed-yaw (plan-ref plan 'allowed-yaw))))))))
 
 (define (depth-in-estimate hole)
   "The tip's depth below the estimate's top face (mm), from the arm's own pose: the vision error is in-plane, so
@@ -299,16 +304,16 @@ compliant in yaw (`unjam`), and go on down, at most `unjam-tries` times."
                           (vector 0 0 (plan-ref plan 'insert-force) 0 0 0)
                           (vector 0 0 (+ depth 10) 0 0 0)
                           #:timeout (+ 10 (* 2 (/ (+ depth 10) v)))))))
-    (let loop ((c (down)) (tries 0) (dwells '()))
+    (let loop ((c (down)) (tries 0) (descents '()) (dwells '()))
       (if (and (eq? (completion-reason c) 'force) (< tries (plan-ref plan 'unjam-tries))
                (< (depth-in-estimate hole) (- depth 1)))
           (let ((d (unjam plan chamfer)))
-            (loop (down) (+ tries 1) (cons (completion-reason d) dwells)))
+            (loop (down) (+ tries 1) (cons c descents) (cons d dwells)))
           (let ((t (peg-in-hole)))
-            (stage-result 'insert (and (eq? (completion-reason c) 'force)
-                                       (> (assq-ref t 'depth) (- depth 1))
-                                       (< (assq-ref t 'tilt) 1))
-                          c (cons 'unjam (reverse dwells))))))))
+            (stage-result/dwells 'insert (and (eq? (completion-reason c) 'force)
+                                              (> (assq-ref t 'depth) (- depth 1))
+                                              (< (assq-ref t 'tilt) 1))
+                                 c descents (reverse dwells)))))))
 
 (define* (oriented-insert shape hole #:key (vision-error '(6.35 5)))
   "(oriented-insert SHAPE HOLE-ESTIMATE [#:vision-error (MM DEG)]): the paper's oriented insertion of the peg

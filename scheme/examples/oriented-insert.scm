@@ -30,6 +30,7 @@
         (fmt (assq-ref result 'time)) (fmt (assq-ref result 'peak-force)) (fmt (assq-ref result 'depth))
         (fmt (assq-ref result 'tilt)) (fmt (assq-ref result 'yaw)) (fmt (assq-ref result 'lateral)))
 (for-each (lambda (s)
-            (format #t " ~a=~a/~a/~a" (assq-ref s 'stage) (assq-ref s 'reason) (fmt (assq-ref s 'time)) (fmt (assq-ref s 'yaw))))
+            (format #t " ~a=~a/~a/~a/~a" (assq-ref s 'stage) (assq-ref s 'reason) (fmt (assq-ref s 'time)) (fmt (assq-ref s 'yaw))
+                    (length (assq-ref s 'dwells))))
           (assq-ref result 'stages))
 (newline)
