@@ -18,7 +18,6 @@ import sys
 import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-HOLE_CHAMFER = 2.0  # mm, 45 degrees (sim/cell.h)
 TITLES = {"approach": "after the approach", "orient-1": "after orientation, part 1",
           "orient-2": "after orientation, part 2", "insert": "after the insertion"}
 
@@ -36,7 +35,7 @@ def parse(text):
         elif f[0] == "target":
             out["target"] = (float(f[1]), float(f[2]))
             out["direction"] = (float(f[4]), float(f[5]))
-            out["clearance"], out["depth"], out["length"] = float(f[7]), float(f[9]), float(f[11])
+            out["clearance"], out["depth"], out["length"], out["chamfer"] = float(f[7]), float(f[9]), float(f[11]), float(f[13])
         elif f[0] == "estimate":
             out["estimate"] = tuple(map(float, f[1:4]))
         elif f[0] == "stage":
@@ -91,6 +90,22 @@ def line_through_outline(outline, d):
     return lo, hi
 
 
+def grown(outline, c):
+    """The hole's outline: the peg's convex section with every edge moved out by the clearance c."""
+    n, out = len(outline), []
+    for i in range(n):
+        (px, py), (x, y), (nx, ny) = outline[i - 1], outline[i], outline[(i + 1) % n]
+        normals = []
+        for (ax, ay), (bx, by) in (((px, py), (x, y)), ((x, y), (nx, ny))):
+            ex, ey = bx - ax, by - ay
+            length = math.hypot(ex, ey)
+            normals.append((ey / length, -ex / length))  # outward for a counter-clockwise outline
+        mx, my = normals[0][0] + normals[1][0], normals[0][1] + normals[1][1]
+        scale = c * 2 / (mx * mx + my * my)  # the vertex moves so both edges move out by c
+        out.append((x + mx * scale, y + my * scale))
+    return out
+
+
 def closed(points):
     return "\n".join(f"{x:.4f} {y:.4f}" for x, y in list(points) + [points[0]]) + "\n"
 
@@ -111,15 +126,15 @@ def draw(data, stage, previous, png, tmp):
             f.write(text)
         files[name] = path
 
-    put("hole", closed(outline))
+    put("hole", closed(grown(outline, data["clearance"])))
     put("estimate", closed(estimate))
     put("tip", closed(tip))
     put("top", closed(top))
     put("target", f"{target[0]:.4f} {target[1]:.4f}\n")
     # Side view: s along d through the hole's centre, z down into the hole.
     along = lambda q: q[0] * d[0] + q[1] * d[1]
-    lo, hi = line_through_outline(outline, d)
-    W, D, ch = max(60.0, 1.3 * max(abs(lo), abs(hi)) + 30), data["depth"], HOLE_CHAMFER
+    lo, hi = line_through_outline(grown(outline, data["clearance"]), d)
+    W, D, ch = max(60.0, 1.3 * max(abs(lo), abs(hi)) + 30), data["depth"], data["chamfer"]
     block_left = [(-W, 0), (lo - ch, 0), (lo, ch), (lo, D), (lo, D + 8), (-W, D + 8)]
     block_right = [(hi + ch, 0), (W, 0), (W, D + 8), (hi, D + 8), (hi, D), (hi, ch)]
     bottom = [(lo, D), (hi, D), (hi, D + 8), (lo, D + 8)]

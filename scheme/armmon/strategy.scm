@@ -127,16 +127,20 @@ period. Raises `bad-shape` for a non-convex or degenerate shape or one with no u
         (corner-travel . ,(+ shift e-target 3.0))
         ;; The tip's depth at which the peg's full section is between the hole's walls: past both chamfers, and 0.5 mm.
         (in-line-depth . ,(+ (cell-ref 'hole-chamfer) (cell-ref 'peg-tip-chamfer) 0.5))
-        (allowed-yaw . ,(allowed-yaw (assq-ref info 'outline) clearance))
+        (allowed-yaw . ,(allowed-yaw (assq-ref info 'outline) clearance
+                                     ;; a description's kind: its outline samples curves, not corners
+                                     (and (memq (car (with-input-from-string (assq-ref info 'description) read))
+                                                '(circle ellipse d))
+                                          #t)))
         (outline . ,(assq-ref info 'outline))))))
 
 ;;; --- geometry ---------------------------------------------------------------------------------------------
 
-(define (allowed-yaw outline clearance)
+(define (allowed-yaw outline clearance curved?)
   "The yaw (degrees) the clearance lets the seated peg turn about its centroid: turning by a small angle moves a
 boundary point p with unit normal n into the wall by the angle times |p x n|, p's distance along the boundary's
 tangent from the centroid's foot; the largest such lever bounds the angle. At a corner both edges' normals count;
-where the outline samples a curve (the edges turn by under 15 degrees) the curve's own normal does."
+where the outline samples a curve (CURVED?, and the edges turn by under 15 degrees) the curve's own normal does."
   (let* ((n (length outline))
          (pt (lambda (i) (list-ref outline (modulo i n))))
          (unit (lambda (a b) (let* ((ex (- (vx b) (vx a))) (ey (- (vy b) (vy a))) (len (sqrt (+ (* ex ex) (* ey ey)))))
@@ -147,8 +151,8 @@ where the outline samples a curve (the edges turn by under 15 degrees) the curve
             (if (= i n)
                 worst
                 (let* ((v (pt i)) (t-in (unit (pt (- i 1)) v)) (t-out (unit v (pt (+ i 1))))
-                       (turn (acos (min 1.0 (+ (* (vx t-in) (vx t-out)) (* (vy t-in) (vy t-out))))))
-                       (here (if (< turn (deg->rad 15))
+                       (turn (acos (max -1.0 (min 1.0 (+ (* (vx t-in) (vx t-out)) (* (vy t-in) (vy t-out)))))))
+                       (here (if (and curved? (< turn (deg->rad 15)))
                                  (along v (unit #(0 0) (vector (+ (vx t-in) (vx t-out)) (+ (vy t-in) (vy t-out)))))
                                  (max (along v t-in) (along v t-out)))))
                   (loop (+ i 1) (max worst here)))))))
@@ -196,10 +200,19 @@ where the outline samples a curve (the edges turn by under 15 degrees) the curve
 (define (stage-result name ok completion . extra)
   (apply stage-result/dwells name ok completion '() '() extra))
 
+(define (stopped? c) (and (memq (completion-reason c) '(protective-stop abort)) #t))
+
 (define (stage-result/dwells name ok completion earlier dwells . extra)
   "A stage's result: COMPLETION is the command that ended it; EARLIER the stage's other commands and DWELLS its yaw
 dwells (lists of completions), which count in its peak force and time; `dwells` lists the dwells' reasons."
-  (let ((all (cons completion (append earlier dwells))))
+  (let* ((all (cons completion (append earlier dwells)))
+         ;; A dwell that ended in a protective stop or an abort ends the stage with that reason.
+         (stopped (let find ((ds dwells))
+                    (cond ((null? ds) #f)
+                          ((stopped? (car ds)) (car ds))
+                          (else (find (cdr ds))))))
+         (ok (and ok (not stopped)))
+         (completion (or stopped completion)))
     `((stage . ,name) (ok . ,ok) (reason . ,(completion-reason completion))
       (axis . ,(completion-ref completion 'axis)) (peak-force . ,(apply max (map peak-force all)))
       (time . ,(apply + (map (lambda (c) (or (completion-ref c 'time) 0)) all)))
@@ -270,7 +283,8 @@ travel, back to vertical, keeping a constant force into the corner and into the 
     ;; pressing down, compliant in yaw, until the section is between the walls, as the insertion does on a jam.
     (let settle ((tries 0) (dwells '()))
       (let ((depth (depth-in-estimate hole)))
-        (if (and (eq? (completion-reason c) 'constraint) (< depth in-line) (< tries (plan-ref plan 'unjam-tries)))
+        (if (and (eq? (completion-reason c) 'constraint) (< depth in-line) (< tries (plan-ref plan 'unjam-tries))
+                 (not (and (pair? dwells) (stopped? (car dwells)))))
             (settle (+ tries 1) (cons (unjam plan (- in-line depth)) dwells))
             (stage-result/dwells 'orient-2 (eq? (completion-reason c) 'constraint) c '() (reverse dwells)
                                  (cons 'allowed-yaw (plan-ref plan 'allowed-yaw))))))))
@@ -306,7 +320,7 @@ compliant in yaw (`unjam`), and go on down, at most `unjam-tries` times."
                           #:timeout (+ 10 (* 2 (/ (+ depth 10) v)))))))
     (let loop ((c (down)) (tries 0) (descents '()) (dwells '()))
       (if (and (eq? (completion-reason c) 'force) (< tries (plan-ref plan 'unjam-tries))
-               (< (depth-in-estimate hole) (- depth 1)))
+               (< (depth-in-estimate hole) (- depth 1)) (not (and (pair? dwells) (stopped? (car dwells)))))
           (let ((d (unjam plan chamfer)))
             (loop (down) (+ tries 1) (cons c descents) (cons d dwells)))
           (let ((t (peg-in-hole)))

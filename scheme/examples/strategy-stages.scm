@@ -3,7 +3,7 @@
 ;;;   armmon run --peg SHAPE [--timing T] [--seed S] scheme/examples/strategy-stages.scm SHAPE
 ;;; Prints, in mm and in the TRUE hole frame (ground truth; z into the hole):
 ;;;   outline X Y X Y ...        the peg's section (the hole's, less the clearance), counter-clockwise
-;;;   target X Y  direction DX DY  clearance C  depth D  peg-length L
+;;;   target X Y  direction DX DY  clearance C  depth D  peg-length L  hole-chamfer W
 ;;;   estimate X Y YAW           where the vision system put the hole (its error)
 ;;;   stage NAME REASON OK T  X Y Z  R00 R01 R02 R10 R11 R12 R20 R21 R22   the peg's tip frame after the stage
 (use-modules (armmon strategy) (ice-9 format))
@@ -20,9 +20,10 @@
 (format #t "outline ~a\n"
         (string-join (map (lambda (p) (numbers (v p 0) (v p 1))) (plan-ref plan 'outline)) " "))
 (let ((p (plan-ref plan 'target-point)) (d (plan-ref plan 'direction)))
-  (format #t "target ~a direction ~a clearance ~a depth ~a peg-length 80\n"
+  (format #t "target ~a direction ~a clearance ~a depth ~a peg-length ~a hole-chamfer ~a\n"
           (numbers (v p 0) (v p 1)) (numbers (v d 0) (v d 1))
-          (numbers (plan-ref plan 'clearance)) (numbers (plan-ref plan 'hole-depth))))
+          (numbers (plan-ref plan 'clearance)) (numbers (plan-ref plan 'hole-depth))
+          (numbers (assq-ref (cell-info) 'peg-length)) (numbers (assq-ref (cell-info) 'hole-chamfer))))
 (let* ((E (pose* (pose-inverse (hole-pose)) hole)) (xyz (pose-position E)))
   (format #t "estimate ~a\n" (numbers (v xyz 0) (v xyz 1) (vector-ref (pose-angles E) 2))))
 

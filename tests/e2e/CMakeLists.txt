@@ -69,3 +69,8 @@ add_test(NAME cli/plot COMMAND ${CMAKE_COMMAND} -DARMMON=${ARMMON} -DOUT=${CMAKE
          -P ${CMAKE_CURRENT_SOURCE_DIR}/plot.cmake)
 set_tests_properties(cli/plot PROPERTIES LABELS sim)
 include(${CMAKE_CURRENT_SOURCE_DIR}/insert.cmake OPTIONAL)
+
+# docs/scheme-api.md is generated from the docstrings: it must say what the primitives say now.
+add_test(NAME docs/scheme-api-current COMMAND sh -c
+         "${ARMMON} run ${CMAKE_SOURCE_DIR}/tools/scheme-api.scm | diff -u ${CMAKE_SOURCE_DIR}/docs/scheme-api.md - && echo current")
+set_tests_properties(docs/scheme-api-current PROPERTIES LABELS quick PASS_REGULAR_EXPRESSION "current" TIMEOUT 60)

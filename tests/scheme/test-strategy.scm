@@ -38,7 +38,8 @@
     (sqrt (+ (expt (- (vref tp 0) (vref p 0)) 2) (expt (- (vref tp 1) (vref p 1)) 2)))))
 (define distance-after-approach (corner-distance))
 (let ((tp (target-point-in-hole plan)))
-  (check-equal "approach: stopped on contact" 'force (assq-ref a 'reason))
+  (check-true (format #f "approach: stopped on contact, or slid down the chamfer to its goal (~a)" (assq-ref a 'reason))
+              (and (assq-ref a 'ok) (memq (assq-ref a 'reason) '(force reached)) #t))
   (check-true "approach: the target point is inside the hole" (assq-ref a 'target-in-hole))
   (check-true (format #f "approach: the target point dipped below the top face (~,2f mm)" (vref tp 2)) (> (vref tp 2) 0.5)))
 
@@ -51,7 +52,9 @@
   (check-equal "orient-1: along the travel" 0 (assq-ref o1 'axis))
   (check-true (format #f "orient-1: target point closer to its corner (~,2f mm, was ~,2f)" d distance-after-approach)
               (< d distance-after-approach))
-  (check-true (format #f "orient-1: yaw within the vision bound (~,2f deg)" (assq-ref o1 'yaw)) (< (abs (assq-ref o1 'yaw)) 5)))
+  ;; Measured (docs/results.md): part 1 may turn the peg by up to about a degree either way.
+  (check-true (format #f "orient-1: yaw within 1.5 deg of the approach's (~,2f, was ~,2f deg)" (assq-ref o1 'yaw) (assq-ref a 'yaw))
+              (< (abs (assq-ref o1 'yaw)) (+ (abs (assq-ref a 'yaw)) 1.5))))
 
 ;; Orientation, part 2: upright, and tilt and yaw within what the clearance allows.
 (define o2 (rotate-upright plan hole))
