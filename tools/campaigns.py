@@ -163,7 +163,8 @@ def report(args):
         n = sum(d["trials"] for d, cc, _ in rows if cc == c)
         k = sum(d["inserted"] for d, cc, _ in rows if cc == c)
         lines.append(f"| **all** | {c if c != 'default' else '0.25 (default)'} | {n} | {k} | {100.0 * k / n:.1f}% | | | | | |")
-    lines += ["", "![Success rate per shape and clearance](figures/insert-rates.png)", ""]
+    lines += ["", "![Success rate per shape and clearance](figures/insert-rates.png)", "",
+              "![Peak force and time per trial](figures/insert-spread.png)", ""]
     lines += yaw_by_stage(rows)
     short = [(d, c) for d, c, _ in rows if d["inserted"] < d["trials"]]
     if short:
@@ -218,6 +219,38 @@ def report(args):
                   "set title 'Oriented insertions, vision error 6.35 mm / 5 deg (paper and ideal timing)'; "
                   f"plot '{datfile}' using 1:3:xtic(2) with boxes notitle, 99 with lines dt 2 title '99%'")
         subprocess.run(["gnuplot", "-e", script])
+    spread_plot(args, rows, os.path.join(figures, "insert-spread.png"))
+
+
+def quartiles(values):
+    v = sorted(values)
+    at = lambda q: v[min(len(v) - 1, int(round(q * (len(v) - 1))))]
+    return at(0), at(0.25), at(0.5), at(0.75), at(1)
+
+
+def spread_plot(args, rows, png):
+    """Peak force and strategy time per campaign, paper timing: min, quartiles, max (candlesticks)."""
+    path = os.path.join(args.out, "spread.dat")
+    with open(path, "w") as f:
+        for i, (data, clearance, _) in enumerate(rows):
+            runs = [x for r in data["results"] for x in r["runs"] if x.get("timing") == "paper" and x.get("ran")]
+            peaks = [float(x["peak_force_N"]) for x in runs if x.get("peak_force_N") not in (None, "")]
+            times = [float(x["time_s"]) for x in runs if x.get("time_s") not in (None, "")]
+            if not peaks or not times:
+                continue
+            label = f"{data['peg']}/{'0.25' if clearance == 'default' else clearance}"
+            f.write(f'{i} "{label}" ' + " ".join(f"{v:.3f}" for v in quartiles(peaks) + quartiles(times)) + "\n")
+    script = (f"set terminal pngcairo size 1000,640; set output '{png}'; set multiplot layout 2,1; "
+              f"set xrange [-0.7:{len(rows) - 0.3}]; "
+              "set style fill solid 0.4; set boxwidth 0.5; set grid y; set xtics rotate by -45 font ',9'; "
+              "set title 'Per trial, paper timing: min, quartiles, median and max'; "
+              "set ylabel 'peak force (N)'; "
+              f"plot '{path}' using 1:4:3:7:6:xtic(2) notitle with candlesticks whiskerbars 0.5, "
+              f"'' using 1:5:5:5:5 notitle with candlesticks lt -1; "
+              "set title ''; set ylabel 'strategy time (s)'; "
+              f"plot '{path}' using 1:9:8:12:11:xtic(2) notitle with candlesticks whiskerbars 0.5, "
+              f"'' using 1:10:10:10:10 notitle with candlesticks lt -1; unset multiplot")
+    subprocess.run(["gnuplot", "-e", script])
 
 
 def main():
