@@ -147,7 +147,9 @@ def report(args):
              "own seeded vision error (6.35 mm, 5 degrees), once under `paper` and once under `ideal` timing; it counts as "
              "inserted only if both runs seat the peg within 1 mm of the bottom with a tilt under 1 degree, no protective "
              "stop and no stage ending on a timeout. Time and peak force are the paper-timing runs' (strategy time from "
-             "the first move over the estimate; peak: the largest force the monitor saw in any stage).", "",
+             "the first move over the estimate; peak: over the stages, the root-sum-square of the largest |fx|, |fy| and "
+             "|fz| samples the monitor saw in a stage, an upper bound on the largest force: the three may come at "
+             "different times). The same vision error is drawn for a trial under both timings.", "",
              "| shape | clearance (mm) | trials | inserted | rate | median time (s) | worst time (s) | median peak (N) | worst peak (N) | failures (stage, timing) |",
              "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     dat = []
