@@ -31,11 +31,10 @@
 (define k-tilt 1.0e6)        ; about the section's axes
 
 ;; The strategy's own margins (mm): how far past the vision error the target point must be inside the hole,
-;; how deep the target point dips into the hole in the approach (past the hole's 2 mm chamfer), and the
-;; clearance below which a 1 degree tilt cannot be resolved from the contact geometry.
+;; how deep the target point dips into the hole in the approach (past the hole's chamfer, from cell-info), and
+;; the clearance below which a 1 degree tilt cannot be resolved from the contact geometry.
 (define inside-margin 1.5)
 (define dip-depth 4.0)
-(define chamfer 2.0)
 (define minimum-clearance 0.02)
 
 (define (plan-ref plan key)
@@ -80,6 +79,7 @@ period. Raises `bad-shape` for a non-convex or degenerate shape or one with no u
                        (list e-pos e-yaw (round shift)) #f)))
            ;; Tilt: the target point dips dip-depth below the top face when the tip rests on the rim about
            ;; r-target behind it (the rim crosses the peg's outline near its centroid).
+           (chamfer (cell-ref 'hole-chamfer))
            (tilt (rad->deg (atan (+ dip-depth chamfer) (max r-target 10))))
            ;; Gains: a dashpot loop x' = gain*K*(x0 - x) with a delay settles without overshoot for
            ;; gain*K*delay < 1; take half of that bound on every pressed axis.
@@ -126,7 +126,8 @@ period. Raises `bad-shape` for a non-convex or degenerate shape or one with no u
         (press-unjam . ,press-unjam) (dwell-time . ,dwell-time) (unjam-tries . ,unjam-tries)
         (corner-travel . ,(+ shift e-target 3.0))
         ;; The tip's depth at which the peg's full section is between the hole's walls: past both chamfers, and 0.5 mm.
-        (in-line-depth . ,(+ (cell-ref 'hole-chamfer) (cell-ref 'peg-tip-chamfer) 0.5))
+        (hole-chamfer . ,chamfer)
+        (in-line-depth . ,(+ chamfer (cell-ref 'peg-tip-chamfer) 0.5))
         (allowed-yaw . ,(allowed-yaw (assq-ref info 'outline) clearance
                                      ;; a description's kind: its outline samples curves, not corners
                                      (and (memq (car (with-input-from-string (assq-ref info 'description) read))
@@ -237,7 +238,7 @@ tilt it so the target point leads, and come down in a guarded move until contact
   (move-straight (pose* hole (approach-pose-in-h plan 1)))
   (zero-sensor!)
   (set-speed! (plan-ref plan 'v-approach))
-  (let* ((goal (pose* hole (approach-pose-in-h plan (- (+ dip-depth chamfer 3)))))
+  (let* ((goal (pose* hole (approach-pose-in-h plan (- (+ dip-depth (plan-ref plan 'hole-chamfer) 3)))))
          (f (plan-ref plan 'contact-force))
          (c (guarded-move goal (vector f f f 0 0 0) #:timeout 60))
          (tp (target-point-in-hole plan))
@@ -321,7 +322,7 @@ compliant in yaw (`unjam`), and go on down, at most `unjam-tries` times."
     (let loop ((c (down)) (tries 0) (descents '()) (dwells '()))
       (if (and (eq? (completion-reason c) 'force) (< tries (plan-ref plan 'unjam-tries))
                (< (depth-in-estimate hole) (- depth 1)) (not (and (pair? dwells) (stopped? (car dwells)))))
-          (let ((d (unjam plan chamfer)))
+          (let ((d (unjam plan (plan-ref plan 'hole-chamfer))))
             (loop (down) (+ tries 1) (cons c descents) (cons d dwells)))
           (let ((t (peg-in-hole)))
             (stage-result/dwells 'insert (and (eq? (completion-reason c) 'force)
