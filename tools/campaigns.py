@@ -20,6 +20,7 @@ import argparse
 import glob
 import json
 import os
+import shlex
 import shutil
 import subprocess
 import sys
@@ -79,11 +80,15 @@ def failure_trace(args, data, clearance, rerun=True):
             trace_dir = os.path.dirname(kept)
         else:
             os.makedirs(trace_dir, exist_ok=True)
-            cmd = [args.armmon, "insert", "--peg", data["peg"], "--trials", str(data["trials"]), "--seed",
-                   str(data["seed"]), "--only", str(r["trial"]), "--timing", bad["timing"], "--trace-dir", trace_dir,
-                   "--vision-error", f"{data.get('vision_error_mm', 6.35)},{data.get('vision_error_deg', 5)}"]
-            if clearance != "default":
-                cmd += ["--clearance", clearance]
+            if "path" in data:  # the campaign's own settings, then the one trial and timing, with its trace
+                cmd = [args.armmon] + shlex.split(rerun_command(args.armmon, data["path"]))[1:]
+            else:  # an older JSON summary: only what it recorded
+                cmd = [args.armmon, "insert", "--peg", data["peg"], "--trials", str(data["trials"]), "--seed",
+                       str(data["seed"]), "--vision-error",
+                       f"{data.get('vision_error_mm', 6.35)},{data.get('vision_error_deg', 5)}"]
+                if clearance != "default":
+                    cmd += ["--clearance", clearance]
+            cmd += ["--only", str(r["trial"]), "--timing", bad["timing"], "--trace-dir", trace_dir]
             subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         csv = os.path.join(trace_dir, f"trial-{r['trial']}-{bad['timing']}.csv")
         if os.path.exists(csv):
@@ -233,7 +238,7 @@ def report(args):
              "(strategy time from the first move, searches and retries included; peak: over the stages, the "
              "root-sum-square of the largest |fx|, |fy| and |fz| samples the monitor saw in a stage, an upper bound on "
              "the largest force: the three may come at different times).", "",
-             ] + provenance(rows) + [
+             ] + provenance(args, rows) + [
              "| shape | clearance (mm) | trials | inserted | rate (Wilson 95 % interval) | false successes / false alarms | median time (s) | worst time (s) | median peak (N) | worst peak (N) | failures (stage, timing) |",
              "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     dat = []
@@ -310,7 +315,17 @@ def report(args):
     spread_plot(args, rows, os.path.join(figures, "insert-spread.png"))
 
 
-def provenance(rows):
+def rerun_command(armmon, path):
+    """The `armmon insert` command that re-runs the campaign file PATH, as armmon itself spells it from the file's
+    header (`armmon campaign rerun`): one definition of a campaign's settings, in campaign_format.cc."""
+    proc = subprocess.run([armmon, "campaign", "rerun", path], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                          text=True)
+    if proc.returncode != 0:
+        raise SystemExit(f"campaigns: {proc.stderr.strip()}")
+    return proc.stdout.strip()
+
+
+def provenance(args, rows):
     """Where the table comes from: each campaign's build (commit), seed and command, from its per-trial file's header."""
     if not rows:
         return []
@@ -322,26 +337,8 @@ def provenance(rows):
         if not h:
             out.append(f"- {data['peg']}, clearance {clearance}: an older JSON summary without its per-trial file")
             continue
-        c = h["campaign"]
-        cmd = f"armmon insert --peg {c['peg']} --trials {c['trials']} --seed {c['seed']}"
-        if sorted(c["timings"]) != ["ideal", "paper"]:
-            cmd += f" --timing {c['timings'][0]}"
-        if c.get("clearance_mm") is not None:
-            cmd += f" --clearance {c['clearance_mm']}"
-        if [c["vision_error_mm"], c["vision_error_deg"]] != [6.35, 5]:
-            cmd += f" --vision-error {c['vision_error_mm']},{c['vision_error_deg']}"
-        if c.get("perturb", "none") != "none":
-            cmd += f" --perturb {c['perturb']}"
-        if c.get("vision_model", "uniform") != "uniform":
-            cmd += f" --vision-model {c['vision_model']}"
-        if "assumed_error_mm" in c and [c["assumed_error_mm"], c["assumed_error_deg"]] != [6.35, 5]:
-            cmd += f" --assumed-error {c['assumed_error_mm']},{c['assumed_error_deg']}"
-        for key, default in (("start", "home"), ("block", "drawn")):
-            if key in c and c[key] != default:
-                cmd += f" --{key} {c[key]}"
-        if "version" in h and h["version"] == 1:
-            cmd += " --start over-hole --block fixed"
-        out.append(f"- `{os.path.basename(data['path'])}`: seed {c['seed']}, `{cmd}`")
+        out.append(f"- `{os.path.basename(data['path'])}`: seed {h['campaign']['seed']}, "
+                   f"`{rerun_command(args.armmon, data['path'])}`")
     return out + [""]
 
 

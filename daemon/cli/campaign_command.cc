@@ -21,13 +21,16 @@ const char* kCampaignUsage =
     "usage: armmon campaign merge FILE... [-o OUT] [--json SUMMARY]\n"
     "       armmon campaign summary FILE [--json SUMMARY]\n"
     "       armmon campaign compare A B\n"
+    "       armmon campaign rerun FILE [--results OUT]\n"
     "  merge joins the per-trial files of shards 1..N of one campaign (armmon insert --shard K/N --results FILE)\n"
     "  into the file one unsharded run writes, the same bytes apart from the host and the runs' wall_s; it refuses\n"
     "  files of different campaigns or builds, duplicated, missing or incomplete shards (exit 2, one line). It\n"
     "  writes OUT (default standard output) and, given -o, prints the campaign's summary line.\n"
     "  summary prints a campaign file's summary line (as armmon insert does) and can write the --json summary.\n"
     "  compare exits 0 when two campaign files hold the same result apart from host and wall_s, else 1 and the\n"
-    "  first line that differs.";
+    "  first line that differs.\n"
+    "  rerun prints the armmon insert command that re-runs the campaign (or the shard) a file holds, every setting\n"
+    "  of its header spelled out; with --results, the command writes its per-trial file to OUT.";
 
 struct Refused {
   std::string message;
@@ -117,6 +120,24 @@ int compare(const std::vector<std::string>& args) {
   return 1;
 }
 
+int rerun(const std::vector<std::string>& args) {
+  std::string file, results;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    if (args[i] == "--results") {
+      if (i + 1 >= args.size()) throw Refused{"--results: missing value"};
+      results = args[++i];
+    } else if (file.empty() && (args[i].empty() || args[i][0] != '-')) {
+      file = args[i];
+    } else {
+      throw Refused{"campaign rerun: unexpected argument " + args[i]};
+    }
+  }
+  if (file.empty()) throw Refused{"campaign rerun: which file?"};
+  const CampaignFile f = campaign::read_campaign(file);
+  std::printf("%s\n", campaign::rerun_command(f.header, f.shard, results).c_str());
+  return 0;
+}
+
 }  // namespace
 
 int run_campaign(const std::vector<std::string>& args) {
@@ -140,7 +161,8 @@ int run_campaign(const std::vector<std::string>& args) {
     if (sub == "merge") return merge(rest);
     if (sub == "summary") return summary(rest);
     if (sub == "compare") return compare(rest);
-    throw Refused{"campaign: unknown command '" + sub + "' (merge, summary or compare)"};
+    if (sub == "rerun") return rerun(rest);
+    throw Refused{"campaign: unknown command '" + sub + "' (merge, summary, compare or rerun)"};
   } catch (const Refused& r) {
     std::fprintf(stderr, "armmon: %s\n", r.message.c_str());
   } catch (const CampaignError& e) {

@@ -2,6 +2,8 @@
 #include "daemon/cli/command_line.h"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdlib>
 #include <cstdio>
 
 namespace armmon::daemon {
@@ -48,6 +50,25 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
   return row[b.size()];
 }
 }  // namespace
+
+double number_value(const std::string& option, const std::string& text) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !std::isfinite(v)) {
+    throw UsageError{option + ": expected a number, got '" + text + "'"};
+  }
+  return v;
+}
+
+std::pair<std::string, std::string> mm_deg_value(const std::string& option, const std::string& text) {
+  const auto comma = text.find(',');
+  if (comma == std::string::npos) throw UsageError{option + ": expected MM,DEG, e.g. 6.35,5"};
+  std::pair<std::string, std::string> parts{text.substr(0, comma), text.substr(comma + 1)};
+  if (number_value(option, parts.first) < 0 || number_value(option, parts.second) < 0) {
+    throw UsageError{option + ": must not be negative"};
+  }
+  return parts;
+}
 
 std::string did_you_mean(const std::string& option, const std::vector<std::string>& known) {
   const std::string name = option.substr(0, option.find('='));

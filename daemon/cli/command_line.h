@@ -5,6 +5,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace armmon::daemon {
@@ -20,6 +21,20 @@ std::string did_you_mean(const std::string& option, const std::vector<std::strin
 
 /// Prints "armmon COMMAND: MESSAGE (armmon COMMAND --help)" on stderr and returns 2.
 int usage_error(const std::string& command, const std::string& message);
+
+/// A command line that cannot be run: MESSAGE is the whole line ("--seed: expected ..."). exit_status 2: the
+/// command line itself is wrong; 1: a value in it is (a bad shape, a negative clearance).
+struct UsageError {
+  std::string message;
+  int exit_status = 2;
+};
+
+/// TEXT as a finite number; else throws UsageError "OPTION: expected a number, got 'TEXT'".
+double number_value(const std::string& option, const std::string& text);
+
+/// An MM,DEG option's value ("6.35,5": both finite and non-negative) as its two texts, kept as written so a
+/// campaign can hand them on to its children verbatim; else throws UsageError.
+std::pair<std::string, std::string> mm_deg_value(const std::string& option, const std::string& text);
 
 /// The program's version, as CMake's project() says it.
 const char* armmon_version();

@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "daemon/cli/campaign_format.h"
+#include "daemon/cli/command_line.h"
 #include "daemon/control/shape_syntax.h"
 #include "daemon/control/timing_options.h"
 #include "sim/rng.h"
@@ -61,10 +62,6 @@ const char* kInsertUsage =
     "  --alter-period, --sensor-period, --sensor-delay (ms) are laid over every timing run (docs/timing.md).\n"
     "  Defaults: --trials 10 --seed 1 --jobs 1 --vision-error 6.35,5 --assumed-error 6.35,5 --vision-model uniform\n"
     "  --perturb none --start home --block drawn --timing both; --clearance: the cell's.";
-
-struct Usage {
-  std::string message;
-};
 
 struct Run {  // one child: one trial under one timing
   std::string timing;
@@ -155,19 +152,14 @@ std::string script_path() {
   return std::string(overridden && *overridden ? overridden : ARMMON_SCHEME_DIR) + "/examples/oriented-insert.scm";
 }
 
-double number_option(const std::string& option, const std::string& text) {
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || !std::isfinite(v)) throw Usage{option + ": expected a number, got '" + text + "'"};
-  return v;
-}
+double number_option(const std::string& option, const std::string& text) { return number_value(option, text); }
 
 long integer_option(const std::string& option, const std::string& text, long low, long high) {
   char* end = nullptr;
   errno = 0;
   const long v = std::strtol(text.c_str(), &end, 10);
   if (text.empty() || *end != '\0' || errno != 0 || v < low || v > high) {
-    throw Usage{option + ": expected an integer from " + std::to_string(low) + " to " + std::to_string(high) +
+    throw UsageError{option + ": expected an integer from " + std::to_string(low) + " to " + std::to_string(high) +
                 ", got '" + text + "'"};
   }
   return v;
@@ -178,51 +170,46 @@ Options parse(const std::vector<std::string>& args) {
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     auto value = [&]() -> std::string {
-      if (i + 1 >= args.size()) throw Usage{a + ": missing value"};
+      if (i + 1 >= args.size()) throw UsageError{a + ": missing value"};
       return args[++i];
     };
     if (a == "--peg") {
       o.peg = value();
     } else if (a == "--clearance") {
       o.clearance = value();
-      if (number_option(a, o.clearance) < 0) throw Usage{"--clearance: must not be negative"};
+      if (number_option(a, o.clearance) < 0) throw UsageError{"--clearance: must not be negative"};
     } else if (a == "--contact") {
       o.contact = value();
-      if (o.contact != "hull" && o.contact != "exact") throw Usage{"--contact: expected hull or exact"};
+      if (o.contact != "hull" && o.contact != "exact") throw UsageError{"--contact: expected hull or exact"};
     } else if (a == "--trials") {
       o.trials = static_cast<int>(integer_option(a, value(), 1, 100000));
     } else if (a == "--seed") {
       const std::string text = value();
       char* end = nullptr;
       o.seed = std::strtoull(text.c_str(), &end, 10);
-      if (text.empty() || *end != '\0' || text[0] == '-') throw Usage{"--seed: expected a non-negative integer"};
+      if (text.empty() || *end != '\0' || text[0] == '-') throw UsageError{"--seed: expected a non-negative integer"};
     } else if (a == "--jobs") {
       o.jobs = static_cast<int>(integer_option(a, value(), 1, 64));
     } else if (a == "--vision-error" || a == "--assumed-error") {
-      const std::string text = value();
-      const auto comma = text.find(',');
-      if (comma == std::string::npos) throw Usage{a + ": expected MM,DEG, e.g. 6.35,5"};
-      std::string& mm = a == "--vision-error" ? o.vision_mm : o.assumed_mm;
-      std::string& deg = a == "--vision-error" ? o.vision_deg : o.assumed_deg;
-      mm = text.substr(0, comma);
-      deg = text.substr(comma + 1);
-      if (number_option(a, mm) < 0 || number_option(a, deg) < 0) throw Usage{a + ": must not be negative"};
+      auto [mm, deg] = mm_deg_value(a, value());
+      (a == "--vision-error" ? o.vision_mm : o.assumed_mm) = mm;
+      (a == "--vision-error" ? o.vision_deg : o.assumed_deg) = deg;
     } else if (a == "--vision-model") {
       o.vision_model = value();
       if (o.vision_model != "uniform" && o.vision_model != "gaussian") {
-        throw Usage{"--vision-model: expected uniform or gaussian"};
+        throw UsageError{"--vision-model: expected uniform or gaussian"};
       }
     } else if (a == "--perturb") {
       o.perturb = value();
       if (o.perturb != "none" && o.perturb != "nominal" && o.perturb != "wide") {
-        throw Usage{"--perturb: expected none, nominal or wide"};
+        throw UsageError{"--perturb: expected none, nominal or wide"};
       }
     } else if (a == "--start") {
       o.start = value();
-      if (o.start != "home" && o.start != "over-hole") throw Usage{"--start: expected home or over-hole"};
+      if (o.start != "home" && o.start != "over-hole") throw UsageError{"--start: expected home or over-hole"};
     } else if (a == "--block") {
       o.block = value();
-      if (o.block != "drawn" && o.block != "fixed") throw Usage{"--block: expected drawn or fixed"};
+      if (o.block != "drawn" && o.block != "fixed") throw UsageError{"--block: expected drawn or fixed"};
     } else if (a == "--timing") {
       const std::string t = value();
       o.timings.clear();
@@ -235,7 +222,7 @@ Options parse(const std::vector<std::string>& args) {
         } else if (timing_by_name(name)) {
           o.timings.push_back(name);
         } else {
-          throw Usage{"--timing: expected paper, ideal, modern, both or a comma-separated list, got '" + t + "'"};
+          throw UsageError{"--timing: expected paper, ideal, modern, both or a comma-separated list, got '" + t + "'"};
         }
         from = comma + 1;
       }
@@ -244,7 +231,7 @@ Options parse(const std::vector<std::string>& args) {
       try {
         parse_timing_ms(a, text);
       } catch (const std::invalid_argument& e) {
-        throw Usage{e.what()};
+        throw UsageError{e.what()};
       }
       o.timing_settings.emplace_back(a, normalised(text));
     } else if (a == "--json") {
@@ -257,22 +244,22 @@ Options parse(const std::vector<std::string>& args) {
       try {
         o.shard = campaign::parse_shard(value());
       } catch (const std::invalid_argument& e) {
-        throw Usage{"--shard: " + std::string(e.what())};
+        throw UsageError{"--shard: " + std::string(e.what())};
       }
       o.sharded = true;
     } else if (a == "--results") {
       o.results = value();
-      if (o.results.empty()) throw Usage{"--results: expected a file name"};
+      if (o.results.empty()) throw UsageError{"--results: expected a file name"};
     } else if (a == "--keep-traces") {
       const std::string k = value();
       if (k == "all") o.keep_passed_traces = true;
       else if (k == "failed") o.keep_passed_traces = false;
-      else throw Usage{"--keep-traces: expected all or failed, got '" + k + "'"};
+      else throw UsageError{"--keep-traces: expected all or failed, got '" + k + "'"};
     } else {
-      throw Usage{"insert: unknown option or argument '" + a + "'"};
+      throw UsageError{"insert: unknown option or argument '" + a + "'"};
     }
   }
-  if (o.peg.empty()) throw Usage{"insert: which peg? (--peg SHAPE)"};
+  if (o.peg.empty()) throw UsageError{"insert: which peg? (--peg SHAPE)"};
   for (const std::string& name : o.timings) {  // every profile with the free settings must run
     TimingOverrides overrides;
     for (const auto& [option, text] : o.timing_settings) {
@@ -281,12 +268,12 @@ Options parse(const std::vector<std::string>& args) {
           parse_timing_ms(option, text);
     }
     if (const std::string error = timing_error(with_overrides(*timing_by_name(name), overrides)); !error.empty()) {
-      throw Usage{error + " (timing " + name + ")"};
+      throw UsageError{error + " (timing " + name + ")"};
     }
   }
-  if (o.only >= 0 && o.sharded) throw Usage{"--only and --shard: choose one (--only re-runs one trial)"};
+  if (o.only >= 0 && o.sharded) throw UsageError{"--only and --shard: choose one (--only re-runs one trial)"};
   if (o.only >= 0 && !o.results.empty()) {
-    throw Usage{"--only and --results: a re-run of one trial writes no campaign file (use --shard or nothing)"};
+    throw UsageError{"--only and --results: a re-run of one trial writes no campaign file (use --shard or nothing)"};
   }
   if (!o.clearance.empty()) o.clearance = normalised(o.clearance);
   o.vision_mm = normalised(o.vision_mm);
@@ -581,7 +568,7 @@ Options parse_checked(const std::vector<std::string>& args) {
   try {
     sim::target_point(sim::Section::make(parse_shape(o.peg)));
   } catch (const std::exception& e) {
-    throw Usage{std::string("--peg: ") + e.what()};
+    throw UsageError{std::string("--peg: ") + e.what()};
   }
   return o;
 }
@@ -678,7 +665,7 @@ int run_insert(const std::vector<std::string>& args) {
   Options o;
   try {
     o = parse_checked(args);
-  } catch (const Usage& u) {
+  } catch (const UsageError& u) {
     std::fprintf(stderr, "armmon: %s (armmon insert --help for usage)\n", u.message.c_str());
     return 2;
   }

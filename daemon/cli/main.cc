@@ -95,18 +95,7 @@ std::vector<std::string> with(std::vector<std::string> a, const std::vector<std:
   return a;
 }
 
-// exit_status 2: the command line itself is wrong; 1: a value in it is (a bad shape, a negative clearance).
-struct UsageError {
-  std::string message;
-  int exit_status = 2;
-};
-
-double parse_number(const std::string& option, const char* text) {
-  char* end = nullptr;
-  const double v = std::strtod(text, &end);
-  if (end == text || *end != '\0' || !std::isfinite(v)) throw UsageError{option + ": expected a number, got '" + text + "'"};
-  return v;
-}
+double parse_number(const std::string& option, const char* text) { return number_value(option, text); }
 
 // Parses the cell options it knows from args, leaving the rest (positional) in order.
 std::vector<std::string> parse_cell_options(const std::vector<std::string>& args, ShellOptions& options, bool stop_at_positional) {
@@ -175,14 +164,9 @@ std::vector<std::string> parse_cell_options(const std::vector<std::string>& args
       if (!sim::parse_block_placement(value(), &options.robot.cell.block))
         throw UsageError{"--block: expected fixed or drawn"};
     } else if (a == "--vision-error") {
-      const std::string text = value();
-      const auto comma = text.find(',');
-      if (comma == std::string::npos) throw UsageError{"--vision-error: expected MM,DEG, e.g. 6.35,5"};
-      const double mm = parse_number(a, text.substr(0, comma).c_str());
-      const double deg = parse_number(a, text.substr(comma + 1).c_str());
-      if (mm < 0 || deg < 0) throw UsageError{"--vision-error: must not be negative"};
-      options.robot.cell.vision.position_error_radius = from_mm(mm);
-      options.robot.cell.vision.yaw_error = from_deg(deg);
+      const auto [mm, deg] = mm_deg_value(a, value());
+      options.robot.cell.vision.position_error_radius = from_mm(number_value(a, mm));
+      options.robot.cell.vision.yaw_error = from_deg(number_value(a, deg));
     } else if (a == "--vision-model") {
       if (!sim::parse_vision_error_model(value(), &options.robot.cell.vision.model))
         throw UsageError{"--vision-model: expected uniform or gaussian"};

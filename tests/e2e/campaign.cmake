@@ -9,7 +9,7 @@ foreach(case options:quick refusals:quick sweepfile:quick shards:sim parallel:si
   add_test(NAME campaign/${what} COMMAND python3 ${CAMPAIGN_TEST} ${what} ${ARMMON}
            ${CMAKE_CURRENT_BINARY_DIR}/campaign-${what})
   set_tests_properties(campaign/${what} PROPERTIES LABELS ${label} PASS_REGULAR_EXPRESSION "(^|\n)ok\n"
-                       FAIL_REGULAR_EXPRESSION "FAIL:" TIMEOUT 300)
+                       FAIL_REGULAR_EXPRESSION "FAIL:" TIMEOUT 600)
 endforeach()
 # A real single-node Slurm (munged, slurmctld, slurmd started by the test as root): a sweep as a job array and its
 # dependent merge job, checked against the local run. Skipped only when not root.

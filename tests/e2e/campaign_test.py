@@ -155,6 +155,15 @@ def test_shards(armmon, d):
         if stripped(merged) != stripped(whole):
             fail("merged differs")
         run([armmon, "campaign", "compare", merged, whole], expect=0)
+    # `campaign rerun` spells out the command behind a file: run, it writes the same file again.
+    again = os.path.join(d, "again-3-of-3.jsonl")
+    cmd = run([armmon, "campaign", "rerun", os.path.join(d, "shard-3-of-3.jsonl"), "--results", again],
+              expect=0).stdout.strip()
+    if not cmd.startswith("armmon insert --peg triangle ") or " --shard 3/3 " not in cmd:
+        fail(f"campaign rerun: {cmd}")
+    run(["sh", "-c", f"{armmon} {cmd.split(' ', 1)[1]}"], expect=(0, 1))
+    if not same_bytes_apart_from_wall(again, os.path.join(d, "shard-3-of-3.jsonl")):
+        fail(f"the re-run of shard 3/3 differs:\n{open(again).read()}")
     # A shard that dies (killed after its first trial): the merge names it and prints the command that re-runs it
     # alone; that command's file completes the merge.
     died = os.path.join(d, "died-1-of-2.jsonl")
