@@ -83,7 +83,9 @@ const std::vector<std::string> kCellOptions = {"--peg",   "--clearance", "--dept
                                                "--timing", "--alter-period", "--sensor-period", "--sensor-delay",
                                                "--pace",  "--rt-priority", "--trace",       "--start",        "--block",
                                                "--vision-error", "--vision-model", "--perturb"};
-const std::vector<std::string> kServeOptions = {"--bind", "--port", "--token-file", "--max-clients", "--repl-server",
+const std::vector<std::string> kServeOptions = {"--bind", "--port", "--unix", "--unix-mode", "--max-per-peer",
+                                                "--request-deadline", "--sandbox-budget-mib",
+                                                "--token-file", "--max-clients", "--repl-server",
                                                 "--idle-timeout", "--max-request-bytes", "--request-seconds",
                                                 "--request-mib", "--client-mib", "--client-seconds",
                                                 "--sandbox-stderr", "--scoring", "--worker"};
@@ -288,7 +290,13 @@ int main(int argc, char** argv) {
         std::puts("usage: armmon serve [CELL OPTIONS] [OPTIONS]\n"
                   "  The daemon for TCP clients sending S-expressions (docs/protocol.md).\n"
                   "  --bind ADDR              address to listen on; beyond loopback needs --token-file   [127.0.0.1]\n"
-                  "  --port N                 TCP port; 0 picks a free one and prints it                 [7301]\n"
+                  "  --port N|none            TCP port; 0 picks a free one and prints it; none: no TCP   [7301]\n"
+                  "  --unix PATH              a Unix socket endpoint too, its file's mode the access control [off]\n"
+                  "  --unix-mode MODE         the socket file's permissions (octal, owner rw at least)   [600]\n"
+                  "  --max-per-peer N         connections per uid (Unix socket) or address (TCP)\n"
+                  "                           [16; --max-clients for the loopback address]\n"
+                  "  --request-deadline S     a request must be complete this long after its first byte  [10]\n"
+                  "  --sandbox-budget-mib N   --client-mib summed over live sandboxes  [3/4 of the RAM]\n"
                   "  --token-file F           clients send (auth TOKEN) first, TOKEN read from F         [none]\n"
                   "  --max-clients N          connections at once, 1..1000                               [64]\n"
                   "  --repl-server PORT|PATH  Guile's own REPL server, full Scheme, loopback or a Unix socket [off]\n"
@@ -297,7 +305,7 @@ int main(int argc, char** argv) {
                   "  --request-seconds S      CPU time of one request in a client's sandbox              [2]\n"
                   "  --request-mib N          memory one request may allocate, MiB                       [256]\n"
                   "  --client-mib N           address space of a client's sandbox process, MiB           [512]\n"
-                  "  --client-seconds S       CPU time of a client's sandbox over the connection's life  [600]\n"
+                  "  --client-seconds S       CPU time of a peer's sandboxes, refilled per hour          [600]\n"
                   "  --sandbox-stderr yes|no  let sandbox processes write to the daemon's stderr (debugging) [no]\n"
                   "  --scoring yes|no         clients' sandboxes get the ground truth ((armmon truth): hole-pose,\n"
                   "                           peg-in-hole), for scoring; without it they never do      [no]\n"

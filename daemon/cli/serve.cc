@@ -149,6 +149,7 @@ void* serve_main(void* data) {
   }
   if (ok) {
     std::printf("listening on %s\n", server->endpoint().c_str());
+    if (job->server.tcp && !job->server.unix_path.empty()) std::printf("listening on unix:%s\n", job->server.unix_path.c_str());
     if (repl) std::printf("repl server on %s\n", job->repl_server.c_str());
     std::fflush(stdout);
     scm_without_guile(run_server, server);
@@ -184,7 +185,24 @@ int run_serve(const std::vector<std::string>& args, const ShellOptions& options)
       if (a == "--bind") {
         s.bind_address = v;
       } else if (a == "--port") {
-        s.port = static_cast<unsigned short>(parse_long(a, v, 0, 65535));
+        s.tcp = v != "none";
+        if (s.tcp) s.port = static_cast<unsigned short>(parse_long(a, v, 0, 65535));
+      } else if (a == "--unix") {
+        if (v.empty()) throw ArgError{"--unix: expected the PATH of a socket"};
+        s.unix_path = v;
+      } else if (a == "--unix-mode") {
+        char* end = nullptr;
+        const long mode = std::strtol(v.c_str(), &end, 8);
+        if (v.empty() || *end != '\0' || mode < 0 || mode > 0777 || (mode & 0600) != 0600) {
+          throw ArgError{"--unix-mode: expected octal permissions with the owner's rw, like 600 or 660, got '" + v + "'"};
+        }
+        s.unix_mode = static_cast<unsigned>(mode);
+      } else if (a == "--max-per-peer") {
+        s.max_per_peer = static_cast<int>(parse_long(a, v, 1, 1000));
+      } else if (a == "--request-deadline") {
+        s.request_deadline = parse_double(a, v, 0.1, 3600);
+      } else if (a == "--sandbox-budget-mib") {
+        s.sandbox_budget_bytes = static_cast<std::size_t>(parse_long(a, v, 64, 1L << 30)) << 20;
       } else if (a == "--token-file") {
         token_file = v;
       } else if (a == "--max-clients") {
@@ -212,7 +230,8 @@ int run_serve(const std::vector<std::string>& args, const ShellOptions& options)
         worker_fd = static_cast<int>(parse_long(a, v, 3, 1023));
       } else {
         throw ArgError{"unknown option " + a +
-                       did_you_mean(a, {"--bind", "--port", "--token-file", "--max-clients", "--repl-server",
+                       did_you_mean(a, {"--bind", "--port", "--unix", "--unix-mode", "--token-file", "--max-clients",
+                                        "--max-per-peer", "--request-deadline", "--sandbox-budget-mib", "--repl-server",
                                         "--idle-timeout", "--max-request-bytes", "--request-seconds", "--request-mib",
                                         "--client-mib", "--client-seconds", "--sandbox-stderr", "--scoring", "--peg",
                                         "--clearance", "--depth", "--seed", "--timing", "--pace", "--trace"})};
@@ -220,7 +239,8 @@ int run_serve(const std::vector<std::string>& args, const ShellOptions& options)
     }
     if (worker_fd >= 0) return run_sandbox_worker(worker_fd, s.sandbox);
     if (!token_file.empty()) s.token = read_token(token_file);
-    if (!is_loopback(s.bind_address) && s.token.empty()) {
+    if (!s.tcp && s.unix_path.empty()) throw ArgError{"--port none: give --unix PATH, or there is no way in"};
+    if (s.tcp && !is_loopback(s.bind_address) && s.token.empty()) {
       throw ArgError{"--bind " + s.bind_address + ": binding beyond loopback needs --token-file (clients send (auth TOKEN) first)"};
     }
     if (!job.repl_server.empty() && job.repl_server.find_first_not_of("0123456789") == std::string::npos) {

@@ -17,6 +17,7 @@ namespace armmon::daemon {
 namespace asio = boost::asio;
 using tcp = asio::ip::tcp;
 using local_stream = asio::local::stream_protocol;
+using stream_socket = asio::generic::stream_protocol::socket;  // a session's socket: TCP or Unix
 using Clock = std::chrono::steady_clock;
 
 inline double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }

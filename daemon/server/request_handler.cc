@@ -69,6 +69,13 @@ RequestHandler::Outcome RequestHandler::handle(const std::string& datum) {
     out.close = true;
     return out;
   }
+  if (!limited_key_.empty()) {
+    const std::string_view head = request->head();
+    if (head != "abort" && head != "status" && head != "ping") {
+      out.text = error_reply(limited_key_, limited_message_);
+      return out;
+    }
+  }
   if (!answer(*request, out.text)) {
     out.evaluate = true;
     out.text = std::string(request->text);
@@ -158,7 +165,11 @@ bool RequestHandler::answer(const SexpNode& r, std::string& reply) {
             std::to_string(server_.hub.dropped() + telemetry_.dropped()) + ") (realtime . " +
             protocol::quote_string(describe(server_.loop.realtime_grant()) +
                    (server_.loop.realtime_dropped() ? "; SCHED_FIFO dropped: the thread ran 2 s without sleeping" : "")) +
-            ") (overruns . " + std::to_string(server_.loop.overruns()) + ")))";
+            ") (overruns . " + std::to_string(server_.loop.overruns()) + ") (sandbox-memory . ((budget-mib . " +
+            std::to_string(server_.memory.budget() >> 20) + ") (reserved-mib . " +
+            std::to_string(server_.memory.reserved() >> 20) + ") (sandboxes . " + std::to_string(server_.memory.live()) +
+            ") (wall . " + protocol::quote_string(server_.memory.wall()) + "))) (emergency-sessions . " +
+            std::to_string(server_.emergency_sessions) + ")))";
   } else {
     return false;
   }

@@ -36,6 +36,11 @@ class RequestHandler {
   RequestHandler(Server::Impl& server, ControlSeat& seat, Heartbeat& heartbeat, TelemetrySubscription& telemetry);
 
   Outcome handle(const std::string& datum);
+  /// An emergency session: every request but (abort), (status) and (ping) answers (error key message).
+  void limit_to_emergency(std::string key, std::string message) {
+    limited_key_ = std::move(key);
+    limited_message_ = std::move(message);
+  }
   /// (ok ALIST): the cell's snapshot, who holds control, the clients, the pace.
   std::string status_reply() const;
 
@@ -49,6 +54,7 @@ class RequestHandler {
   Heartbeat& heartbeat_;
   TelemetrySubscription& telemetry_;
   bool authenticated_;
+  std::string limited_key_, limited_message_;
 };
 
 }  // namespace armmon::daemon

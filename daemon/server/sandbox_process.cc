@@ -74,14 +74,14 @@ void SandboxBudget::request_started(double cpu) {
   robot_wait_ = 0;
 }
 
-void SandboxBudget::request_ended(double cpu) { cpu_used_ += std::max(0.0, cpu - request_cpu_start_); }
+void SandboxBudget::request_ended(double cpu) { peer_.used += std::max(0.0, cpu - request_cpu_start_); }
 
 const char* SandboxBudget::overrun(double cpu, bool in_robot_call) const {
   const double used = cpu - request_cpu_start_;
   double wall = seconds_since(request_wall_start_) - robot_wait_;
   if (in_robot_call) wall -= seconds_since(robot_since_);
   if (used > limits_.request_seconds + 1.0 || wall > 4 * limits_.request_seconds + 10) return "time-limit";
-  if (cpu_used_ + used > limits_.client_seconds + 1.0) return "client-time-limit";
+  if (peer_.used + used > limits_.client_seconds + 1.0) return "client-time-limit";
   return nullptr;
 }
 
@@ -89,6 +89,14 @@ const char* SandboxBudget::overrun(double cpu, bool in_robot_call) const {
 // old one see that they are stale (child != child_).
 struct SandboxProcess::Child {
   explicit Child(asio::io_context& io) : channel(io) {}
+  ~Child() {
+    if (budget) budget->release(reserved);  // after it was reaped (the reaper's handler holds it till then)
+  }
+  Child(const Child&) = delete;
+  Child& operator=(const Child&) = delete;
+  MemoryBudget* budget = nullptr;
+  std::size_t reserved = 0;  // bytes of the sandboxes' memory budget
+  bool retiring = false;     // out of memory: killed once its last reply is out, takes no more requests
   pid_t pid = -1;
   local_stream::socket channel;
   protocol::ChannelDecoder decoder{std::size_t{1} << 20};
@@ -113,12 +121,13 @@ struct SandboxProcess::Child {
   }
 };
 
-SandboxProcess::SandboxProcess(Server::Impl& server, Session& session, ControlSeat& seat)
-    : server_(server), session_(session), seat_(seat), budget_(server.options.sandbox), watchdog_(server.io) {}
+SandboxProcess::SandboxProcess(Server::Impl& server, Session& session, ControlSeat& seat, PeerCpu& peer)
+    : server_(server), session_(session), seat_(seat), budget_(server.options.sandbox, peer), watchdog_(server.io) {}
 
 SandboxProcess::~SandboxProcess() = default;
 
 void SandboxProcess::submit(std::string text, ReplyQueue::Ticket ticket) {
+  queued_bytes_ += text.size();
   jobs_.push_back(Job{next_job_++, std::move(text), std::move(ticket)});
   pump();
 }
@@ -155,15 +164,18 @@ void SandboxProcess::wait_exit() {
 void SandboxProcess::fail_first(std::string reply) {
   Job job = std::move(jobs_.front());
   jobs_.pop_front();
+  queued_bytes_ -= job.text.size();
   session_.reply(job.ticket, std::move(reply));
 }
 
 void SandboxProcess::pump() {
-  if (session_.closed() || in_flight_ || jobs_.empty()) return;
+  // A client that does not read its replies gets no more evaluated: what the daemon holds for it stays bounded.
+  if (session_.closed() || in_flight_ || jobs_.empty() || session_.replies_full()) return;
   if (!child_) spawn();
-  if (!child_ || !child_->ready) return;
+  if (!child_ || !child_->ready || child_->retiring) return;
   in_flight_ = std::move(jobs_.front());
   jobs_.pop_front();
+  queued_bytes_ -= in_flight_->text.size();
   budget_.request_started(child_->cpu_seconds());
   write(protocol::encode_frame(ChannelType::eval, in_flight_->id, in_flight_->text));
   arm_watchdog();
@@ -176,8 +188,10 @@ void SandboxProcess::spawn() {
     fail_first(error_reply("client-time-limit", "this client has used its CPU time; closing the connection"));
     return session_.close_after_flush();
   }
+  if (!reserve_memory()) return;
   int fds[2];
   if (socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, fds) != 0) {
+    server_.memory.release(limits.client_bytes);
     return fail_first(error_reply("server-busy", "could not start a sandbox process"));
   }
   auto fmt = [](double v) {
@@ -230,10 +244,14 @@ void SandboxProcess::spawn() {
   ::close(fds[1]);
   if (rc != 0) {
     ::close(fds[0]);
+    server_.memory.release(limits.client_bytes);
     return fail_first(error_reply("server-busy", "could not start a sandbox process"));
   }
   ++server_.workers_started;
   child_ = std::make_shared<Child>(server_.io);
+  child_->budget = &server_.memory;
+  child_->reserved = limits.client_bytes;
+  server_.memory.adopt(pid);
   child_->pid = pid;
   child_->channel.assign(local_stream(), fds[0]);
   child_->has_cpu_clock = clock_getcpuclockid(pid, &child_->cpu_clock) == 0;
@@ -299,6 +317,7 @@ void SandboxProcess::on_frame(protocol::ChannelFrame frame) {
       watchdog_.cancel();
       Job job = std::move(*in_flight_);
       in_flight_.reset();
+      replace_if_out_of_memory(frame.payload);
       session_.reply(job.ticket, std::move(frame.payload));
       if (budget_.spent()) {
         session_.event(error_reply("client-time-limit", "this client has used its CPU time; closing the connection"));
@@ -388,7 +407,9 @@ void SandboxProcess::exited(const std::shared_ptr<Child>& child, int status) {
   std::string reply;
   bool close_client = false;
   const std::string lost = "; this session's definitions are lost";
-  if (child->kill_reason == "time-limit") {
+  if (child->kill_reason == "out-of-memory" && !in_flight_) {
+    return pump();  // its reply said so already; the next request starts a fresh one
+  } else if (child->kill_reason == "time-limit") {
     reply = error_reply("time-limit", "the request ran past its CPU time in a single step and its sandbox was "
                                       "stopped" + lost);
   } else if (child->kill_reason == "client-time-limit" || (WIFSIGNALED(status) && WTERMSIG(status) == SIGXCPU)) {
@@ -415,6 +436,30 @@ void SandboxProcess::exited(const std::shared_ptr<Child>& child, int status) {
   }
   if (close_client) return session_.close_after_flush();
   pump();
+}
+
+// --- budgets: the sandboxes' memory, a sandbox out of memory ---
+
+bool SandboxProcess::reserve_memory() {
+  const std::size_t bytes = server_.options.sandbox.client_bytes;
+  if (server_.memory.reserve(bytes)) return true;
+  fail_first(error_reply("sandbox-budget",
+                         "the sandboxes' memory budget is spent (" + std::to_string(server_.memory.live()) +
+                             " sandboxes hold " + std::to_string(server_.memory.reserved() >> 20) + " of " +
+                             std::to_string(server_.memory.budget() >> 20) + " MiB; this one needs " +
+                             std::to_string(bytes >> 20) + "); try again when other clients have left"));
+  return false;
+}
+
+bool SandboxProcess::replace_if_out_of_memory(std::string& reply) {
+  if (reply.rfind("(error out-of-memory ", 0) != 0 || !child_) return false;
+  // Guile's heap stays full after an out-of-memory error: every later request would fail the same way.
+  child_->retiring = true;
+  child_->kill_now("out-of-memory");
+  reply = error_reply("out-of-memory", "the sandbox reached its memory limit (--client-mib " +
+                                           std::to_string(server_.options.sandbox.client_bytes >> 20) +
+                                           ") and was replaced by a fresh one; this session's definitions are lost");
+  return true;
 }
 
 }  // namespace armmon::daemon

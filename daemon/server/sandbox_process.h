@@ -10,6 +10,8 @@
 
 #include <sys/types.h>
 
+#include <algorithm>
+#include <chrono>
 #include <condition_variable>
 #include <cstddef>
 #include <cstdint>
@@ -51,20 +53,35 @@ class Reaper {
   std::thread thread_;
 };
 
-/// What a session's requests cost (docs/protocol.md, "Limits"): CPU over the session, and the request in flight's
-/// CPU and wall time, less its time in robot calls (a motion's time is the arm's, not the client's).
+/// The CPU a peer's sandboxes used (docs/protocol.md, "Security"): the server keeps one per peer (uid on the Unix
+/// socket, address on TCP) across its connections, so reconnecting does not start a fresh budget. It refills at
+/// --client-seconds per hour.
+struct PeerCpu {
+  double used = 0;  // s
+  Clock::time_point at = Clock::now();
+  /// Refills for the time since the last look; returns the s used.
+  double refilled(double per_hour) {
+    const Clock::time_point now = Clock::now();
+    used = std::max(0.0, used - std::chrono::duration<double>(now - at).count() * per_hour / 3600);
+    at = now;
+    return used;
+  }
+};
+
+/// What a session's requests cost (docs/protocol.md, "Limits"): CPU over the peer's sessions, and the request in
+/// flight's CPU and wall time, less its time in robot calls (a motion's time is the arm's, not the client's).
 class SandboxBudget {
  public:
-  explicit SandboxBudget(const SandboxLimits& limits) : limits_(limits) {}
-  /// CPU s left to the session.
-  double remaining() const { return limits_.client_seconds - cpu_used_; }
-  bool spent() const { return cpu_used_ > limits_.client_seconds; }
+  SandboxBudget(const SandboxLimits& limits, PeerCpu& peer) : limits_(limits), peer_(peer) {}
+  /// CPU s left to the peer.
+  double remaining() const { return limits_.client_seconds - peer_.refilled(limits_.client_seconds); }
+  bool spent() const { return remaining() < 0; }
 
   /// cpu: the process's CPU clock, s.
   void request_started(double cpu);
   void request_ended(double cpu);
   /// The process died with the request: what it used is unknown, so a whole request is charged.
-  void request_lost() { cpu_used_ += limits_.request_seconds; }
+  void request_lost() { peer_.used += limits_.request_seconds; }
   void robot_call_started() { robot_since_ = Clock::now(); }
   void robot_call_ended() { robot_wait_ += seconds_since(robot_since_); }
   /// The watchdog's backstop (behind the sandbox's own limits, for single primitives that never reach a safe
@@ -73,7 +90,7 @@ class SandboxBudget {
 
  private:
   const SandboxLimits& limits_;
-  double cpu_used_ = 0;  // s of sandbox CPU over the session
+  PeerCpu& peer_;  // s of sandbox CPU over the peer's sessions
   double request_cpu_start_ = 0;
   Clock::time_point request_wall_start_;
   double robot_wait_ = 0;  // s of the request in flight spent in robot calls
@@ -82,8 +99,9 @@ class SandboxBudget {
 
 class SandboxProcess {
  public:
-  /// session: where replies and events go; seat: the session's part in the control token, for robot calls.
-  SandboxProcess(Server::Impl& server, Session& session, ControlSeat& seat);
+  /// session: where replies and events go; seat: the session's part in the control token, for robot calls;
+  /// peer: the CPU budget it shares with the peer's other sessions.
+  SandboxProcess(Server::Impl& server, Session& session, ControlSeat& seat, PeerCpu& peer);
   ~SandboxProcess();
   SandboxProcess(const SandboxProcess&) = delete;
   SandboxProcess& operator=(const SandboxProcess&) = delete;
@@ -92,6 +110,10 @@ class SandboxProcess {
   void submit(std::string text, ReplyQueue::Ticket ticket);
   /// Requests queued or in the sandbox.
   std::size_t requests() const { return jobs_.size() + (in_flight_ ? 1 : 0); }
+  /// Bytes of the requests queued for it: held for the client, counted against its memory bound.
+  std::size_t queued_bytes() const { return queued_bytes_; }
+  /// The session's replies drained: the next request may go in (a full reply queue holds them back).
+  void resume() { pump(); }
   /// Kills the process, if one runs; reason words its exit (time-limit, closed, shutdown).
   void kill(const std::string& reason);
   /// The session closes: the process is killed and its channel closed. Returns the robot thread, stopped, to be
@@ -113,6 +135,11 @@ class SandboxProcess {
 
   void pump();
   void spawn();
+  /// The budget's part of a start: the reservation from the sandboxes' memory budget; false (and the first
+  /// request answered) when it does not fit.
+  bool reserve_memory();
+  /// A result that says out-of-memory: the process's heap is spent, so it is replaced, not reused.
+  bool replace_if_out_of_memory(std::string& reply);
   void fail_first(std::string reply);
   void read();
   void write(std::string frame);
@@ -129,6 +156,7 @@ class SandboxProcess {
   std::deque<Job> jobs_;
   std::optional<Job> in_flight_;
   std::uint64_t next_job_ = 1;
+  std::size_t queued_bytes_ = 0;
   std::shared_ptr<Child> child_;
   SandboxBudget budget_;
   asio::steady_timer watchdog_;

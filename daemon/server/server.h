@@ -26,8 +26,16 @@ class TelemetryHub;
 struct ServerOptions {
   std::string bind_address = "127.0.0.1";
   unsigned short port = 7301;           ///< 0: an ephemeral port (printed on stdout)
+  bool tcp = true;                      ///< false: the Unix socket only (--port none)
+  std::string unix_path;                ///< a Unix socket endpoint too; empty: none
+  unsigned unix_mode = 0600;            ///< its file's permissions: who may connect
   std::string token;                    ///< empty: no authentication (loopback only)
   int max_clients = 64;
+  int emergency_slots = 8;              ///< connections past the limits that may only abort, status, ping
+  int max_per_peer = 0;                 ///< full sessions per uid (Unix socket) or address (TCP); 0: 16, and
+                                        ///< --max-clients for the loopback address (every local user is one)
+  double request_deadline = 10;         ///< s from a request's first byte to its last
+  std::size_t sandbox_budget_bytes = 0; ///< --client-mib summed over live sandboxes; 0: 3/4 of the machine's RAM
   double idle_timeout = 600;            ///< s without a request while nothing is outstanding
   std::size_t max_request_bytes = 64 * 1024;
   int max_depth = 64;

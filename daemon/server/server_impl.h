@@ -10,12 +10,14 @@
 #include <signal.h>
 
 #include <cstdint>
+#include <map>
 #include <memory>
 #include <set>
 #include <string>
 #include <vector>
 
 #include "daemon/server/control_token.h"
+#include "daemon/server/memory_budget.h"
 #include "daemon/server/sandbox_process.h"  // Reaper
 #include "daemon/server/server.h"
 #include "daemon/server/server_robot.h"
@@ -29,10 +31,18 @@ class Session;
 // timers that serve them all (telemetry, housekeeping), and the clean shutdown.
 struct Server::Impl {
   Impl(const ServerOptions& o, ControlLoop& l, TelemetryHub& h)
-      : options(o), loop(l), hub(h), acceptor(io), signals(io, SIGINT, SIGTERM), telemetry_timer(io), housekeeping_timer(io), shutdown_timer(io), reaper(io) {}
+      : options(o), loop(l), hub(h), memory(o.sandbox_budget_bytes), acceptor(io), unix_acceptor(io),
+        signals(io, SIGINT, SIGTERM), telemetry_timer(io), housekeeping_timer(io), shutdown_timer(io), reaper(io) {}
   ~Impl();
 
   void start_accept();
+  void start_accept_unix();
+  /// Admission (docs/protocol.md, "Security"): a full session, or one of the emergency slots that may only
+  /// (abort), (status) and (ping) when the server or the peer is at its limit.
+  void admit(stream_socket socket, std::string peer, bool loopback);
+  /// A full session that sent no complete request within the request deadline of connecting, closed to make room.
+  bool evict_unused();
+  int per_peer_limit(bool loopback) const;
   void on_signal();
   void begin_shutdown();
   void finish_shutdown();
@@ -45,8 +55,14 @@ struct Server::Impl {
   ServerOptions options;
   ControlLoop& loop;
   TelemetryHub& hub;
+  MemoryBudget memory;  // the sandboxes' reservations are released by handlers: it outlives io
+  std::map<std::string, PeerCpu> peer_cpu;  // CPU of each peer's sandboxes, kept across its connections
   asio::io_context io;  // destroyed after everything below that holds handlers
   tcp::acceptor acceptor;
+  local_stream::acceptor unix_acceptor;
+  bool unix_bound = false;  // the socket file is ours to remove
+  std::map<std::string, int> peer_sessions;  // full sessions per peer
+  int emergency_sessions = 0;
   asio::signal_set signals;
   asio::steady_timer telemetry_timer, housekeeping_timer, shutdown_timer;
   std::set<std::shared_ptr<Session>> sessions;

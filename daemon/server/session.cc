@@ -13,11 +13,15 @@ constexpr std::size_t kTelemetryQueueLimit = 256 * 1024;  // replies queued past
 
 }  // namespace
 
-Session::Session(Server::Impl& server, tcp::socket socket, std::uint64_t id)
-    : server_(server), socket_(std::move(socket)),
+Session::Session(Server::Impl& server, stream_socket socket, std::uint64_t id, std::string peer, std::string limited,
+                 std::string message)
+    : server_(server), peer_(std::move(peer)), limited_(!limited.empty()), socket_(std::move(socket)),
       framer_(protocol::FramerLimits{server.options.max_request_bytes, server.options.max_depth}),
-      last_activity_(Clock::now()), seat_(server.control, server.loop, id), heartbeat_(server.io),
-      handler_(server, seat_, heartbeat_, telemetry_), sandbox_(server, *this, seat_) {}
+      last_activity_(Clock::now()), connected_(last_activity_), seat_(server.control, server.loop, id),
+      heartbeat_(server.io), handler_(server, seat_, heartbeat_, telemetry_),
+      sandbox_(server, *this, seat_, server.peer_cpu[peer_]) {
+  if (limited_) handler_.limit_to_emergency(std::move(limited), std::move(message));
+}
 
 void Session::start() {
   heartbeat_.on_missed([weak = weak_from_this()] {
@@ -27,7 +31,15 @@ void Session::start() {
 }
 
 bool Session::paused() const {
-  return outstanding() >= server_.options.max_outstanding || replies_.bytes() >= server_.options.max_write_bytes;
+  // What the daemon holds for the client: its replies and its requests waiting for the sandbox.
+  return outstanding() >= server_.options.max_outstanding ||
+         replies_.bytes() + sandbox_.queued_bytes() >= server_.options.max_write_bytes;
+}
+
+bool Session::replies_full() const { return replies_.bytes() >= server_.options.max_write_bytes; }
+
+bool Session::overdue(double seconds) const {
+  return partial_ && !closing_ && !was_paused_ && seconds_since(partial_since_) > seconds;
 }
 
 bool Session::idle_for(double seconds) const {
@@ -36,11 +48,20 @@ bool Session::idle_for(double seconds) const {
 }
 
 void Session::read() {
-  if (reading_ || closing_ || closed_ || close_when_done_ || paused()) return;
+  if (reading_ || closing_ || closed_ || close_when_done_) return;
+  if (paused()) {
+    was_paused_ = true;
+    return;
+  }
+  if (was_paused_) {
+    was_paused_ = false;
+    partial_since_ = Clock::now();  // the deadline counts while the server reads, not while it made the client wait
+  }
   reading_ = true;
   auto self = shared_from_this();
   socket_.async_read_some(asio::buffer(buffer_), [self](const boost::system::error_code& ec, std::size_t n) {
     self->reading_ = false;
+    if (ec == asio::error::eof) return self->half_closed();
     if (ec) return self->close_now();
     self->on_read(n);
   });
@@ -48,7 +69,7 @@ void Session::read() {
 
 void Session::on_read(std::size_t n) {
   if (closed_) return;
-  last_activity_ = Clock::now();
+  // Bytes alone do not reset the idle timer (a byte a second would hold a slot for ever): complete requests do.
   framer_.feed(std::string_view(buffer_.data(), n));
   for (;;) {
     if (closing_ || closed_) return;
@@ -63,10 +84,17 @@ void Session::on_read(std::size_t n) {
     }
     handle(r.datum);
   }
+  if (framer_.buffered() > 0 && !partial_) {
+    partial_ = true;
+    partial_since_ = Clock::now();
+  }
   read();
 }
 
 void Session::handle(const std::string& datum) {
+  last_activity_ = Clock::now();
+  used_ = true;
+  partial_ = false;
   heartbeat_.touch();
   RequestHandler::Outcome outcome = handler_.handle(datum);
   ReplyQueue::Ticket ticket = replies_.reserve(std::move(outcome.tag));
@@ -107,6 +135,16 @@ void Session::heartbeat_missed() {
   }
 }
 
+void Session::half_closed() {
+  if (closed_) return;
+  // Answer what came, then close. A motion still running is stopped: a peer's end of stream may be its crash,
+  // and a controller that is gone must not leave the arm moving.
+  close_when_done_ = true;
+  partial_ = false;
+  if (seat_.motion_running()) seat_.stop_motion();
+  finish_if_done();
+}
+
 void Session::do_write() {
   if (closed_) return;
   if (replies_.empty()) {
@@ -121,6 +159,7 @@ void Session::do_write() {
     self->replies_.pop();
     self->last_activity_ = Clock::now();
     self->do_write();
+    self->sandbox_.resume();  // and so does the sandbox's queue
     self->read();  // a paused reader resumes once replies drain
   });
 }

@@ -26,7 +26,11 @@ namespace armmon::daemon {
 
 class Session : public std::enable_shared_from_this<Session> {
  public:
-  Session(Server::Impl& server, tcp::socket socket, std::uint64_t id);
+  /// peer: "uid N" or "address A", whose CPU budget the session shares; limited: "" for a full session, else
+  /// the error key of the limit it is past (too-many-clients, too-many-from-peer): an emergency session, which
+  /// may only (abort), (status) and (ping), and which message explains.
+  Session(Server::Impl& server, stream_socket socket, std::uint64_t id, std::string peer, std::string limited = "",
+          std::string message = "");
   Session(const Session&) = delete;
   Session& operator=(const Session&) = delete;
 
@@ -40,9 +44,18 @@ class Session : public std::enable_shared_from_this<Session> {
   /// Closes now: the session's motion stops, its control goes, its sandbox is killed.
   void close_now();
   bool closed() const { return closed_; }
+  const std::string& peer() const { return peer_; }
+  bool limited() const { return limited_; }
+  Clock::time_point connected() const { return connected_; }
 
   /// Nothing outstanding, no subscription, no motion, and no request for seconds.
   bool idle_for(double seconds) const;
+  /// A request begun and not complete for seconds (while the server was reading): the request deadline.
+  bool overdue(double seconds) const;
+  /// No complete request yet, seconds after connecting: may be evicted to make room.
+  bool unused_for(double seconds) const { return !used_ && !closing_ && seconds_since(connected_) > seconds; }
+  /// The replies queued reach the client's bound: its sandbox takes no more requests until they drain.
+  bool replies_full() const;
   /// This period's telemetry samples: those due under the subscription, unless the client is too far behind.
   void send_telemetry(const std::vector<TelemetrySample>& samples);
   SandboxProcess& sandbox() { return sandbox_; }
@@ -55,13 +68,17 @@ class Session : public std::enable_shared_from_this<Session> {
   void finish_close();
   void finish_if_done();
   void heartbeat_missed();
+  /// The client shut its sending side: what it sent is answered, then the connection closes.
+  void half_closed();
   /// Too much outstanding or queued: stop reading until it drains.
   bool paused() const;
   std::size_t outstanding() const { return replies_.waiting() + sandbox_.requests(); }
 
   Server::Impl& server_;
+  std::string peer_;
+  bool limited_;
   // the socket and its framing
-  tcp::socket socket_;
+  stream_socket socket_;
   protocol::SexpFramer framer_;
   std::array<char, 16384> buffer_{};
   bool reading_ = false;
@@ -69,7 +86,12 @@ class Session : public std::enable_shared_from_this<Session> {
   bool closing_ = false;
   bool closed_ = false;
   bool close_when_done_ = false;  // a framing error: answer what came before it, then close
-  Clock::time_point last_activity_;
+  bool was_paused_ = false;
+  Clock::time_point last_activity_;  // the last complete request (or reply written): the idle timer
+  Clock::time_point connected_;
+  bool used_ = false;                // a complete request came
+  bool partial_ = false;             // a request begun, not complete
+  Clock::time_point partial_since_;
   ReplyQueue replies_;
   // its parts
   ControlSeat seat_;
