@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "daemon/server/memory_budget.h"
 
+#include <signal.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -101,7 +103,17 @@ MemoryBudget::MemoryBudget(std::size_t budget_bytes)
 }
 
 MemoryBudget::~MemoryBudget() {
-  if (!cgroup_.empty()) rmdir(cgroup_.c_str());
+  if (cgroup_.empty()) return;
+  // Sandboxes of sessions that closed as the daemon stopped may not have been reaped yet: they are our children,
+  // already killed; wait for them so the cgroup is empty.
+  std::ifstream procs(cgroup_ + "/cgroup.procs");
+  for (pid_t pid = 0; procs >> pid;) {
+    ::kill(pid, SIGKILL);
+    int status = 0;
+    while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+  }
+  rmdir(cgroup_.c_str());
 }
 
 bool MemoryBudget::reserve(std::size_t bytes) {
