@@ -240,7 +240,11 @@ flooder.close()
 # Too many clients.
 extra = [server.client() for _ in range(11)]  # 12 with the bystander
 late = server.client()
-check("past --max-clients a client is refused", error_key(late.line(timeout=10)) == "too-many-clients")
+first = late.line(timeout=10)
+check("past --max-clients a client is told so", first is not None and first.startswith("(event too-many-clients "),
+      first)
+check("and refused anything but abort, status, ping", error_key(late.request("(+ 1 2)")) == "too-many-clients")
+check("which still answer (an emergency slot)", late.request("(ping)") == "(ok pong)")
 late.close()
 for e in extra:
     e.close()
