@@ -133,12 +133,13 @@ void Server::Impl::admit(stream_socket socket, std::string peer, bool loopback) 
   const int full = static_cast<int>(sessions.size()) - emergency_sessions;
   const int limit = per_peer_limit(loopback);
   std::string key, message;
-  if (peer_sessions[peer] >= limit) {
-    key = "too-many-from-peer";
-    message = peer + " has " + std::to_string(limit) + " connections, its limit";
-  } else if (full >= options.max_clients && !evict_unused()) {
+  const bool peer_full = peer_sessions[peer] >= limit;
+  if (full >= options.max_clients && (peer_full || !evict_unused())) {
     key = "too-many-clients";
     message = "the server has " + std::to_string(full) + " clients, its limit";
+  } else if (peer_full) {
+    key = "too-many-from-peer";
+    message = peer + " has " + std::to_string(limit) + " connections, its limit";
   }
   if (key.empty()) {
     ++peer_sessions[peer];
