@@ -5,12 +5,19 @@
 # never changes the tree.
 #
 #   tools/run-fuzz.sh [RUNS]      RUNS defaults to 20000
+#   tools/run-fuzz.sh --minutes M the benchmark run: as many inputs as M minutes allow (one core); its last lines
+#                                 (runs, coverage, corpus) are the figures docs/performance.md records
 #
 # protocol/fuzz is configured as a project of its own: the framer needs no library, so this neither depends on
 # the rest of the tree building nor on Bullet or Guile being found by clang.
 set -euo pipefail
 
 runs="${1:-20000}"
+limit=()
+if [[ "${runs}" == "--minutes" ]]; then
+  limit=(-max_total_time="$(( ${2:?--minutes M} * 60 ))")
+  runs=-1
+fi
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${root}/build-fuzz"
 
@@ -23,5 +30,5 @@ trap 'rm -rf "${corpus}"' EXIT
 cp "${root}"/protocol/fuzz/corpus/* "${corpus}/"
 
 # Crash reproducers land in build-fuzz/, not in the current directory.
-"${build}/fuzz_sexp_framer" -seed=1 -runs="${runs}" -max_len=4096 -print_final_stats=1 \
+"${build}/fuzz_sexp_framer" -seed=1 -runs="${runs}" "${limit[@]}" -max_len=4096 -print_final_stats=1 \
   -artifact_prefix="${build}/" "${corpus}"

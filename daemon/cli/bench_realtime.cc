@@ -206,7 +206,10 @@ class Daemon {
     const std::string exe = self_exe();
     const std::vector<std::string> argv_text = {exe, "serve", "--port", "0", "--pace", "realtime", "--timing", timing,
                                                 "--rt-priority", std::to_string(priority), "--max-clients",
-                                                std::to_string(max_clients)};
+                                                std::to_string(max_clients),
+                                                // 60 sandboxes of 128 MiB fit the default memory budget (3/4 of
+                                                // the RAM) of a small machine; 512 MiB each would not
+                                                "--client-mib", "128"};
     std::vector<std::string> all = argv_text;
     all.insert(all.end(), timing_settings.begin(), timing_settings.end());
     // The daemon's stderr goes to a file, shown only when it fails to start ("armmon: stopped" would clutter).

@@ -105,7 +105,7 @@ def main():
     clients = 4 if args.quick else args.clients
     seconds = 1.5 if args.quick else args.seconds
 
-    with Server(args.armmon, "--max-clients", str(clients + 8), pace="realtime") as server:
+    with Server(args.armmon, "--max-clients", str(clients + 8), "--client-mib", "128", pace="realtime") as server:
         probe = server.client(timeout=60)
         measure(probe, 50)  # warm up
         probe.request("(server-stats reset)")
