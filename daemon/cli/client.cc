@@ -6,6 +6,7 @@
 #include <netinet/in.h>
 #include <netinet/tcp.h>
 #include <sys/socket.h>
+#include <sys/un.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -36,9 +37,26 @@ struct Endpoint {
   std::string host = "127.0.0.1";
   std::string port = std::to_string(kDefaultPort);
   std::string token_file;
+  std::string unix_path;  // the daemon's Unix socket (serve --unix) instead of TCP
+  std::string name() const { return unix_path.empty() ? host + ":" + port : unix_path; }
 };
 
 int connect_to(const Endpoint& e) {
+  if (!e.unix_path.empty()) {
+    sockaddr_un a{};
+    a.sun_family = AF_UNIX;
+    if (e.unix_path.size() >= sizeof a.sun_path) {
+      errno = ENAMETOOLONG;
+      return -1;
+    }
+    e.unix_path.copy(a.sun_path, e.unix_path.size());
+    const int fd = ::socket(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0);
+    if (fd >= 0 && ::connect(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0) return fd;
+    const int saved = errno;
+    if (fd >= 0) ::close(fd);
+    errno = saved;
+    return -1;
+  }
   addrinfo hints{};
   hints.ai_family = AF_UNSPEC;
   hints.ai_socktype = SOCK_STREAM;
@@ -157,7 +175,7 @@ class Connection {
 std::unique_ptr<Connection> open_connection(const Endpoint& e) {
   const int fd = connect_to(e);
   if (fd < 0) {
-    std::fprintf(stderr, "armmon: cannot connect to %s:%s: %s\n", e.host.c_str(), e.port.c_str(), std::strerror(errno));
+    std::fprintf(stderr, "armmon: cannot connect to %s: %s\n", e.name().c_str(), std::strerror(errno));
     return nullptr;
   }
   auto c = std::make_unique<Connection>(fd);
@@ -272,8 +290,10 @@ int run_client(const std::vector<std::string>& args) {
       e.port = value();
     } else if (a == "--token-file") {
       e.token_file = value();
+    } else if (a == "--unix") {
+      e.unix_path = value();
     } else if (a.rfind("--", 0) == 0) {
-      return usage_error("client", "unknown option " + a + did_you_mean(a, {"--host", "--port", "--token-file"}));
+      return usage_error("client", "unknown option " + a + did_you_mean(a, {"--host", "--port", "--unix", "--token-file"}));
     } else {
       expressions.push_back(a);
     }
@@ -533,13 +553,16 @@ bool edited_line(const char* prompt, std::string& line, bool& interrupted) {
 int run_remote_repl(const std::string& host_port) {
   Endpoint e;
   const auto colon = host_port.rfind(':');
-  if (colon == std::string::npos || colon == 0 || colon + 1 == host_port.size()) {
-    std::fputs("armmon: repl --connect HOST:PORT\n", stderr);
+  if (host_port.find('/') != std::string::npos) {
+    e.unix_path = host_port;  // a path: the daemon's Unix socket
+  } else if (colon == std::string::npos || colon == 0 || colon + 1 == host_port.size()) {
+    std::fputs("armmon: repl --connect HOST:PORT|PATH\n", stderr);
     return 2;
+  } else {
+    e.host = host_port.substr(0, colon);
+    if (e.host.size() > 2 && e.host.front() == '[' && e.host.back() == ']') e.host = e.host.substr(1, e.host.size() - 2);
+    e.port = host_port.substr(colon + 1);
   }
-  e.host = host_port.substr(0, colon);
-  if (e.host.size() > 2 && e.host.front() == '[' && e.host.back() == ']') e.host = e.host.substr(1, e.host.size() - 2);
-  e.port = host_port.substr(colon + 1);
   auto c = open_connection(e);
   if (!c) return 2;
   const bool tty = isatty(0);

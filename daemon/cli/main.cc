@@ -89,7 +89,7 @@ const std::vector<std::string> kServeOptions = {"--bind", "--port", "--unix", "-
                                                 "--idle-timeout", "--max-request-bytes", "--request-seconds",
                                                 "--request-mib", "--client-mib", "--client-seconds",
                                                 "--sandbox-stderr", "--scoring", "--worker"};
-const std::vector<std::string> kClientOptions = {"--host", "--port", "--token-file"};
+const std::vector<std::string> kClientOptions = {"--host", "--port", "--unix", "--token-file"};
 
 std::vector<std::string> with(std::vector<std::string> a, const std::vector<std::string>& b) {
   a.insert(a.end(), b.begin(), b.end());
@@ -328,12 +328,13 @@ int main(int argc, char** argv) {
     }
     if (command == "client") {
       if (wants_help(args)) {
-        std::puts("usage: armmon client [--host H] [--port N] [--token-file F] [EXPR...]\n"
+        std::puts("usage: armmon client [--host H] [--port N] [--unix PATH] [--token-file F] [EXPR...]\n"
                   "  Sends each EXPR (or, without one, standard input) to the daemon and prints the replies; a\n"
                   "  malformed request on standard input is reported and its line dropped. Exit 1 after an error\n"
                   "  reply, 2 when the connection failed.\n"
                   "  --host H          the daemon's address            [127.0.0.1]\n"
                   "  --port N          its port                        [7301]\n"
+                  "  --unix PATH       its Unix socket (serve --unix) instead of TCP   [none]\n"
                   "  --token-file F    send (auth TOKEN) first, TOKEN read from F   [none]");
         return 0;
       }
@@ -347,9 +348,9 @@ int main(int argc, char** argv) {
       }
       if (wants_help(args)) {
         std::puts("usage: armmon repl [CELL OPTIONS]\n"
-                  "       armmon repl --connect HOST:PORT\n"
+                  "       armmon repl --connect HOST:PORT|PATH\n"
                   "  Interactive Scheme with the cell loaded; Ctrl-C stops a motion; (help NAME); ,q leaves.\n"
-                  "  --connect HOST:PORT  a REPL on a running daemon (armmon serve) instead of a local cell\n"
+                  "  --connect HOST:PORT|PATH  a REPL on a running daemon (armmon serve; PATH: its --unix socket)\n"
                   "  --quiet              no live status line (time, force, distance moved) during motions;\n"
                   "                       it shows in real-time pace at a terminal only          [shown]\n"
                   "  The REPL's pace defaults to realtime.\n");

@@ -7,6 +7,7 @@ reason, a key, a closed connection), never how fast. Usage: test_admission.py AR
 import os
 import socket
 import stat
+import subprocess
 import sys
 import tempfile
 import threading
@@ -200,6 +201,9 @@ with Server(ARMMON, "--unix", path, "--max-per-peer", "2") as server:
     check("the per-uid limit (SO_PEERCRED)", first is not None and first.startswith("(event too-many-from-peer ")
           and "uid %d" % os.getuid() in first, first)
     check("TCP is served beside it", server.client().request("(ping)") == "(ok pong)")
+    u2.close()
+    out = subprocess.run([ARMMON, "client", "--unix", path, "(+ 1 2)"], capture_output=True, text=True, timeout=60)
+    check("armmon client --unix PATH", out.returncode == 0 and out.stdout.strip() == "(ok 3)", (out.stdout, out.stderr))
     for c in (u, u2, u3):
         c.close()
     code, err = server.stop()
@@ -218,7 +222,6 @@ check("a file in the socket's place is refused, not replaced", refused and open(
 os.unlink(path)
 
 # Unix socket only, group mode.
-import subprocess
 proc = subprocess.Popen([ARMMON, "serve", "--port", "none", "--unix", path, "--unix-mode", "660", "--pace", "fast"],
                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=dict(os.environ, GUILE_AUTO_COMPILE="0"))
 line = proc.stdout.readline().decode()
