@@ -133,7 +133,8 @@ void Server::Impl::admit(stream_socket socket, std::string peer, bool loopback) 
   const int full = static_cast<int>(sessions.size()) - emergency_sessions;
   const int limit = per_peer_limit(loopback);
   std::string key, message;
-  const bool peer_full = peer_sessions[peer] >= limit;
+  const auto counted = peer_sessions.find(peer);
+  const bool peer_full = counted != peer_sessions.end() && counted->second >= limit;
   if (full >= options.max_clients && (peer_full || !evict_unused())) {
     key = "too-many-clients";
     message = "the server has " + std::to_string(full) + " clients, its limit";
