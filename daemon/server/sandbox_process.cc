@@ -348,6 +348,10 @@ void SandboxProcess::robot_call(std::uint64_t seq, const std::string& text) {
   if (info->is_truth && !server_.options.sandbox.scoring) {
     return answer(seq, error_reply("bad-call", "ground truth is for scoring: the server was not started with --scoring yes"));
   }
+  if (info->is_motion && session_.input_closed()) {
+    // Like the motion the half-close stopped: the client may be gone, and no one would be there to stop it.
+    return answer(seq, error_reply("half-closed", "the client shut its sending side: no motion starts for it"));
+  }
   if (info->needs_control) {
     const std::string error = seat_.take();
     if (!error.empty()) return answer(seq, error);

@@ -140,6 +140,7 @@ void Session::half_closed() {
   // Answer what came, then close. A motion still running is stopped: a peer's end of stream may be its crash,
   // and a controller that is gone must not leave the arm moving.
   close_when_done_ = true;
+  input_closed_ = true;
   partial_ = false;
   if (seat_.motion_running()) seat_.stop_motion();
   finish_if_done();

@@ -44,6 +44,8 @@ class Session : public std::enable_shared_from_this<Session> {
   /// Closes now: the session's motion stops, its control goes, its sandbox is killed.
   void close_now();
   bool closed() const { return closed_; }
+  /// The client shut its sending side: its pending requests are answered, but no motion starts for it.
+  bool input_closed() const { return input_closed_; }
   const std::string& peer() const { return peer_; }
   bool limited() const { return limited_; }
   Clock::time_point connected() const { return connected_; }
@@ -85,7 +87,8 @@ class Session : public std::enable_shared_from_this<Session> {
   bool writing_ = false;
   bool closing_ = false;
   bool closed_ = false;
-  bool close_when_done_ = false;  // a framing error: answer what came before it, then close
+  bool close_when_done_ = false;  // a framing error or a half-close: answer what came before it, then close
+  bool input_closed_ = false;
   bool was_paused_ = false;
   Clock::time_point last_activity_;  // the last complete request (or reply written): the idle timer
   Clock::time_point connected_;

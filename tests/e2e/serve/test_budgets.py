@@ -128,6 +128,15 @@ with Server(ARMMON, pace="realtime") as server:
     check("the arm holds and control is free", status.get("in-motion") is False and status.get("control") == "none",
           status)
     mover.close()
+    # A motion still queued behind another request at the half-close does not start.
+    late = server.client()
+    late.send("(+ 1 2)\n" + LONG_MOVE + "\n")
+    late.sock.shutdown(socket.SHUT_WR)
+    lines = [l for l in lines_until_close(late) if not l.startswith("(event ")]
+    check("a motion queued at a half-close is refused with half-closed", len(lines) == 2 and lines[0] == "(ok 3)"
+          and error_key(lines[1]) == "half-closed", lines)
+    check("and the arm never moved", alist(watcher.value("(status)")).get("in-motion") is False)
+    late.close()
     watcher.close()
     code, err = server.stop()
     check("clean exit", code == 0, err[-500:])
