@@ -187,6 +187,31 @@ with Server(ARMMON, "--max-per-peer", "3", "--max-clients", "4", "--request-dead
     code, err = server.stop()
     check("clean exit", code == 0, err[-500:])
 
+# With --token-file, an emergency slot is for token holders too.
+token_dir = tempfile.mkdtemp(prefix="armmon-admission-token-")
+token_path = os.path.join(token_dir, "token")
+with open(token_path, "w") as f:
+    f.write("s3cret-token-17\n")
+with Server(ARMMON, "--token-file", token_path, "--max-clients", "1") as server:
+    holder = server.client()
+    check("the one full session", holder.request("(auth s3cret-token-17)") == "(ok authenticated)")
+    stranger = server.client()
+    stranger.line(timeout=10)  # the emergency slot's event
+    first = stranger.request("(abort)")
+    rest = closed_after(stranger)
+    check("an emergency slot without the token: auth-required, closed", error_key(first) == "auth-required"
+          and rest is not None, (first, rest))
+    friend = server.client()
+    friend.line(timeout=10)
+    check("with the token it may abort", friend.request("(auth s3cret-token-17)") == "(ok authenticated)"
+          and friend.request("(abort)") == "(ok abort-requested)")
+    for c in (holder, stranger, friend):
+        c.close()
+    code, err = server.stop()
+    check("clean exit", code == 0, err[-500:])
+os.unlink(token_path)
+os.rmdir(token_dir)
+
 # 4. The Unix socket endpoint: mode 600 by default, per-uid limit, removed at exit; TCP off with --port none.
 work = tempfile.mkdtemp(prefix="armmon-admission-")
 path = os.path.join(work, "armmon.sock")
