@@ -1,12 +1,14 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "daemon/server/memory_budget.h"
 
+#include <dirent.h>
 #include <signal.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -73,6 +75,22 @@ bool delegates_memory(const std::string& parent) {
   return false;
 }
 
+// The cgroups of daemons that were killed before they could remove theirs: empty, their process gone.
+void remove_stale(const std::string& parent) {
+  DIR* d = opendir(parent.c_str());
+  if (!d) return;
+  const std::string prefix = "armmon-sandboxes-";
+  while (const dirent* e = readdir(d)) {
+    const std::string name = e->d_name;
+    if (name.rfind(prefix, 0) != 0) continue;
+    const long pid = std::strtol(name.c_str() + prefix.size(), nullptr, 10);
+    if (pid > 0 && ::kill(static_cast<pid_t>(pid), 0) != 0 && errno == ESRCH) {
+      rmdir((parent + "/" + name).c_str());  // fails, harmlessly, while a process is still in it
+    }
+  }
+  closedir(d);
+}
+
 }  // namespace
 
 MemoryBudget::MemoryBudget(std::size_t budget_bytes)
@@ -83,6 +101,7 @@ MemoryBudget::MemoryBudget(std::size_t budget_bytes)
   if (!parent.empty() && v2 && !delegates_memory(parent)) {
     why = parent + " does not delegate the memory controller";
   } else if (!parent.empty()) {
+    remove_stale(parent);
     const std::string dir = parent + "/armmon-sandboxes-" + std::to_string(getpid());
     if (mkdir(dir.c_str(), 0755) != 0 && errno != EEXIST) {
       why = dir + ": " + std::strerror(errno);
