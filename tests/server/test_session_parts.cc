@@ -5,6 +5,7 @@
 
 #include <catch2/catch.hpp>
 
+#include <chrono>
 #include <string>
 #include <vector>
 
@@ -80,7 +81,8 @@ TEST_CASE("a sandbox's budget charges each request's CPU and stops one past its 
   SandboxLimits limits;
   limits.request_seconds = 2;
   limits.client_seconds = 5;
-  SandboxBudget budget(limits);
+  PeerCpu peer;
+  SandboxBudget budget(limits, peer);
   CHECK(budget.remaining() == 5);
   budget.request_started(10.0);
   CHECK(budget.overrun(10.5, false) == nullptr);
@@ -90,11 +92,29 @@ TEST_CASE("a sandbox's budget charges each request's CPU and stops one past its 
   budget.request_lost();  // a process that died with its request is charged a whole request
   CHECK(budget.remaining() == Approx(2));
   budget.request_lost();
-  CHECK(budget.remaining() == Approx(0));
+  CHECK(budget.remaining() == Approx(0).margin(1e-6));  // less the refill of the microseconds since
   CHECK_FALSE(budget.spent());
   budget.request_started(0.0);
   CHECK(budget.overrun(0.5, true) == nullptr);
   CHECK(std::string(budget.overrun(1.5, true)) == "client-time-limit");  // the session's 5 s + 1 s is passed
   budget.request_ended(1.5);
   CHECK(budget.spent());
+}
+
+TEST_CASE("a peer's CPU budget is shared by its sessions and refills per hour", "[quick][server]") {
+  SandboxLimits limits;
+  limits.client_seconds = 10;
+  PeerCpu peer;
+  SandboxBudget first(limits, peer), second(limits, peer);  // two connections of one peer
+  first.request_started(0.0);
+  first.request_ended(6.0);
+  CHECK(second.remaining() == Approx(4).margin(1e-3));  // a new connection starts where the peer is
+  second.request_started(0.0);
+  second.request_ended(5.0);
+  CHECK(first.spent());
+  CHECK(second.spent());
+  peer.at -= std::chrono::minutes(36);  // 0.6 h later: 6 s of the 10 s per hour are back
+  CHECK(first.remaining() == Approx(5).margin(1e-3));
+  peer.at -= std::chrono::hours(10);
+  CHECK(second.remaining() == Approx(10));  // never more than the whole budget
 }
