@@ -83,11 +83,13 @@ const std::vector<std::string> kCellOptions = {"--peg",   "--clearance", "--dept
                                                "--timing", "--alter-period", "--sensor-period", "--sensor-delay",
                                                "--pace",  "--rt-priority", "--trace",       "--start",        "--block",
                                                "--vision-error", "--vision-model", "--perturb"};
-const std::vector<std::string> kServeOptions = {"--bind", "--port", "--token-file", "--max-clients", "--repl-server",
+const std::vector<std::string> kServeOptions = {"--bind", "--port", "--unix", "--unix-mode", "--max-per-peer",
+                                                "--request-deadline", "--sandbox-budget-mib",
+                                                "--token-file", "--max-clients", "--repl-server",
                                                 "--idle-timeout", "--max-request-bytes", "--request-seconds",
                                                 "--request-mib", "--client-mib", "--client-seconds",
                                                 "--sandbox-stderr", "--scoring", "--worker"};
-const std::vector<std::string> kClientOptions = {"--host", "--port", "--token-file"};
+const std::vector<std::string> kClientOptions = {"--host", "--port", "--unix", "--token-file"};
 
 std::vector<std::string> with(std::vector<std::string> a, const std::vector<std::string>& b) {
   a.insert(a.end(), b.begin(), b.end());
@@ -272,16 +274,23 @@ int main(int argc, char** argv) {
         std::puts("usage: armmon serve [CELL OPTIONS] [OPTIONS]\n"
                   "  The daemon for TCP clients sending S-expressions (docs/protocol.md).\n"
                   "  --bind ADDR              address to listen on; beyond loopback needs --token-file   [127.0.0.1]\n"
-                  "  --port N                 TCP port; 0 picks a free one and prints it                 [7301]\n"
+                  "  --port N|none            TCP port; 0 picks a free one and prints it; none: no TCP   [7301]\n"
+                  "  --unix PATH              a Unix socket endpoint too, its file's mode the access control [off]\n"
+                  "  --unix-mode MODE         the socket file's permissions (octal, owner rw at least)   [600]\n"
+                  "  --max-per-peer N         connections per uid (Unix socket) or address (TCP)\n"
+                  "                           [16; --max-clients for the loopback address]\n"
+                  "  --request-deadline S     a request must be complete this long after its first byte  [10]\n"
+                  "  --sandbox-budget-mib N   --client-mib summed over live sandboxes  [3/4 of the RAM]\n"
                   "  --token-file F           clients send (auth TOKEN) first, TOKEN read from F         [none]\n"
-                  "  --max-clients N          connections at once, 1..1000                               [64]\n"
+                  "  --max-clients N          sessions at once, 1..1000; past it 8 emergency slots that may\n"
+                  "                           only (abort), (status), (ping)                           [64]\n"
                   "  --repl-server PORT|PATH  Guile's own REPL server, full Scheme, loopback or a Unix socket [off]\n"
                   "  --idle-timeout S         close a client idle this long with nothing outstanding     [600]\n"
                   "  --max-request-bytes N    largest request, 256..16777216                             [65536]\n"
                   "  --request-seconds S      CPU time of one request in a client's sandbox              [2]\n"
                   "  --request-mib N          memory one request may allocate, MiB                       [256]\n"
                   "  --client-mib N           address space of a client's sandbox process, MiB           [512]\n"
-                  "  --client-seconds S       CPU time of a client's sandbox over the connection's life  [600]\n"
+                  "  --client-seconds S       CPU time of a peer's sandboxes, refilled per hour          [600]\n"
                   "  --sandbox-stderr yes|no  let sandbox processes write to the daemon's stderr (debugging) [no]\n"
                   "  --scoring yes|no         clients' sandboxes get the ground truth ((armmon truth): hole-pose,\n"
                   "                           peg-in-hole), for scoring; without it they never do      [no]\n"
@@ -304,12 +313,13 @@ int main(int argc, char** argv) {
     }
     if (command == "client") {
       if (wants_help(args)) {
-        std::puts("usage: armmon client [--host H] [--port N] [--token-file F] [EXPR...]\n"
+        std::puts("usage: armmon client [--host H] [--port N] [--unix PATH] [--token-file F] [EXPR...]\n"
                   "  Sends each EXPR (or, without one, standard input) to the daemon and prints the replies; a\n"
                   "  malformed request on standard input is reported and its line dropped. Exit 1 after an error\n"
                   "  reply, 2 when the connection failed.\n"
                   "  --host H          the daemon's address            [127.0.0.1]\n"
                   "  --port N          its port                        [7301]\n"
+                  "  --unix PATH       its Unix socket (serve --unix) instead of TCP   [none]\n"
                   "  --token-file F    send (auth TOKEN) first, TOKEN read from F   [none]");
         return 0;
       }
@@ -323,9 +333,9 @@ int main(int argc, char** argv) {
       }
       if (wants_help(args)) {
         std::puts("usage: armmon repl [CELL OPTIONS]\n"
-                  "       armmon repl --connect HOST:PORT\n"
+                  "       armmon repl --connect HOST:PORT|PATH\n"
                   "  Interactive Scheme with the cell loaded; Ctrl-C stops a motion; (help NAME); ,q leaves.\n"
-                  "  --connect HOST:PORT  a REPL on a running daemon (armmon serve) instead of a local cell\n"
+                  "  --connect HOST:PORT|PATH  a REPL on a running daemon (armmon serve; PATH: its --unix socket)\n"
                   "  --quiet              no live status line (time, force, distance moved) during motions;\n"
                   "                       it shows in real-time pace at a terminal only          [shown]\n"
                   "  The REPL's pace defaults to realtime.\n");
