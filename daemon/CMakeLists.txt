@@ -1,19 +1,21 @@
 # SPDX-License-Identifier: Apache-2.0
-# The daemon in four rooms, each one library; no arrow runs up (design §1; checked by tools/check_layers.py):
+# The daemon in five rooms, each one library; no arrow runs up (design §1; checked by tools/check_layers.py):
 #   control  the VAL II controller, the arm monitor (MCOMPLY), the control thread, traces; knows sim only
 #   guile    the Scheme primitives and the shell; knows control
 #   server   the TCP server, its sessions and sandbox processes; knows guile, control and protocol
+#   view     the browser's 3-D view: HTTP and WebSocket, scene, frames, trace replays; knows control
 #   cli      the command line: serve, the client, insert, bench, plot; knows all
 #
-# All four are OBJECT libraries, as the single library before them was: the Scheme primitives register themselves
+# All five are OBJECT libraries, as the single library before them was: the Scheme primitives register themselves
 # from static initialisers (daemon/guile, ARMMON_DEFINE) that a static archive would drop. An OBJECT library's
 # objects reach only a target that links it directly (linked transitively it gives its usage requirements only),
 # so an executable links every room it uses by name; a room left out fails the link, it never drops a primitive.
 add_subdirectory(control)
 add_subdirectory(guile)
 add_subdirectory(server)
+add_subdirectory(view)
 add_subdirectory(cli)
 
 add_executable(armmon cli/main.cc)
-target_link_libraries(armmon PRIVATE armmon::cli armmon::server armmon::guile armmon::control)
+target_link_libraries(armmon PRIVATE armmon::cli armmon::server armmon::view armmon::guile armmon::control)
 set_target_properties(armmon PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -16,7 +16,7 @@ file(GLOB ARMMON_TEST_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cc)
 add_executable(armmon_tests ${ARMMON_TEST_SOURCES} $<TARGET_OBJECTS:armmon_catch_main>)
 # Each room by name: they are OBJECT libraries (daemon/CMakeLists.txt).
-target_link_libraries(armmon_tests PRIVATE armmon::cli armmon::server armmon::guile armmon::control Catch2::Catch2)
+target_link_libraries(armmon_tests PRIVATE armmon::cli armmon::server armmon::view armmon::guile armmon::control Catch2::Catch2)
 
 # Every Catch2 test carries exactly one of the tags [quick] or [sim]; ctest -L quick runs the fast ones.
 catch_discover_tests(armmon_tests TEST_SPEC "[quick]" TEST_PREFIX "quick/" PROPERTIES LABELS quick)

@@ -16,15 +16,18 @@ val_controller.h"):
     daemon/guile/    the Scheme primitives and the shell   sim, protocol, control, guile
     daemon/server/   TCP sessions, control token, sandboxes
                                                            sim, protocol, control, guile, server
+    daemon/view/     the browser's 3-D view: HTTP and WebSocket, scene and frames, trace replays
+                                                           sim, control, view
     daemon/cli/      the command line                      everything
 
 server sits above guile, not beside it: a client's sandbox process runs Guile (sandbox_worker uses the shell and
 the primitives, sandbox_support prints replies with the bounded writer), and the robot calls it sends back run
 on the real primitives (server_robot). guile knows nothing of the server. protocol knows no Scheme; guile may
 use it (it is not above guile), control may not (control knows nothing of sockets). Library code never includes
-tests/. Every file of daemon/ lives in one of its four folders.
+tests/. Every file of daemon/ lives in one of its five folders. view sits beside guile and server, on control: it
+reads the control thread's world through its own step observer and knows no Scheme.
 
-System headers are checked too: no <libguile.h> below guile (sim, protocol, control), and no Asio or socket
+System headers are checked too: no <libguile.h> below guile or in view (sim, protocol, control, view), and no Asio or socket
 header in sim, control or guile.
 """
 import os
@@ -38,12 +41,13 @@ LIBRARIES = {  # folder -> (name, the libraries it may include)
     "daemon/control": ("control", {"sim", "control"}),
     "daemon/guile": ("guile", {"sim", "protocol", "control", "guile"}),
     "daemon/server": ("server", {"sim", "protocol", "control", "guile", "server"}),
-    "daemon/cli": ("cli", {"sim", "protocol", "control", "guile", "server", "cli"}),
+    "daemon/view": ("view", {"sim", "control", "view"}),
+    "daemon/cli": ("cli", {"sim", "protocol", "control", "guile", "server", "view", "cli"}),
 }
 NAME_OF_FOLDER = {folder: name for folder, (name, _) in LIBRARIES.items()}
 # System headers a library may not include: (pattern, what it means, the libraries it is kept out of).
 FORBIDDEN_SYSTEM = [
-    (re.compile(r"^libguile"), "Guile", {"sim", "protocol", "control"}),
+    (re.compile(r"^libguile"), "Guile", {"sim", "protocol", "control", "view"}),
     (re.compile(r"^(boost/asio|asio|sys/socket\.h|netinet/|arpa/inet\.h)"), "sockets", {"sim", "control", "guile"}),
 ]
 SOURCE_SUFFIXES = (".h", ".hh", ".hpp", ".cc", ".cpp")
@@ -123,13 +127,14 @@ def run(root):
 def clean_tree(root):
     """One file per library, each including everything it may (project and system headers)."""
     headers = {"sim": "sim/cell.h", "protocol": "protocol/channel.h", "control": "daemon/control/trace.h",
-               "guile": "daemon/guile/shell.h", "server": "daemon/server/server.h", "cli": "daemon/cli/serve.h"}
+               "guile": "daemon/guile/shell.h", "server": "daemon/server/server.h", "view": "daemon/view/view_server.h",
+               "cli": "daemon/cli/serve.h"}
     for folder, (name, allowed) in LIBRARIES.items():
         os.makedirs(os.path.join(root, folder), exist_ok=True)
         lines = [f'#include "{headers[lib]}"' for lib in sorted(allowed)]
-        if name not in ("sim", "protocol", "control"):
+        if name not in ("sim", "protocol", "control", "view"):
             lines.append("#include <libguile.h>")
-        if name in ("protocol", "server", "cli"):
+        if name in ("protocol", "server", "view", "cli"):
             lines.append("#include <boost/asio.hpp>")
         lines.append('#include "Eigen/Core"')
         with open(os.path.join(root, folder, f"{name}_file.cc"), "w") as f:
@@ -153,7 +158,7 @@ def self_test():
             bad_cases.append((folder, f'#include "{headers[target]}"', f"{name} includes \"{headers[target]}\""))
         bad_cases.append((folder, '#include "tests/control/world_runner.h"', "includes \"tests/"))
     for folder, (name, _) in LIBRARIES.items():
-        for pattern_text, header, kept_out in (("Guile", "libguile.h", {"sim", "protocol", "control"}),
+        for pattern_text, header, kept_out in (("Guile", "libguile.h", {"sim", "protocol", "control", "view"}),
                                                ("sockets", "sys/socket.h", {"sim", "control", "guile"}),
                                                ("sockets", "boost/asio.hpp", {"sim", "control", "guile"})):
             if name in kept_out:

@@ -6,7 +6,7 @@ list(REMOVE_ITEM ARMMON_CLI_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/main.cc)
 add_library(armmon_cli OBJECT ${ARMMON_CLI_SOURCES})
 add_library(armmon::cli ALIAS armmon_cli)
 target_include_directories(armmon_cli PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(armmon_cli PUBLIC armmon::server armmon::guile armmon::control armmon::protocol)
+target_link_libraries(armmon_cli PUBLIC armmon::server armmon::view armmon::guile armmon::control armmon::protocol)
 # The remote REPL's line editing: libedit (BSD licence, readline-compatible API; docs/licences.md).
 pkg_check_modules(LIBEDIT REQUIRED IMPORTED_TARGET libedit)
 target_link_libraries(armmon_cli PUBLIC PkgConfig::LIBEDIT)

@@ -16,6 +16,7 @@
 #include "daemon/cli/insert_command.h"
 #include "daemon/cli/plot.h"
 #include "daemon/cli/serve.h"
+#include "daemon/cli/view_command.h"
 #include "daemon/control/shape_syntax.h"
 #include "daemon/control/timing_options.h"
 #include "daemon/guile/shell.h"
@@ -68,6 +69,7 @@ const char* kUsage =
     "  eval 'EXPR'               evaluate EXPR, print its value with write, exit 0 (1 on an error)\n"
     "  bench                     real-time factor of the simulation on this machine\n"
     "  plot TRACE.csv -o FILE.png  force and position against time from a trace\n"
+    "  view TRACE.csv            the cell in 3-D in a browser, replaying a trace (docs/view.md)\n"
     "  insert --peg SHAPE        campaigns of oriented insertions (armmon insert --help)\n"
     "  campaign merge FILE...    join a campaign's shards; summary, compare (armmon campaign --help)\n"
     "  serve                     the daemon: TCP clients send S-expressions (docs/protocol.md)\n"
@@ -86,7 +88,7 @@ const std::vector<std::string> kCellOptions = {"--peg",   "--clearance", "--dept
 const std::vector<std::string> kServeOptions = {"--bind", "--port", "--token-file", "--max-clients", "--repl-server",
                                                 "--idle-timeout", "--max-request-bytes", "--request-seconds",
                                                 "--request-mib", "--client-mib", "--client-seconds",
-                                                "--sandbox-stderr", "--scoring", "--worker"};
+                                                "--sandbox-stderr", "--scoring", "--worker", "--view"};
 const std::vector<std::string> kClientOptions = {"--host", "--port", "--token-file"};
 
 std::vector<std::string> with(std::vector<std::string> a, const std::vector<std::string>& b) {
@@ -230,6 +232,8 @@ int main(int argc, char** argv) {
   else if (command == "client") args = split_option_values(args, kClientOptions, true);
   else if (command == "run" || command == "repl" || command == "eval") {
     args = split_option_values(args, with(kCellOptions, {"--connect"}), true);
+  } else if (command == "view") {
+    args = split_option_values(args, {"--port", "--snapshot", "--out", "--size"}, false);
   } else if (command == "insert") {
     args = split_option_values(args, {"--peg", "--clearance", "--trials", "--seed", "--jobs", "--vision-error",
                                       "--timing", "--json", "--trace-dir", "--only", "--alter-period", "--sensor-period",
@@ -259,6 +263,13 @@ int main(int argc, char** argv) {
         return 0;
       }
       return run_bench(args);
+    }
+    if (command == "view") {
+      if (wants_help(args)) {
+        std::puts(kViewUsage);
+        return 0;
+      }
+      return run_view(args);
     }
     if (command == "insert") return run_insert(args);  // oriented-insertion campaigns (armmon insert --help)
     if (command == "campaign") return run_campaign(args);  // per-trial campaign files (armmon campaign --help)
@@ -301,6 +312,7 @@ int main(int argc, char** argv) {
                   "  --sandbox-stderr yes|no  let sandbox processes write to the daemon's stderr (debugging) [no]\n"
                   "  --scoring yes|no         clients' sandboxes get the ground truth ((armmon truth): hole-pose,\n"
                   "                           peg-in-hole), for scoring; without it they never do      [no]\n"
+                  "  --view PORT              the cell's 3-D view in a browser on 127.0.0.1:PORT (docs/view.md) [off]\n"
                   "  --worker FD              internal: run as a client's sandbox process on FD\n"
                   "  The pace defaults to realtime.\n");
         std::fputs(kCellHelp, stdout);
@@ -378,7 +390,7 @@ int main(int argc, char** argv) {
       return run_eval(options, rest[0]);
     }
     std::fprintf(stderr, "armmon: unknown command '%s'%s (armmon --help)\n", command.c_str(),
-                 did_you_mean(command, {"repl", "run", "eval", "bench", "plot", "insert", "campaign", "serve", "client"}).c_str());
+                 did_you_mean(command, {"repl", "run", "eval", "bench", "plot", "insert", "campaign", "serve", "client", "view"}).c_str());
     return 2;
   } catch (const UsageError& e) {
     if (e.exit_status == 2) return usage_error(command, e.message);

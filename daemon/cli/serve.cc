@@ -24,6 +24,9 @@
 #include "daemon/server/sandbox_worker.h"
 #include "daemon/server/server.h"
 #include "daemon/server/server_telemetry.h"
+#include "daemon/view/view_observer.h"
+#include "daemon/view/view_scene.h"
+#include "daemon/view/view_server.h"
 #include "protocol/sexp_view.h"
 
 namespace armmon::daemon {
@@ -72,6 +75,7 @@ struct ServeJob {
   const ShellOptions* shell;
   ServerOptions server;
   std::string repl_server;  // PORT or PATH; empty: none
+  int view_port = -1;       // the browser's view (docs/view.md); -1: none
   int status = 1;
 };
 
@@ -119,8 +123,11 @@ void* serve_main(void* data) {
     return nullptr;
   }
   TelemetryHub hub;
-  loop->set_step_observer(&hub);
-  loop->post([&hub](World& w) { hub.after_step(w, nullptr); }).get();  // a snapshot before the first step
+  // With the view, its observer takes the loop's one slot and passes every step on to the hub.
+  view::ViewObserver view_observer(&hub);
+  StepObserver* observer = job->view_port >= 0 ? static_cast<StepObserver*>(&view_observer) : &hub;
+  loop->set_step_observer(observer);
+  loop->post([observer](World& w) { observer->after_step(w, nullptr); }).get();  // a snapshot before the first step
   bind_robot(loop);
   bool ok = true;
   const std::string& trace = job->shell->trace_file;
@@ -131,6 +138,24 @@ void* serve_main(void* data) {
   if (ok) {
     try {
       server = new Server(job->server, *loop, hub);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "armmon: %s\n", e.what());
+      ok = false;
+    }
+  }
+  view::ViewServer* view_server = nullptr;
+  if (ok && job->view_port >= 0) {
+    const bool truth = job->server.sandbox.scoring;
+    std::string scene = loop->post([truth](World& w) {
+      view::SceneGeometry g = view::geometry_of(w.cell, w.settings.timing.name, truth);
+      g.title = "live";
+      return view::scene_json(g);
+    }).get();
+    try {
+      view::ViewOptions v;
+      v.port = static_cast<unsigned short>(job->view_port);
+      view_server = new view::ViewServer(v, *loop, view_observer, std::move(scene), truth);
+      view_server->start();
     } catch (const std::exception& e) {
       std::fprintf(stderr, "armmon: %s\n", e.what());
       ok = false;
@@ -150,6 +175,7 @@ void* serve_main(void* data) {
   if (ok) {
     std::printf("listening on %s\n", server->endpoint().c_str());
     if (repl) std::printf("repl server on %s\n", job->repl_server.c_str());
+    if (view_server) std::printf("view on http://%s/\n", view_server->endpoint().c_str());
     std::fflush(stdout);
     scm_without_guile(run_server, server);
     job->status = 0;
@@ -159,6 +185,7 @@ void* serve_main(void* data) {
     if (job->repl_server.find_first_not_of("0123456789") != std::string::npos) ::unlink(job->repl_server.c_str());
   }
   if (server) scm_without_guile(destroy_server, server);
+  delete view_server;  // before the loop: it posts tasks to it
   if (!trace.empty()) eval_checked("((@ (armmon primitives) %trace-stop))");
   loop->set_step_observer(nullptr);
   bind_robot(nullptr);
@@ -208,13 +235,15 @@ int run_serve(const std::vector<std::string>& args, const ShellOptions& options)
       } else if (a == "--scoring") {
         if (v != "yes" && v != "no") throw ArgError{"--scoring: expected yes or no, got '" + v + "'"};
         s.sandbox.scoring = v == "yes";
+      } else if (a == "--view") {
+        job.view_port = static_cast<int>(parse_long(a, v, 0, 65535));
       } else if (a == "--worker") {
         worker_fd = static_cast<int>(parse_long(a, v, 3, 1023));
       } else {
         throw ArgError{"unknown option " + a +
                        did_you_mean(a, {"--bind", "--port", "--token-file", "--max-clients", "--repl-server",
                                         "--idle-timeout", "--max-request-bytes", "--request-seconds", "--request-mib",
-                                        "--client-mib", "--client-seconds", "--sandbox-stderr", "--scoring", "--peg",
+                                        "--client-mib", "--client-seconds", "--sandbox-stderr", "--scoring", "--view", "--peg",
                                         "--clearance", "--depth", "--seed", "--timing", "--pace", "--trace"})};
       }
     }
