@@ -5,8 +5,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 # clang and libclang-rt-14-dev build the framer's libFuzzer target (tools/run-fuzz.sh); parallel, slurm-wlm and munge
 # run sweeps (docs/campaigns.md) and their tests (a single-node Slurm started by tests/e2e/campaign_test.py).
+# libjs-three is embedded in the browser's view (docs/view.md); chromium renders its stills and runs its tests.
 packages=(cmake g++ make pkg-config libeigen3-dev libbullet-dev guile-3.0-dev libboost-dev libedit-dev catch2 gnuplot-nox python3
-          clang libclang-rt-14-dev parallel slurm-wlm munge)
+          clang libclang-rt-14-dev parallel slurm-wlm munge libjs-three chromium)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -77,7 +77,8 @@ int snapshot(view::ViewServer& server, double t, const std::string& out, int wid
   std::filesystem::remove(absolute, ignored);
   char still[64];
   std::snprintf(still, sizeof still, "%.6f", t);
-  const std::string url = "http://" + server.endpoint() + "/?still=" + still;
+  const std::string url = "http://" + server.endpoint() + "/?still=" + still + "&size=" + std::to_string(width) + "x" +
+                          std::to_string(height);
   std::vector<std::string> args = {chromium,
                                    "--headless",
                                    "--use-gl=swiftshader",

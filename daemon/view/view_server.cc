@@ -190,6 +190,10 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
       if (path == "/ws" && server_->scene &&
           static_cast<int>(server_->clients.size()) < server_->options.max_clients) {
         stream_.expires_never();
+        // A small send buffer: a browser that reads slowly holds a few frames in the kernel, not seconds of them,
+        // so what it does get is fresh and the rest drop here (WsSession keeps the latest only).
+        beast::error_code ignored;
+        stream_.socket().set_option(asio::socket_base::send_buffer_size(32 * 1024), ignored);
         std::make_shared<WsSession>(stream_.release_socket(), server_)->run(std::move(request_));
         return;
       }

@@ -34,3 +34,23 @@ if(ARMMON_CLANGXX AND ARMMON_LIBFUZZER)
 else()
   message(STATUS "server/fuzz-framer not added: clang++ or libFuzzer (libclang-rt-14-dev) not found")
 endif()
+
+# The browser's view (docs/view.md): raw WebSocket clients, and headless Chromium with WebGL on SwiftShader
+# (Debian: chromium). The browser tests take tens of seconds on a loaded machine: slow.
+find_program(ARMMON_CHROMIUM NAMES chromium chromium-headless-shell chromium-browser)
+if(ARMMON_PYTHON3)
+  set(ARMMON_VIEW_TESTS ${CMAKE_CURRENT_SOURCE_DIR}/view)
+  add_test(NAME view/socket COMMAND ${ARMMON_PYTHON3} ${ARMMON_VIEW_TESTS}/test_view_socket.py ${ARMMON})
+  set_tests_properties(view/socket PROPERTIES LABELS "server;view" TIMEOUT 180 FAIL_REGULAR_EXPRESSION "FAIL"
+                       ENVIRONMENT "GUILE_AUTO_COMPILE=0;PYTHONDONTWRITEBYTECODE=1" RESOURCE_LOCK armmon-server)
+  if(ARMMON_CHROMIUM)
+    add_test(NAME view/live-browser COMMAND ${ARMMON_PYTHON3} ${ARMMON_VIEW_TESTS}/test_view_live.py ${ARMMON})
+    add_test(NAME view/replay-browser COMMAND ${ARMMON_PYTHON3} ${ARMMON_VIEW_TESTS}/test_view_replay.py ${ARMMON}
+                                              ${CMAKE_SOURCE_DIR}/tests/data/view/press.csv)
+    set_tests_properties(view/live-browser view/replay-browser PROPERTIES LABELS "server;view;slow" TIMEOUT 400
+                         FAIL_REGULAR_EXPRESSION "FAIL" RESOURCE_LOCK armmon-server
+                         ENVIRONMENT "GUILE_AUTO_COMPILE=0;PYTHONDONTWRITEBYTECODE=1")
+  else()
+    message(STATUS "view browser tests not added: chromium not found (Debian: apt-get install chromium)")
+  endif()
+endif()

@@ -4,7 +4,7 @@
 // What the page knows is also written to document.body.dataset (frames, t, forceArrow, ...) for the tests.
 "use strict";
 
-const FORCE_SCALE = 4;      // mm of arrow per N
+const FORCE_SCALE = 2.5;    // mm of arrow per N
 const TORQUE_SCALE = 0.02;  // mm of arrow per N.mm
 const CHART_SECONDS = 5;
 
@@ -22,9 +22,9 @@ container.appendChild(renderer.domElement);
 const scene3 = new THREE.Scene();
 const camera = new THREE.PerspectiveCamera(40, 1, 10, 20000);
 camera.up.set(0, 0, 1);
-camera.position.set(1750, -1500, 1250);
+camera.position.set(1300, -1050, 1000);
 const controls = new THREE.OrbitControls(camera, renderer.domElement);
-controls.target.set(330, -90, 560);
+controls.target.set(430, -110, 600);
 controls.update();
 scene3.add(new THREE.AmbientLight(0xffffff, 0.55));
 const sun = new THREE.DirectionalLight(0xffffff, 0.65);
@@ -365,12 +365,15 @@ function render() {
   }
 }
 
+// A still's size comes in its address (?size=WxH): headless Chromium's first layout may not be its window's yet.
+const fixedSize = /^(\d+)x(\d+)$/.exec(new URLSearchParams(location.search).get("size") || "");
 function resize() {
-  const w = container.clientWidth, h = container.clientHeight;
+  const w = fixedSize ? Number(fixedSize[1]) : container.clientWidth;
+  const h = fixedSize ? Number(fixedSize[2]) - 170 : container.clientHeight;
   renderer.setSize(w, h);
   camera.aspect = w / Math.max(1, h);
   camera.updateProjectionMatrix();
-  chart.width = window.innerWidth - 16;
+  chart.width = (fixedSize ? Number(fixedSize[1]) : window.innerWidth) - 16;
 }
 window.addEventListener("resize", resize);
 
@@ -390,10 +393,12 @@ function live() {
     }
   };
   ws.onclose = () => { document.getElementById("status").textContent = "the daemon closed the view's connection"; };
+  let drawn = null;
   const loop = () => {
-    if (state.frame) {
-      const depth = drawFrame(state.frame);
-      remember(state.frame, depth);
+    if (state.frame && state.frame !== drawn) {
+      drawn = state.frame;
+      const depth = drawFrame(drawn);
+      remember(drawn, depth);
       drawChart();
     }
     render();
@@ -451,6 +456,7 @@ function replay(still) {
   fetch("replay.json").then(r => r.json()).then(m => {
     state.replay = m;
     state.scene = m.scene;
+    if (still === null) document.body.classList.add("replay");
     buildScene(m.scene);
     data.scene = "1";
     const T = m.frames.t;
@@ -460,6 +466,14 @@ function replay(still) {
       document.getElementById("legend").style.display = "block";
       showReplayAt(still);
       render();
+      // Headless Chromium's --screenshot may capture before canvases are composited: show both as images.
+      for (const canvas of [renderer.domElement, chart]) {
+        const img = new Image();
+        img.src = canvas.toDataURL("image/png");
+        img.style.display = "block";
+        img.style.margin = canvas === chart ? "0 8px" : "0";
+        canvas.parentNode.replaceChild(img, canvas);
+      }
       document.title = "ready";
       data.ready = "1";
       return;
