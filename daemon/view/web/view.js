@@ -22,9 +22,9 @@ container.appendChild(renderer.domElement);
 const scene3 = new THREE.Scene();
 const camera = new THREE.PerspectiveCamera(40, 1, 10, 20000);
 camera.up.set(0, 0, 1);
-camera.position.set(1300, -1050, 1000);
+camera.position.set(1150, -1000, 950);
 const controls = new THREE.OrbitControls(camera, renderer.domElement);
-controls.target.set(430, -110, 600);
+controls.target.set(470, -120, 590);
 controls.update();
 scene3.add(new THREE.AmbientLight(0xffffff, 0.55));
 const sun = new THREE.DirectionalLight(0xffffff, 0.65);
@@ -201,11 +201,16 @@ function buildScene(s) {
   world.torque = new THREE.ArrowHelper(new THREE.Vector3(0, 0, 1), new THREE.Vector3(), 1, 0xe070ff, 10, 6);
   world.alter = new THREE.ArrowHelper(new THREE.Vector3(0, 0, 1), new THREE.Vector3(), 1, 0xf0c040, 8, 5);
   world.normal = new THREE.ArrowHelper(new THREE.Vector3(0, 0, 1), new THREE.Vector3(), 60, 0x60ff60, 10, 6);
-  for (const a of [world.force, world.torque, world.alter, world.normal]) { a.visible = false; root.add(a); }
-  world.threshold = new THREE.LineSegments(new THREE.EdgesGeometry(new THREE.BoxBufferGeometry(1, 1, 1)),
-                                           new THREE.LineBasicMaterial({ color: 0xff9090 }));
+  // Drawn over everything (meshcat's overlays): the wrench at the tip is inside the hole when it matters.
+  for (const a of [world.force, world.torque, world.alter, world.normal]) {
+    a.visible = false;
+    overlay(a);
+    root.add(a);
+  }
+  world.threshold = new THREE.Group();
   world.threshold.matrixAutoUpdate = false;
   world.threshold.visible = false;
+  world.thresholdKey = null;
   root.add(world.threshold);
   world.arm = [base];
   resize();
@@ -224,6 +229,36 @@ function placeArm(qDeg) {
     world.links[i].matrixWorldNeedsUpdate = true;
     world.turns[i].rotation.z = q;
   }
+}
+
+function overlay(object) {
+  object.traverse(o => {
+    if (o.material) { o.material.depthTest = false; o.material.transparent = true; }
+    o.renderOrder = 10;
+  });
+}
+
+// The active MCOMPLY's force threshold, in S: for each monitored force axis a square across it at +-threshold
+// (at the arrow's scale), where the force arrow's tip crossing it stops the motion.
+function buildThreshold(thr) {
+  const g = world.threshold;
+  while (g.children.length) g.remove(g.children[0]);
+  const half = 12;
+  for (let axis = 0; axis < 3; axis++) {
+    if (!(Math.abs(thr[axis]) > 0)) continue;
+    for (const sign of [-1, 1]) {
+      const d = sign * Math.abs(thr[axis]) * FORCE_SCALE;
+      const corners = [[-half, -half], [half, -half], [half, half], [-half, half]].map(([u, v]) => {
+        const p = [0, 0, 0];
+        p[axis] = d;
+        p[(axis + 1) % 3] = u;
+        p[(axis + 2) % 3] = v;
+        return new THREE.Vector3(p[0], p[1], p[2]);
+      });
+      g.add(lineLoop(corners, 0xff9090, false));
+    }
+  }
+  overlay(g);
 }
 
 function thresholdOf(command) {
@@ -256,8 +291,10 @@ function drawFrame(f) {
   setArrow(world.torque, origin, torque, TORQUE_SCALE);
   const thr = thresholdOf(f.command);
   if (thr && f.stage !== "idle") {
-    const size = [0, 1, 2].map(i => Math.max(0.5, 2 * Math.abs(thr[i]) * FORCE_SCALE));
-    world.threshold.matrix.copy(XS).multiply(new THREE.Matrix4().makeScale(size[0], size[1], size[2]));
+    const key = thr.join(" ");
+    if (key !== world.thresholdKey) { buildThreshold(thr); world.thresholdKey = key; }
+    world.threshold.matrix.copy(XS);
+    world.threshold.matrixWorldNeedsUpdate = true;
     world.threshold.visible = true;
   } else {
     world.threshold.visible = false;

@@ -169,15 +169,20 @@ class Chromium:
 
     def wait_for(self, expression, timeout=60, poll=0.25):
         deadline = time.time() + timeout
+        last = None
         while time.time() < deadline:
-            value = self.evaluate(expression)
+            try:
+                value = self.evaluate(expression)
+            except RuntimeError as e:  # the page is still loading (no body yet)
+                value, last = None, e
             if value:
                 return value
             time.sleep(poll)
-        raise TimeoutError("not true within %s s: %s" % (timeout, expression))
+        raise TimeoutError("not true within %s s: %s (%s)" % (timeout, expression, last))
 
     def screenshot(self):
-        return decode_png(base64.b64decode(self.call("Page.captureScreenshot", format="png")["data"]))
+        """The page as PNG bytes (decode_png reads them; slowly, in pure Python)."""
+        return base64.b64decode(self.call("Page.captureScreenshot", format="png")["data"])
 
     def close(self):
         try:
