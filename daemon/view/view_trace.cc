@@ -110,7 +110,9 @@ class Reader {
         if (*end != ',') fail("expected a comma after field " + std::to_string(fields) + ", not '" + line.substr(0, 60) + "'", n);
         p = end + 1;
       }
-      if (fields != kColumns) fail("expected " + std::to_string(kColumns) + " fields, got " + std::to_string(fields), n);
+      if (fields != kColumns) {
+        fail("expected " + std::to_string(kColumns) + " comma-separated numbers, got " + std::to_string(fields), n);
+      }
       rows.insert(rows.end(), row, row + kColumns);
     }
     if (n == 0) fail("empty (not an armmon trace)");

@@ -394,8 +394,14 @@ function screenBox(object) {
   return [Math.round(x0), Math.round(y0), Math.round(x1), Math.round(y1)].join(",");
 }
 
+// Frames the page drew over the last second (data.fps): the browser's own rate, beside the server's.
+const drawTimes = [];
 function render() {
   renderer.render(scene3, camera);
+  const now = performance.now();
+  drawTimes.push(now);
+  while (drawTimes.length && drawTimes[0] < now - 1000) drawTimes.shift();
+  data.fps = String(drawTimes.length);
   if (state.scene) {
     data.blockBox = screenBox(world.block) || "";
     data.armBox = screenBox(world.links[2]) || "";
@@ -450,7 +456,7 @@ function replayFrame(i) {
   const X = F.X_WT.slice(12 * i, 12 * i + 12);
   let cmd = null;
   for (const c of state.replay.commands) if (c.t <= F.t[i] + 1e-9) cmd = c;
-  const running = cmd && (cmd.end < 0 || cmd.end === null || F.t[i] <= cmd.end + 1e-9);
+  const running = cmd && (cmd.end === null || cmd.end < 0 || F.t[i] < cmd.end - 1e-9);  // its last row shows the stop
   return { t: F.t[i], q: six("q"), X_WT: X, X_WS: X, wrench: six("wrench"), moved: six("moved"),
            depth: F.depth[i], contacts: F.contacts[i], normal: F.normal.slice(3 * i, 3 * i + 3),
            command: running ? cmd.text : "", stage: running ? cmd.text.split(" ")[0] : "idle",

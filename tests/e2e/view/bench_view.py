@@ -27,6 +27,8 @@ def reader(port, stop, counts, index):
         while not stop.is_set():
             if json.loads(ws.recv())["type"] == "frame":
                 counts[index] += 1
+    except ConnectionError:
+        pass  # the daemon stopped at the end of the run
     finally:
         ws.close()
 
