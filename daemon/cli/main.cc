@@ -48,6 +48,8 @@ const char* kCellHelp =
     "  --rt-priority N      SCHED_FIFO priority of the control thread at realtime pace, 1..99; 0 asks none;\n"
     "                       memory is locked with it (a one-line warning when refused)  [80]\n"
     "  --trace FILE         write every controller cycle to a CSV trace          [none]\n"
+    "  --view PORT          repl, run, serve: the cell's 3-D view in a browser on 127.0.0.1:PORT\n"
+    "                       (docs/view.md); 0 picks a free port                  [off]\n"
     "  --start NAME         where the arm starts: over-hole (the paper's figure 1a, over the TRUE hole) or\n"
     "                       home (a pose clear of the work; docs/cell.md)        [over-hole]\n"
     "  --block NAME         the block's pose: fixed, or drawn per trial from a 120 x 120 mm region  [fixed]\n"
@@ -170,6 +172,10 @@ std::vector<std::string> parse_cell_options(const std::vector<std::string>& args
       options.robot.realtime_priority = static_cast<int>(n);
     } else if (a == "--trace") {
       options.trace_file = value();
+    } else if (a == "--view") {
+      const double n = parse_number(a, value());
+      if (n != std::floor(n) || n < 0 || n > 65535) throw UsageError{"--view: expected a port from 0 to 65535"};
+      options.view_port = static_cast<int>(n);
     } else if (a == "--start") {
       if (!sim::parse_start_pose(value(), &options.robot.cell.start))
         throw UsageError{"--start: expected home or over-hole"};
@@ -231,7 +237,7 @@ int main(int argc, char** argv) {
   if (command == "serve") args = split_option_values(args, with(kCellOptions, kServeOptions), false);
   else if (command == "client") args = split_option_values(args, kClientOptions, true);
   else if (command == "run" || command == "repl" || command == "eval") {
-    args = split_option_values(args, with(kCellOptions, {"--connect"}), true);
+    args = split_option_values(args, with(kCellOptions, {"--connect", "--view"}), true);
   } else if (command == "view") {
     args = split_option_values(args, {"--port", "--snapshot", "--out", "--size"}, false);
   } else if (command == "insert") {
@@ -363,6 +369,7 @@ int main(int argc, char** argv) {
       const auto rest = parse_cell_options(args, options, false);
       if (!rest.empty()) throw UsageError{"takes no arguments"};
       if (!options.pace_given) options.robot.pace = Pace::realtime;
+      if (options.view_port >= 0) options.attach = live_view(options.view_port);
       return run_repl(options);
     }
     if (command == "run") {
@@ -376,6 +383,7 @@ int main(int argc, char** argv) {
       }
       const auto rest = parse_cell_options(args, options, true);
       if (rest.empty()) throw UsageError{"which FILE.scm?"};
+      if (options.view_port >= 0) options.attach = live_view(options.view_port);
       return run_script(options, rest[0], std::vector<std::string>(rest.begin() + 1, rest.end()));
     }
     if (command == "eval") {
@@ -386,6 +394,7 @@ int main(int argc, char** argv) {
         return 0;
       }
       const auto rest = parse_cell_options(args, options, false);
+      if (options.view_port >= 0) throw UsageError{"--view: for repl, run and serve, not eval"};
       if (rest.size() != 1) throw UsageError{"give exactly one expression (quote it)"};
       return run_eval(options, rest[0]);
     }

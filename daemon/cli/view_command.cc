@@ -19,6 +19,9 @@
 #include <stdexcept>
 
 #include "daemon/cli/command_line.h"
+#include "daemon/control/control_loop.h"
+#include "daemon/view/view_observer.h"
+#include "daemon/view/view_scene.h"
 #include "daemon/view/view_server.h"
 #include "daemon/view/view_trace.h"
 
@@ -131,6 +134,42 @@ double parse_seconds(const std::string& text) {
 }
 
 }  // namespace
+
+namespace {
+
+// The view of a local shell's loop: its observer on the loop's one slot, its server on its own thread.
+struct LiveView {
+  ControlLoop* loop = nullptr;
+  view::ViewObserver observer;
+  std::unique_ptr<view::ViewServer> server;
+  ~LiveView() {
+    server.reset();
+    loop->set_step_observer(nullptr);
+    loop->post([](World&) {}).get();  // the step that may still be reading the observer has ended
+  }
+};
+
+}  // namespace
+
+std::function<std::shared_ptr<void>(ControlLoop&)> live_view(int port) {
+  return [port](ControlLoop& loop) -> std::shared_ptr<void> {
+    auto live = std::make_shared<LiveView>();
+    live->loop = &loop;
+    loop.set_step_observer(&live->observer);
+    loop.post([&live](World& w) { live->observer.after_step(w, nullptr); }).get();
+    std::string scene = loop.post([](World& w) {
+      view::SceneGeometry g = view::geometry_of(w.cell, w.settings.timing.name, true);
+      g.title = "live";
+      return view::scene_json(g);
+    }).get();
+    view::ViewOptions options;
+    options.port = static_cast<unsigned short>(port);
+    live->server = std::make_unique<view::ViewServer>(options, loop, live->observer, std::move(scene), true);
+    live->server->start();
+    std::fprintf(stderr, "armmon: view on http://%s/\n", live->server->endpoint().c_str());
+    return live;
+  };
+}
 
 int run_view(const std::vector<std::string>& args) {
   std::string trace, out;

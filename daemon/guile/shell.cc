@@ -97,6 +97,17 @@ void* run_job(void* data) {
     return nullptr;
   }
   bind_robot(loop.get());
+  std::shared_ptr<void> attached;
+  if (job->options->attach) {
+    try {
+      attached = job->options->attach(*loop);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "armmon: %s\n", e.what());
+      bind_robot(nullptr);
+      job->status = 1;
+      return nullptr;
+    }
+  }
   // A live status line while a motion runs in real time at a terminal (the REPL only; --quiet turns it off).
   set_motion_progress(job->kind == Job::Kind::repl && !job->options->quiet &&
                       job->options->robot.pace == Pace::realtime && isatty(2));
@@ -120,6 +131,7 @@ void* run_job(void* data) {
   }
   set_motion_progress(false);
   bind_robot(nullptr);
+  attached.reset();
   loop.reset();
   job->status = job->exit_request >= 0 ? job->exit_request : (ok ? 0 : 1);
   return nullptr;

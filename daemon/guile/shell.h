@@ -2,6 +2,8 @@
 // The armmon shell: embedded Guile with the cell loaded, as a REPL, a script runner or a one-shot evaluator.
 #pragma once
 
+#include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -14,6 +16,11 @@ struct ShellOptions {
   std::string trace_file;  ///< empty: no trace
   bool pace_given = false;  ///< --pace was on the command line (the REPL and the daemon default to realtime)
   bool quiet = false;       ///< --quiet: no live status line during motions in the REPL
+  int view_port = -1;       ///< --view PORT: the browser's view (docs/view.md); -1: none
+  /// Called on the Guile thread once the control loop exists; what it returns lives until just before the loop
+  /// goes. How the command line attaches the browser's view (daemon/view, which guile does not know). It may
+  /// throw std::exception: the message is printed and the job ends with status 1.
+  std::function<std::shared_ptr<void>(ControlLoop&)> attach;
 };
 
 /// Each returns the process exit status: 0 on success, 1 on an error (message on stderr).

@@ -11,7 +11,9 @@ import os
 import re
 import socket
 import struct
+import subprocess
 import sys
+import tempfile
 import time
 import urllib.error
 import urllib.request
@@ -107,6 +109,23 @@ def main(armmon):
         f = frames(ws, 3)[-1]
         check("with --scoring yes the view shows the truth", scene["truth"] is True and "depth" in f and "X_WT_peg" in f)
         ws.close()
+    # armmon run --view: a local script's cell, with its truth; the view ends with the script.
+    with tempfile.TemporaryDirectory() as tmp:
+        script = os.path.join(tmp, "dwell.scm")
+        with open(script, "w") as f:
+            f.write("(dwell 4)\n(display \"done\\n\")\n")
+        run = subprocess.Popen([armmon, "run", "--view", "0", "--pace", "realtime", script], stdout=subprocess.PIPE,
+                               stderr=subprocess.PIPE, text=True)
+        m = re.match(r"armmon: view on http://[0-9.]+:(\d+)/", run.stderr.readline())
+        check("armmon run --view prints the view's address", m is not None)
+        ws = WebSocket("127.0.0.1", int(m.group(1)), "/ws")
+        scene = json.loads(ws.recv())
+        got = frames(ws, 10)
+        check("armmon run --view sends the scene and frames, with the truth",
+              scene["truth"] is True and len(got) == 10 and "depth" in got[-1])
+        out, err = run.communicate(timeout=60)
+        ws.close()
+        check("the script runs to its end", run.returncode == 0 and out == "done\n", (run.returncode, out, err))
     finish()
 
 
