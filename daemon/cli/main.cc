@@ -239,7 +239,7 @@ int main(int argc, char** argv) {
   else if (command == "run" || command == "repl" || command == "eval") {
     args = split_option_values(args, with(kCellOptions, {"--connect", "--view"}), true);
   } else if (command == "view") {
-    args = split_option_values(args, {"--port", "--snapshot", "--out", "--size"}, false);
+    args = split_option_values(args, {"--port", "--snapshot", "--out", "--size", "--camera"}, false);
   } else if (command == "insert") {
     args = split_option_values(args, {"--peg", "--clearance", "--trials", "--seed", "--jobs", "--vision-error",
                                       "--timing", "--json", "--trace-dir", "--only", "--alter-period", "--sensor-period",

@@ -30,13 +30,14 @@ extern char** environ;
 namespace armmon::daemon {
 
 const char* kViewUsage =
-    "usage: armmon view TRACE.csv [--port N] [--snapshot T --out FILE.png [--size WxH]]\n"
+    "usage: armmon view TRACE.csv [--port N] [--snapshot T --out FILE.png [--size WxH] [--camera NAME]]\n"
     "  Serves the cell's 3-D view of a recorded trace (armmon --trace) in the browser, with a time slider, play,\n"
     "  pause and speed (docs/view.md). Loopback only; reach it from elsewhere through an SSH tunnel.\n"
     "  --port N        the page's TCP port; 0 picks a free one                     [7302]\n"
     "  --snapshot T    instead, render the frame at T s (clamped to the trace) through headless Chromium\n"
     "  --out FILE.png  the still to write (with --snapshot)\n"
-    "  --size WxH      the still's size in pixels                                  [1280x800]";
+    "  --size WxH      the still's size in pixels                                  [1280x800]\n"
+    "  --camera NAME   the still's camera: cell (the whole arm) or work (close on the block)  [cell]";
 
 namespace {
 
@@ -63,7 +64,8 @@ std::string find_chromium() {
 }
 
 // Chromium renders the page at still time T; --virtual-time-budget lets it load and draw before the capture.
-int snapshot(view::ViewServer& server, double t, const std::string& out, int width, int height) {
+int snapshot(view::ViewServer& server, double t, const std::string& out, int width, int height,
+             const std::string& camera) {
   const std::string chromium = find_chromium();
   if (chromium.empty()) {
     std::fputs("armmon view: --snapshot needs Chromium (Debian: apt-get install chromium; or ARMMON_CHROMIUM=PATH)\n",
@@ -81,7 +83,7 @@ int snapshot(view::ViewServer& server, double t, const std::string& out, int wid
   char still[64];
   std::snprintf(still, sizeof still, "%.6f", t);
   const std::string url = "http://" + server.endpoint() + "/?still=" + still + "&size=" + std::to_string(width) + "x" +
-                          std::to_string(height);
+                          std::to_string(height) + "&camera=" + camera;
   std::vector<std::string> args = {chromium,
                                    "--headless",
                                    "--use-gl=swiftshader",
@@ -175,6 +177,7 @@ int run_view(const std::vector<std::string>& args) {
   std::string trace, out;
   double still = -1;
   int width = 1280, height = 800;
+  std::string camera = "cell";
   view::ViewOptions options;
   options.port = 7302;
   try {
@@ -202,8 +205,11 @@ int run_view(const std::vector<std::string>& args) {
             height > 4096) {
           throw Usage{"--size: expected WxH, 64 to 4096 each, got '" + v + "'"};
         }
+      } else if (a == "--camera") {
+        camera = value();
+        if (camera != "cell" && camera != "work") throw Usage{"--camera: expected cell or work, got '" + camera + "'"};
       } else if (a.size() > 1 && a[0] == '-') {
-        throw Usage{"unknown option " + a + did_you_mean(a, {"--port", "--snapshot", "--out", "--size"})};
+        throw Usage{"unknown option " + a + did_you_mean(a, {"--port", "--snapshot", "--out", "--size", "--camera"})};
       } else if (trace.empty()) {
         trace = a;
       } else {
@@ -232,7 +238,7 @@ int run_view(const std::vector<std::string>& args) {
     if (still < 0) pthread_sigmask(SIG_BLOCK, &stop_signals, nullptr);
     view::ViewServer server(options, std::move(json));
     server.start();
-    if (still >= 0) return snapshot(server, still, out, width, height);
+    if (still >= 0) return snapshot(server, still, out, width, height, camera);
     std::printf("view on http://%s/\n", server.endpoint().c_str());
     std::fflush(stdout);
     int signal_number = 0;

@@ -213,6 +213,13 @@ function buildScene(s) {
   world.thresholdKey = null;
   root.add(world.threshold);
   world.arm = [base];
+  // ?camera=work: close on the block's top face instead of the whole cell (stills of a stage).
+  if (new URLSearchParams(location.search).get("camera") === "work") {
+    const x = s.X_WK[3], y = s.X_WK[7], z = s.X_WK[11];
+    controls.target.set(x, y, z + 40);
+    camera.position.set(x + 330, y - 380, z + 260);
+    controls.update();
+  }
   resize();
 }
 
