@@ -6,12 +6,15 @@ with one clear line each.
 
     test_view_replay.py ARMMON TRACE.csv"""
 
+import json
+import math
 import os
 import re
 import socket
 import subprocess
 import sys
 import tempfile
+import urllib.request
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "serve"))
 from armmon_server import check, finish  # noqa: E402
@@ -25,6 +28,28 @@ def one_line_error(armmon, args, expect, name):
     lines = r.stderr.strip().splitlines()
     check("%s: exit 1, one line (%s)" % (name, r.stderr.strip()),
           r.returncode == 1 and len(lines) == 1 and re.search(expect, lines[0]) is not None, (r.returncode, r.stderr))
+
+
+def matmul(a, b):
+    return [[sum(a[i][k] * b[k][j] for k in range(4)) for j in range(4)] for i in range(4)]
+
+
+def fk_mismatch(replay):
+    """The largest distance (mm) between each frame's tool position and the FK of its joints (Corke's DH from
+    the scene, written here afresh): the page draws the arm from those joints."""
+    scene, frames = replay["scene"], replay["frames"]
+    rows = lambda r: [r[0:4], r[4:8], r[8:12], [0, 0, 0, 1]]  # noqa: E731
+    worst = 0.0
+    for i in range(len(frames["t"])):
+        X = rows(scene["X_W0"])
+        for j, (d, a, alpha) in enumerate(scene["dh"]):
+            q = math.radians(frames["q"][6 * i + j])
+            ct, st, ca, sa = math.cos(q), math.sin(q), math.cos(alpha), math.sin(alpha)
+            X = matmul(X, [[ct, -st * ca, st * sa, a * ct], [st, ct * ca, -ct * sa, a * st], [0, sa, ca, d], [0, 0, 0, 1]])
+        X = matmul(X, rows(scene["X_FT"]))
+        tool = frames["X_WT"][12 * i:12 * i + 12]
+        worst = max(worst, math.dist([X[0][3], X[1][3], X[2][3]], [tool[3], tool[7], tool[11]]))
+    return worst
 
 
 def main(armmon, trace):
@@ -73,6 +98,10 @@ def main(armmon, trace):
     try:
         m = re.match(r"view on http://([0-9.]+):(\d+)/", view.stdout.readline())
         check("armmon view serves", m is not None)
+        replay = json.loads(urllib.request.urlopen("http://127.0.0.1:%s/replay.json" % m.group(2), timeout=30).read())
+        worst = fk_mismatch(replay)
+        check("the replay's joints (IK of each row) put the tool where the trace says (worst %.4f mm)" % worst,
+              worst < 0.01)
         browser = Chromium()
         browser.navigate("http://127.0.0.1:%s/" % m.group(2))
         browser.wait_for("document.body.dataset.ready === '1'", timeout=90)
