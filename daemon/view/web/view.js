@@ -275,7 +275,7 @@ function thresholdOf(command) {
 
 function setArrow(arrow, origin, v, scale) {
   const len = v.length() * scale;
-  if (len < 0.5) { arrow.visible = false; return 0; }
+  if (!(len >= 0.5)) { arrow.visible = false; return 0; }  // NaN too
   arrow.visible = true;
   arrow.position.copy(origin);
   arrow.setDirection(v.clone().normalize());
@@ -324,14 +324,18 @@ function drawFrame(f) {
   return depth;
 }
 
-function fmt(v, n) { return (v >= 0 ? " " : "") + v.toFixed(n === undefined ? 1 : n); }
+// A number for the status line; the server writes a non-finite value (a protective stop's cause) as null.
+function fmt(v, n) {
+  if (v === null || !isFinite(v)) return " nan";
+  return (v >= 0 ? " " : "") + v.toFixed(n === undefined ? 1 : n);
+}
 
 function status(f, depth) {
   const s = state.scene;
   const words = [s.mode === "replay" ? s.title : "live", "t=" + f.t.toFixed(3) + " s", "timing " + s.timing,
                  "stage " + (f.stage || "-"),
                  "f=(" + [0, 1, 2].map(i => fmt(f.wrench[i])).join(",") + ") N",
-                 (f.depth !== undefined ? "depth " : "depth (arm) ") + depth.toFixed(2) + " mm"];
+                 (f.depth !== undefined ? "depth " : "depth (arm) ") + fmt(depth, 2) + " mm"];
   if (f.reason) words.push("last: " + f.reason + (f.detail ? " (" + f.detail + ")" : ""));
   if (f.command) words.push(f.command);
   if (!s.truth) words.push("[no ground truth: --scoring yes shows it]");
