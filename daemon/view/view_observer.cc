@@ -40,9 +40,9 @@ void sample_world(const World& world, ViewSample& s) noexcept {
   }
   const Vector6 moved = world.controller.busy() ? to_paper_offset(world.controller.report().moved_C) : Vector6::Zero();
   for (int i = 0; i < 6; ++i) s.moved_C[static_cast<std::size_t>(i)] = moved[i];
-  put_pose_mm(cell.X_WT_peg(), s.X_WT_peg);
-  const sim::PegInHole truth = cell.peg_in_hole();
-  s.depth = to_mm(truth.depth);
+  const Pose X_WT_peg = cell.X_WT_peg();
+  put_pose_mm(X_WT_peg, s.X_WT_peg);
+  s.depth = to_mm((cell.X_WH().inverse() * X_WT_peg).translation().z());  // peg_in_hole()'s depth, without its yaw
   const sim::ContactSummary& contact = cell.contact();
   s.contacts = contact.count;
   for (int i = 0; i < 3; ++i) s.normal_W[static_cast<std::size_t>(i)] = contact.deepest_normal_W[i];
