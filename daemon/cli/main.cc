@@ -16,6 +16,7 @@
 #include "daemon/cli/insert_command.h"
 #include "daemon/cli/plot.h"
 #include "daemon/cli/serve.h"
+#include "daemon/cli/view_command.h"
 #include "daemon/control/shape_syntax.h"
 #include "daemon/control/timing_options.h"
 #include "daemon/guile/shell.h"
@@ -47,6 +48,8 @@ const char* kCellHelp =
     "  --rt-priority N      SCHED_FIFO priority of the control thread at realtime pace, 1..99; 0 asks none;\n"
     "                       memory is locked with it (a one-line warning when refused)  [80]\n"
     "  --trace FILE         write every controller cycle to a CSV trace          [none]\n"
+    "  --view PORT          repl, run, serve: the cell's 3-D view in a browser on 127.0.0.1:PORT\n"
+    "                       (docs/view.md); 0 picks a free port                  [off]\n"
     "  --start NAME         where the arm starts: over-hole (the paper's figure 1a, over the TRUE hole) or\n"
     "                       home (a pose clear of the work; docs/cell.md)        [over-hole]\n"
     "  --block NAME         the block's pose: fixed, or drawn per trial from a 120 x 120 mm region  [fixed]\n"
@@ -68,6 +71,7 @@ const char* kUsage =
     "  eval 'EXPR'               evaluate EXPR, print its value with write, exit 0 (1 on an error)\n"
     "  bench                     real-time factor of the simulation on this machine\n"
     "  plot TRACE.csv -o FILE.png  force and position against time from a trace\n"
+    "  view TRACE.csv            the cell in 3-D in a browser, replaying a trace (docs/view.md)\n"
     "  insert --peg SHAPE        campaigns of oriented insertions (armmon insert --help)\n"
     "  campaign merge FILE...    join a campaign's shards; summary, compare (armmon campaign --help)\n"
     "  serve                     the daemon: TCP clients send S-expressions (docs/protocol.md)\n"
@@ -88,7 +92,7 @@ const std::vector<std::string> kServeOptions = {"--bind", "--port", "--unix", "-
                                                 "--token-file", "--max-clients", "--repl-server",
                                                 "--idle-timeout", "--max-request-bytes", "--request-seconds",
                                                 "--request-mib", "--client-mib", "--client-seconds",
-                                                "--sandbox-stderr", "--scoring", "--worker"};
+                                                "--sandbox-stderr", "--scoring", "--worker", "--view"};
 const std::vector<std::string> kClientOptions = {"--host", "--port", "--unix", "--token-file"};
 
 std::vector<std::string> with(std::vector<std::string> a, const std::vector<std::string>& b) {
@@ -159,6 +163,10 @@ std::vector<std::string> parse_cell_options(const std::vector<std::string>& args
       options.robot.realtime_priority = static_cast<int>(n);
     } else if (a == "--trace") {
       options.trace_file = value();
+    } else if (a == "--view") {
+      const double n = parse_number(a, value());
+      if (n != std::floor(n) || n < 0 || n > 65535) throw UsageError{"--view: expected a port from 0 to 65535"};
+      options.view_port = static_cast<int>(n);
     } else if (a == "--start") {
       if (!sim::parse_start_pose(value(), &options.robot.cell.start))
         throw UsageError{"--start: expected home or over-hole"};
@@ -215,7 +223,9 @@ int main(int argc, char** argv) {
   if (command == "serve") args = split_option_values(args, with(kCellOptions, kServeOptions), false);
   else if (command == "client") args = split_option_values(args, kClientOptions, true);
   else if (command == "run" || command == "repl" || command == "eval") {
-    args = split_option_values(args, with(kCellOptions, {"--connect"}), true);
+    args = split_option_values(args, with(kCellOptions, {"--connect", "--view"}), true);
+  } else if (command == "view") {
+    args = split_option_values(args, {"--port", "--snapshot", "--out", "--size", "--camera"}, false);
   } else if (command == "insert") {
     args = split_option_values(args, {"--peg", "--clearance", "--trials", "--seed", "--jobs", "--vision-error",
                                       "--timing", "--json", "--trace-dir", "--only", "--alter-period", "--sensor-period",
@@ -245,6 +255,13 @@ int main(int argc, char** argv) {
         return 0;
       }
       return run_bench(args);
+    }
+    if (command == "view") {
+      if (wants_help(args)) {
+        std::puts(kViewUsage);
+        return 0;
+      }
+      return run_view(args);
     }
     if (command == "insert") return run_insert(args);  // oriented-insertion campaigns (armmon insert --help)
     if (command == "campaign") return run_campaign(args);  // per-trial campaign files (armmon campaign --help)
@@ -294,6 +311,7 @@ int main(int argc, char** argv) {
                   "  --sandbox-stderr yes|no  let sandbox processes write to the daemon's stderr (debugging) [no]\n"
                   "  --scoring yes|no         clients' sandboxes get the ground truth ((armmon truth): hole-pose,\n"
                   "                           peg-in-hole), for scoring; without it they never do      [no]\n"
+                  "  --view PORT              the cell's 3-D view in a browser on 127.0.0.1:PORT (docs/view.md) [off]\n"
                   "  --worker FD              internal: run as a client's sandbox process on FD\n"
                   "  The pace defaults to realtime.\n");
         std::fputs(kCellHelp, stdout);
@@ -345,6 +363,7 @@ int main(int argc, char** argv) {
       const auto rest = parse_cell_options(args, options, false);
       if (!rest.empty()) throw UsageError{"takes no arguments"};
       if (!options.pace_given) options.robot.pace = Pace::realtime;
+      if (options.view_port >= 0) options.attach = live_view(options.view_port);
       return run_repl(options);
     }
     if (command == "run") {
@@ -358,6 +377,7 @@ int main(int argc, char** argv) {
       }
       const auto rest = parse_cell_options(args, options, true);
       if (rest.empty()) throw UsageError{"which FILE.scm?"};
+      if (options.view_port >= 0) options.attach = live_view(options.view_port);
       return run_script(options, rest[0], std::vector<std::string>(rest.begin() + 1, rest.end()));
     }
     if (command == "eval") {
@@ -368,11 +388,12 @@ int main(int argc, char** argv) {
         return 0;
       }
       const auto rest = parse_cell_options(args, options, false);
+      if (options.view_port >= 0) throw UsageError{"--view: for repl, run and serve, not eval"};
       if (rest.size() != 1) throw UsageError{"give exactly one expression (quote it)"};
       return run_eval(options, rest[0]);
     }
     std::fprintf(stderr, "armmon: unknown command '%s'%s (armmon --help)\n", command.c_str(),
-                 did_you_mean(command, {"repl", "run", "eval", "bench", "plot", "insert", "campaign", "serve", "client"}).c_str());
+                 did_you_mean(command, {"repl", "run", "eval", "bench", "plot", "insert", "campaign", "serve", "client", "view"}).c_str());
     return 2;
   } catch (const UsageError& e) {
     if (e.exit_status == 2) return usage_error(command, e.message);
