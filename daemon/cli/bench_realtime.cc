@@ -33,22 +33,27 @@
 
 // Each measurement starts its own daemon, `armmon serve --port 0 --pace realtime --timing T`, as a user would, so
 // what is measured is the daemon's own control thread (its SCHED_FIFO request, its memory lock, its io thread and
-// sandboxes beside it). The load is the server benchmark's (tests/e2e/serve/bench_server.py): one client moving the
-// arm back and forth without pause and N clients looping over (status), (tool-pose) and (+ 1 2), the last two in
-// each client's own sandbox process. The baseline is a thread of this process at the same SCHED_FIFO priority,
+// sandboxes beside it). The load is one client moving the arm back and forth without pause and N clients of one
+// kind: `mixed`, the server benchmark's (tests/e2e/serve/bench_server.py), each looping over (status), (tool-pose)
+// and (+ 1 2), the last two in its own sandbox process; `busy`, each sandbox spinning the CPU in a Scheme loop
+// without pause (issue #17's 60 busy clients); `start`, each client connecting, asking (+ 1 2) (which starts a
+// sandbox) and disconnecting, over and over, from the window's first instant (issue #17's sandboxes starting at
+// once). A fresh client's first (+ 1 2) is timed once, a quarter into each window. The baseline is a thread of this process at the same SCHED_FIFO priority,
 // sleeping to absolute 1 ms deadlines (clock_nanosleep, TIMER_ABSTIME) over the same window: what this machine
 // allows any thread, whatever armmon does.
 
 namespace armmon::daemon {
 
 const char* const kRealtimeBenchUsage =
-    "usage: armmon bench --realtime [--load N] [--seconds S] [--timing LIST] [--rt-priority N]\n"
+    "usage: armmon bench --realtime [--load N] [--load-kind K] [--seconds S] [--timing LIST] [--rt-priority N]\n"
     "                               [--alter-period MS] [--sensor-period MS] [--sensor-delay MS]\n"
     "  Cycle lateness of the daemon's control thread (how late each controller cycle and each physics step\n"
     "  started against its absolute deadline: p50, p99, max), idle and under load, beside a bare clock_nanosleep\n"
     "  loop at the same priority run alongside (the machine's baseline); prints whether real-time scheduling was\n"
     "  granted, and the machine. Each measurement starts its own `armmon serve` at realtime pace.\n"
     "  --load N          clients of the loaded run (plus one moving the arm); 0: idle only        [32]\n"
+    "  --load-kind K     mixed: (status) (tool-pose) (+ 1 2) in a loop; busy: each sandbox spins the CPU;\n"
+    "                    start: connect, (+ 1 2), disconnect, in a loop (a sandbox start each)     [mixed]\n"
     "  --seconds S       measured window of each run                                            [10]\n"
     "  --timing LIST     profiles measured, comma-separated (modern: 1 ms cycles, paper: 28 ms)  [modern,paper]\n"
     "  --rt-priority N   SCHED_FIFO priority of the daemon's control thread and the baseline; 0: none   [80]\n"
@@ -64,6 +69,7 @@ struct Stats {
 
 struct Options {
   int load = 32;
+  std::string load_kind = "mixed";
   double seconds = 10;
   std::vector<std::string> timings{"modern", "paper"};
   int priority = 80;
@@ -96,6 +102,11 @@ Options parse(const std::vector<std::string>& args) {
       const double n = number(0, 256);
       if (n != std::floor(n)) fail("--load: expected a whole number of clients");
       o.load = static_cast<int>(n);
+    } else if (a == "--load-kind") {
+      o.load_kind = value();
+      if (o.load_kind != "mixed" && o.load_kind != "busy" && o.load_kind != "start") {
+        fail("--load-kind: expected mixed, busy or start, got '" + o.load_kind + "'");
+      }
     } else if (a == "--seconds") {
       o.seconds = number(0.1, 3600);
     } else if (a == "--rt-priority") {
@@ -120,7 +131,7 @@ Options parse(const std::vector<std::string>& args) {
           parse_timing_ms(a, text);
       o.timing_settings.insert(o.timing_settings.end(), {a, text});
     } else {
-      fail("unknown argument " + a + did_you_mean(a, {"--load", "--seconds", "--timing", "--rt-priority",
+      fail("unknown argument " + a + did_you_mean(a, {"--load", "--load-kind", "--seconds", "--timing", "--rt-priority",
                                                       "--alter-period", "--sensor-period", "--sensor-delay"}));
     }
   }
@@ -383,6 +394,54 @@ void load_client(Load* load, Connection* c) {
   }
 }
 
+// Each request spins the sandbox's CPU for a few tens of ms (2e6 turns of a Scheme loop), well inside a request's
+// 2 s of CPU; the client sends the next as soon as the reply comes.
+void busy_client(Load* load, Connection* c) {
+  bool counted = false;
+  while (!load->stop.load(std::memory_order_relaxed)) {
+    const std::string reply = c->request("(let spin ((i 0)) (if (< i 2000000) (spin (+ i 1)) i))");
+    if (reply.rfind("(ok", 0) != 0) {
+      if (!load->stop.load()) load->errors.fetch_add(1);
+      return;
+    }
+    load->requests.fetch_add(1, std::memory_order_relaxed);
+    if (!counted) {
+      counted = true;  // its sandbox has started
+      load->ready.fetch_add(1);
+    }
+  }
+}
+
+// A sandbox start per turn: a new connection's first evaluation starts its sandbox process.
+void start_client(Load* load, int port) {
+  while (!load->stop.load(std::memory_order_relaxed)) {
+    try {
+      Connection c(port);
+      const std::string reply = c.request("(+ 1 2)");
+      if (reply != "(ok 3)") {
+        if (!load->stop.load()) load->errors.fetch_add(1);
+        return;
+      }
+      load->requests.fetch_add(1, std::memory_order_relaxed);
+    } catch (const std::exception&) {
+      if (!load->stop.load()) load->errors.fetch_add(1);
+      return;
+    }
+  }
+}
+
+// Seconds from connecting to the reply of a new client's first (+ 1 2) (its sandbox's start); < 0 on an error.
+double fresh_client_seconds(int port) {
+  try {
+    const auto t0 = std::chrono::steady_clock::now();
+    Connection c(port);
+    if (c.request("(+ 1 2)") != "(ok 3)") return -1;
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  } catch (const std::exception&) {
+    return -1;
+  }
+}
+
 void mover(Load* load, Connection* c) {
   const char* moves[] = {"(move-joints #(0 60 -150 0 -30 0))", "(move-joints #(0 45 -180 0 -45 0))"};
   for (std::uint64_t i = 0; !load->stop.load(std::memory_order_relaxed); ++i) {
@@ -399,6 +458,9 @@ struct Row {
   std::string timing;
   double alter_period_ms = 0;
   int load = 0;
+  std::string kind;
+  double fresh = -1;  // s: a new client's first (+ 1 2), a quarter into the window
+  std::uint64_t started = 0;  // sandboxes the daemon started in the window
   Stats cycles, steps, baseline;
   std::string daemon_rt, baseline_rt;
   std::uint64_t overruns = 0, requests = 0, moves = 0, errors = 0;
@@ -411,13 +473,20 @@ Row measure(const Options& o, const std::string& timing, int clients) {
   row.timing = clocks.name;
   row.alter_period_ms = clocks.alter_period * 1e3;
   row.load = clients;
-  Daemon daemon(timing, o.timing_settings, o.priority, clients + 8);
+  row.kind = clients > 0 ? o.load_kind : "idle";
+  const bool starts = clients > 0 && o.load_kind == "start";
+  // A start client's next connection may arrive before the daemon has seen its last one close.
+  Daemon daemon(timing, o.timing_settings, o.priority, (starts ? 2 * clients : clients) + 8);
   Connection probe(daemon.port());
   Load load;
   if (clients > 0) {
-    for (int k = 0; k <= clients; ++k) load.connections.push_back(std::make_unique<Connection>(daemon.port()));
+    const int held = starts ? 0 : clients;  // start clients open their own connections, one per turn
+    for (int k = 0; k <= held; ++k) load.connections.push_back(std::make_unique<Connection>(daemon.port()));
     load.threads.emplace_back(mover, &load, load.connections[0].get());
-    for (int k = 1; k <= clients; ++k) load.threads.emplace_back(load_client, &load, load.connections[k].get());
+    for (int k = 1; k <= held; ++k) {
+      load.threads.emplace_back(o.load_kind == "busy" ? busy_client : load_client, &load, load.connections[k].get());
+    }
+    if (starts) load.ready.store(clients);  // nothing to wait for: the storm begins with the window
     const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(120);
     while (load.ready.load() < clients && load.errors.load() == 0 && std::chrono::steady_clock::now() < give_up) {
       std::this_thread::sleep_for(std::chrono::milliseconds(50));
@@ -430,12 +499,20 @@ Row measure(const Options& o, const std::string& timing, int clients) {
   } else {
     std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the daemon settles
   }
-  probe.request("(server-stats reset)");
+  const std::string before = probe.request("(server-stats reset)");
   Baseline baseline;
   std::atomic<bool> stop_baseline{false};
   std::thread base(baseline_loop, &baseline, o.priority, o.seconds, &stop_baseline);
+  if (starts) {
+    for (int k = 0; k < clients; ++k) load.threads.emplace_back(start_client, &load, daemon.port());
+  }
+  std::thread fresh([&row, &o, port = daemon.port()] {
+    std::this_thread::sleep_for(std::chrono::duration<double>(o.seconds / 4));
+    row.fresh = fresh_client_seconds(port);
+  });
   base.join();  // the window: the baseline's own o.seconds of 1 ms deadlines
   const std::string stats = probe.request("(server-stats)");
+  fresh.join();
   if (stats.rfind("(ok", 0) != 0) {
     load.stop.store(true);
     for (auto& c : load.connections) c->shutdown();
@@ -456,6 +533,12 @@ Row measure(const Options& o, const std::string& timing, int clients) {
   const auto over = stats.find("(overruns . ");
   if (over != std::string::npos) row.overruns = std::strtoull(stats.c_str() + over + 12, nullptr, 10);
   row.baseline = stats_of(baseline.late);
+  const auto count_started = [](const std::string& reply) -> std::uint64_t {
+    const auto at = reply.find("(sandboxes-started . ");
+    return at == std::string::npos ? 0 : std::strtoull(reply.c_str() + at + 21, nullptr, 10);
+  };
+  const std::uint64_t started_before = count_started(before), started_after = count_started(stats);
+  row.started = started_after > started_before ? started_after - started_before : 0;
   row.baseline_rt = o.priority <= 0 ? "not asked" : baseline.grant.fifo ? "SCHED_FIFO " + std::to_string(o.priority)
                                                                         : "SCHED_FIFO refused (" + baseline.grant.refusal + ")";
   return row;
@@ -501,8 +584,11 @@ int run_realtime_bench(const std::vector<std::string>& args) {
   std::printf("machine: %s, %u logical CPUs; kernel %s %s %s; load average %s (1, 5, 15 min) at the start\n",
               cpu_model().c_str(), std::thread::hardware_concurrency(), u.sysname, u.release, u.machine,
               load_average().c_str());
-  std::printf("window %g s per run; loaded runs: 1 client moving the arm + %d clients looping (status), (tool-pose), "
-              "(+ 1 2)\n", o.seconds, o.load);
+  const char* what = o.load_kind == "busy"    ? "each spinning its sandbox's CPU"
+                     : o.load_kind == "start" ? "each connecting, asking (+ 1 2) and disconnecting, in a loop"
+                                              : "looping (status), (tool-pose), (+ 1 2)";
+  std::printf("window %g s per run; loaded runs (%s): 1 client moving the arm + %d clients %s\n", o.seconds,
+              o.load_kind.c_str(), o.load, what);
   std::fflush(stdout);
   std::vector<Row> rows;
   int status = 0;
@@ -525,14 +611,18 @@ int run_realtime_bench(const std::vector<std::string>& args) {
     }
   }
   std::printf("\n| timing | ALTER period | load | cycle lateness p50 / p99 / max (ms) | cycles | step lateness p50 / p99 / max (ms) "
-              "| baseline p50 / p99 / max (ms) | baseline wake-ups | overruns | requests | moves |\n");
-  std::printf("| --- | ---: | ---: | --- | ---: | --- | --- | ---: | ---: | ---: | ---: |\n");
+              "| baseline p50 / p99 / max (ms) | baseline wake-ups | overruns | requests | moves | sandboxes started "
+              "| fresh client (+ 1 2) (s) |\n");
+  std::printf("| --- | ---: | --- | --- | ---: | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: |\n");
   for (const Row& r : rows) {
-    std::printf("| %s | %g ms | %d | %s | %llu | %s | %s | %llu | %llu | %llu | %llu |\n", r.timing.c_str(), r.alter_period_ms,
-                r.load, triple(r.cycles).c_str(), static_cast<unsigned long long>(r.cycles.count), triple(r.steps).c_str(),
-                triple(r.baseline).c_str(), static_cast<unsigned long long>(r.baseline.count),
-                static_cast<unsigned long long>(r.overruns), static_cast<unsigned long long>(r.requests),
-                static_cast<unsigned long long>(r.moves));
+    char fresh[32] = "error";
+    if (r.fresh >= 0) std::snprintf(fresh, sizeof fresh, "%.2f", r.fresh);
+    std::printf("| %s | %g ms | %d %s | %s | %llu | %s | %s | %llu | %llu | %llu | %llu | %llu | %s |\n", r.timing.c_str(),
+                r.alter_period_ms, r.load, r.kind.c_str(), triple(r.cycles).c_str(),
+                static_cast<unsigned long long>(r.cycles.count), triple(r.steps).c_str(), triple(r.baseline).c_str(),
+                static_cast<unsigned long long>(r.baseline.count), static_cast<unsigned long long>(r.overruns),
+                static_cast<unsigned long long>(r.requests), static_cast<unsigned long long>(r.moves),
+                static_cast<unsigned long long>(r.started), fresh);
   }
   std::printf("real-time scheduling: %s\n", rows.empty() ? "unknown" : (rows.front().daemon_rt + " (daemon); " +
                                                                          rows.front().baseline_rt + " (baseline)").c_str());
@@ -541,7 +631,8 @@ int run_realtime_bench(const std::vector<std::string>& args) {
       "Lateness: how long after its absolute deadline a controller cycle (cycle) or any physics step (step) of the\n"
       "daemon's control thread started (10 us histogram bins, upper edges); the baseline is a bare clock_nanosleep loop\n"
       "at 1 ms in this process, at the same priority, over the same window. overruns: times the daemon fell 100 ms\n"
-      "behind and restarted its schedule.\n");
+      "behind and restarted its schedule. fresh client: from connecting to the reply of a new client's first\n"
+      "(+ 1 2), which starts its sandbox, a quarter into the window.\n");
   return status;
 }
 
