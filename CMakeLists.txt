@@ -20,6 +20,8 @@ find_package(PkgConfig REQUIRED)
 # The double-precision Bullet: single precision reads a 20 N press with ~3 N of noise (design §4).
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 pkg_check_modules(GUILE REQUIRED IMPORTED_TARGET guile-3.0)
+# The sandbox processes' seccomp filter (daemon/server/sandbox_wall.h).
+pkg_check_modules(SECCOMP REQUIRED IMPORTED_TARGET libseccomp)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Boost 1.74 REQUIRED)
 find_package(Threads REQUIRED)

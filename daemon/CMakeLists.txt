@@ -15,5 +15,5 @@ add_subdirectory(server)
 add_subdirectory(cli)
 
 add_executable(armmon cli/main.cc)
-target_link_libraries(armmon PRIVATE armmon::cli armmon::server armmon::guile armmon::control)
+target_link_libraries(armmon PRIVATE armmon::cli armmon::sandbox_worker armmon::server armmon::guile armmon::control)
 set_target_properties(armmon PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

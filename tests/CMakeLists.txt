@@ -16,7 +16,19 @@ file(GLOB ARMMON_TEST_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cc)
 add_executable(armmon_tests ${ARMMON_TEST_SOURCES} $<TARGET_OBJECTS:armmon_catch_main>)
 # Each room by name: they are OBJECT libraries (daemon/CMakeLists.txt).
-target_link_libraries(armmon_tests PRIVATE armmon::cli armmon::server armmon::guile armmon::control Catch2::Catch2)
+target_link_libraries(armmon_tests PRIVATE armmon::cli armmon::sandbox_worker armmon::server armmon::guile armmon::control
+                      Catch2::Catch2)
+
+# armmon with a deliberate hole in the sandbox's allow-list, (%test-escape ...), for the second wall's test
+# (tests/e2e/serve/test_wall.py): the worker's twin compiled with ARMMON_TEST_ESCAPE, and the hook itself.
+add_library(armmon_sandbox_worker_escape OBJECT ${CMAKE_SOURCE_DIR}/daemon/server/sandbox_worker.cc
+            ${CMAKE_CURRENT_SOURCE_DIR}/wall/sandbox_escape.cc)
+target_compile_definitions(armmon_sandbox_worker_escape PRIVATE ARMMON_TEST_ESCAPE)
+target_link_libraries(armmon_sandbox_worker_escape PUBLIC armmon::server)
+add_executable(armmon_escape_test ${CMAKE_SOURCE_DIR}/daemon/cli/main.cc)
+target_link_libraries(armmon_escape_test PRIVATE armmon::cli armmon_sandbox_worker_escape armmon::server armmon::guile
+                      armmon::control)
+set_target_properties(armmon_escape_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # Every Catch2 test carries exactly one of the tags [quick] or [sim]; ctest -L quick runs the fast ones.
 catch_discover_tests(armmon_tests TEST_SPEC "[quick]" TEST_PREFIX "quick/" PROPERTIES LABELS quick)

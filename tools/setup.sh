@@ -5,7 +5,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 # clang and libclang-rt-14-dev build the framer's libFuzzer target (tools/run-fuzz.sh); parallel, slurm-wlm and munge
 # run sweeps (docs/campaigns.md) and their tests (a single-node Slurm started by tests/e2e/campaign_test.py).
-packages=(cmake g++ make pkg-config libeigen3-dev libbullet-dev guile-3.0-dev libboost-dev libedit-dev catch2 gnuplot-nox python3
+# libseccomp-dev: the sandbox processes' seccomp filter (daemon/server/sandbox_wall.h).
+packages=(cmake g++ make pkg-config libeigen3-dev libbullet-dev guile-3.0-dev libboost-dev libedit-dev libseccomp-dev catch2 gnuplot-nox python3
           clang libclang-rt-14-dev parallel slurm-wlm munge)
 missing=()
 for p in "${packages[@]}"; do

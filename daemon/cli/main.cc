@@ -86,7 +86,8 @@ const std::vector<std::string> kCellOptions = {"--peg",   "--clearance", "--dept
 const std::vector<std::string> kServeOptions = {"--bind", "--port", "--token-file", "--max-clients", "--repl-server",
                                                 "--idle-timeout", "--max-request-bytes", "--request-seconds",
                                                 "--request-mib", "--client-mib", "--client-seconds",
-                                                "--sandbox-stderr", "--scoring", "--worker"};
+                                                "--sandbox-stderr", "--scoring", "--sandbox-user", "--sandbox-starts",
+                                                "--worker"};
 const std::vector<std::string> kClientOptions = {"--host", "--port", "--token-file"};
 
 std::vector<std::string> with(std::vector<std::string> a, const std::vector<std::string>& b) {
@@ -301,6 +302,8 @@ int main(int argc, char** argv) {
                   "  --sandbox-stderr yes|no  let sandbox processes write to the daemon's stderr (debugging) [no]\n"
                   "  --scoring yes|no         clients' sandboxes get the ground truth ((armmon truth): hole-pose,\n"
                   "                           peg-in-hole), for scoring; without it they never do      [no]\n"
+                  "  --sandbox-user NAME      who the sandboxes run as when the daemon runs as root      [nobody]\n"
+                  "  --sandbox-starts N       sandbox processes starting at once; the others wait, 1..64 [2]\n"
                   "  --worker FD              internal: run as a client's sandbox process on FD\n"
                   "  The pace defaults to realtime.\n");
         std::fputs(kCellHelp, stdout);

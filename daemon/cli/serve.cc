@@ -15,12 +15,14 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "daemon/cli/token_file.h"
 #include "daemon/control/control_loop.h"
 #include "daemon/guile/scheme_robot.h"
+#include "daemon/guile/shell.h"  // scheme_directory
 #include "daemon/server/sandbox_worker.h"
 #include "daemon/server/server.h"
 #include "daemon/server/server_telemetry.h"
@@ -175,6 +177,7 @@ int run_serve(const std::vector<std::string>& args, const ShellOptions& options)
   ServerOptions& s = job.server;
   s.port = kDefaultPort;
   std::string token_file;
+  std::string sandbox_user;  // empty: nobody, when the daemon runs as root
   int worker_fd = -1;
   try {
     for (std::size_t i = 0; i < args.size(); ++i) {
@@ -208,13 +211,30 @@ int run_serve(const std::vector<std::string>& args, const ShellOptions& options)
       } else if (a == "--scoring") {
         if (v != "yes" && v != "no") throw ArgError{"--scoring: expected yes or no, got '" + v + "'"};
         s.sandbox.scoring = v == "yes";
+      } else if (a == "--sandbox-user") {
+        sandbox_user = v;
+      } else if (a == "--sandbox-starts") {
+        s.sandbox_starts = static_cast<int>(parse_long(a, v, 1, 64));
+      } else if (a == "--sandbox-identity") {  // the daemon's to its worker: UID:GID:NPROC-HEADROOM
+        SandboxIdentity& id = s.sandbox.identity;
+        unsigned long uid = 0, gid = 0;
+        long headroom = 0;
+        if (std::sscanf(v.c_str(), "%lu:%lu:%ld", &uid, &gid, &headroom) != 3 || uid == 0 || gid == 0 ||
+            headroom < 0) {
+          throw ArgError{"--sandbox-identity: expected UID:GID:N, not root, got '" + v + "'"};
+        }
+        id.drop = true;
+        id.uid = static_cast<uid_t>(uid);
+        id.gid = static_cast<gid_t>(gid);
+        id.nproc_headroom = headroom;
       } else if (a == "--worker") {
         worker_fd = static_cast<int>(parse_long(a, v, 3, 1023));
       } else {
         throw ArgError{"unknown option " + a +
                        did_you_mean(a, {"--bind", "--port", "--token-file", "--max-clients", "--repl-server",
                                         "--idle-timeout", "--max-request-bytes", "--request-seconds", "--request-mib",
-                                        "--client-mib", "--client-seconds", "--sandbox-stderr", "--scoring", "--peg",
+                                        "--client-mib", "--client-seconds", "--sandbox-stderr", "--scoring",
+                                        "--sandbox-user", "--sandbox-starts", "--peg",
                                         "--clearance", "--depth", "--seed", "--timing", "--pace", "--trace"})};
       }
     }
@@ -231,6 +251,17 @@ int run_serve(const std::vector<std::string>& args, const ShellOptions& options)
     }
   } catch (const ArgError& e) {
     return usage_error("serve", e.message);
+  }
+  if (!sandbox_user.empty() && geteuid() != 0) {
+    return usage_error("serve", "--sandbox-user " + sandbox_user + ": the daemon is not root, so its sandboxes run "
+                                "as its own user (only root can start them as another)");
+  }
+  try {
+    s.sandbox.identity = resolve_sandbox_user(sandbox_user.empty() ? "nobody" : sandbox_user, scheme_directory(),
+                                              s.max_clients);
+  } catch (const std::runtime_error& e) {
+    std::fprintf(stderr, "armmon serve: %s\n", e.what());
+    return 2;
   }
   s.executable = this_executable();
   signal(SIGPIPE, SIG_IGN);

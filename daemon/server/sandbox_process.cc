@@ -96,6 +96,7 @@ struct SandboxProcess::Child {
   std::deque<std::string> out;
   bool writing = false;
   bool ready = false;
+  bool holds_start = false; // one of the server's start slots, until ready or ended
   bool ended = false;       // the channel closed: waiting for the reaper
   std::string kill_reason;  // set when the daemon killed it: time-limit, closed, shutdown, protocol
   clockid_t cpu_clock{};
@@ -130,6 +131,7 @@ void SandboxProcess::kill(const std::string& reason) {
 std::unique_ptr<RobotExecutor> SandboxProcess::close() {
   watchdog_.cancel();
   if (child_) {
+    start_ended(*child_);
     child_->kill_now("closed");
     boost::system::error_code ignored;
     child_->channel.close(ignored);
@@ -160,13 +162,49 @@ void SandboxProcess::fail_first(std::string reply) {
 
 void SandboxProcess::pump() {
   if (session_.closed() || in_flight_ || jobs_.empty()) return;
-  if (!child_) spawn();
+  if (!child_ && take_start_slot()) {
+    spawn();
+    if (child_) {
+      child_->holds_start = true;
+    } else {
+      server_.starts.release();
+    }
+  }
   if (!child_ || !child_->ready) return;
   in_flight_ = std::move(jobs_.front());
   jobs_.pop_front();
   budget_.request_started(child_->cpu_seconds());
   write(protocol::encode_frame(ChannelType::eval, in_flight_->id, in_flight_->text));
   arm_watchdog();
+}
+
+// The cap on sandboxes starting at once (sandbox_starts.h): true when this session may start its process now;
+// else it waits in line (once) and resume_start runs when a slot is its.
+bool SandboxProcess::take_start_slot() {
+  if (start_queued_) return false;
+  std::weak_ptr<Session> weak = session_.weak_from_this();
+  if (server_.starts.acquire([this, weak] { return resume_start(weak); })) return true;
+  start_queued_ = true;
+  return false;
+}
+
+// A start slot came free for this session: its process starts, if it still wants one.
+bool SandboxProcess::resume_start(const std::weak_ptr<Session>& weak) {
+  auto self = weak.lock();
+  if (!self) return false;
+  start_queued_ = false;
+  if (session_.closed() || child_ || in_flight_ || jobs_.empty()) return false;
+  spawn();
+  if (!child_) return false;  // it failed: its request has the error, the slot goes on
+  child_->holds_start = true;
+  return true;
+}
+
+// The process is ready, or ended before it was: its slot goes to the next in line.
+void SandboxProcess::start_ended(Child& child) {
+  if (!child.holds_start) return;
+  child.holds_start = false;
+  server_.starts.release();
 }
 
 void SandboxProcess::spawn() {
@@ -197,6 +235,11 @@ void SandboxProcess::spawn() {
   if (limits.scoring) {
     args.push_back("--scoring");
     args.push_back("yes");
+  }
+  if (limits.identity.drop) {  // the daemon is root: the process becomes the sandbox user (sandbox_wall.h)
+    args.push_back("--sandbox-identity");
+    args.push_back(std::to_string(limits.identity.uid) + ":" + std::to_string(limits.identity.gid) + ":" +
+                   std::to_string(limits.identity.nproc_headroom));
   }
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
@@ -289,6 +332,7 @@ void SandboxProcess::on_frame(protocol::ChannelFrame frame) {
   switch (frame.type) {
     case ChannelType::ready:
       child_->ready = true;
+      start_ended(*child_);
       return pump();
     case ChannelType::result: {
       if (!in_flight_ || frame.id != in_flight_->id) {
@@ -372,6 +416,7 @@ void SandboxProcess::ended() {
   auto child = child_;
   if (!child || child->ended) return;
   child->ended = true;
+  start_ended(*child);
   watchdog_.cancel();
   boost::system::error_code ignored;
   child->channel.close(ignored);

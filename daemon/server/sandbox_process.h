@@ -112,6 +112,9 @@ class SandboxProcess {
   };
 
   void pump();
+  bool take_start_slot();
+  bool resume_start(const std::weak_ptr<Session>& weak);
+  void start_ended(Child& child);
   void spawn();
   void fail_first(std::string reply);
   void read();
@@ -130,6 +133,7 @@ class SandboxProcess {
   std::optional<Job> in_flight_;
   std::uint64_t next_job_ = 1;
   std::shared_ptr<Child> child_;
+  bool start_queued_ = false;  // waiting for a start slot (server's SandboxStarts)
   SandboxBudget budget_;
   asio::steady_timer watchdog_;
   std::unique_ptr<RobotExecutor> executor_;  // the session's robot thread, started by its first robot call

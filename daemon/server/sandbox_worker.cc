@@ -22,11 +22,21 @@
 #include "protocol/channel.h"
 
 namespace armmon::daemon {
+#ifdef ARMMON_TEST_ESCAPE
+void install_test_escape(SCM module);  // the test build's hole in the allow-list (tests/wall/sandbox_escape.cc)
+#endif
 namespace {
 
 using protocol::ChannelDecoder;
 using protocol::ChannelFrame;
 using protocol::ChannelType;
+
+#ifdef ARMMON_TEST_ESCAPE
+// The test build's control run turns the filter off, to show the test would see an escape.
+bool wall_wanted() { return std::getenv("ARMMON_TEST_NO_WALL") == nullptr; }
+#else
+constexpr bool wall_wanted() { return true; }
+#endif
 
 struct Worker {
   int fd = -1;
@@ -38,7 +48,7 @@ struct Worker {
 
 Worker g_worker;
 
-constexpr int kSandboxNice = 15;
+constexpr int kSandboxNice = 15;  // what SCHED_IDLE leaves of it: the order among this user's own processes
 
 [[noreturn]] void lost_daemon() { _exit(0); }
 
@@ -182,6 +192,14 @@ void* worker_main(void*) {
   SCM module = scm_call_1(scm_c_public_ref("armmon sandbox", "make-session-module"),
                           scm_from_bool(g_worker.limits.scoring));
   scm_gc_protect_object(module);
+#ifdef ARMMON_TEST_ESCAPE
+  install_test_escape(module);
+#endif
+  // The second wall, before any client code: Guile has started, its modules are loaded.
+  if (const std::string why = wall_wanted() ? install_seccomp_wall() : ""; !why.empty()) {
+    std::fprintf(stderr, "armmon: sandbox: %s; not serving without it\n", why.c_str());
+    _exit(1);
+  }
   send_frame(ChannelType::ready, 0, "");
   for (;;) {
     ChannelFrame frame;
@@ -206,15 +224,22 @@ void limit(int resource, rlim_t soft, rlim_t hard) {
 int run_sandbox_worker(int fd, const SandboxLimits& limits) {
   g_worker.fd = fd;
   g_worker.limits = limits;
+  const pid_t daemon = getppid();
   prctl(PR_SET_PDEATHSIG, SIGKILL);
-  if (getppid() == 1) return 0;  // the daemon is already gone
+  if (daemon == 1 || getppid() != daemon) return 0;  // the daemon is already gone
   // Nothing inherited but the channel and the standard descriptors (Asio's sockets are not close-on-exec).
   for (int other = 3; other < 1024; ++other) {
     if (other != fd) ::close(other);
   }
   if (chdir("/") != 0) return 1;
-  // Below the daemon: the control thread outranks every client's evaluation for the CPU.
   setpriority(PRIO_PROCESS, 0, kSandboxNice);
+  // Below the daemon (SCHED_IDLE), no new privileges, the sandbox user: before Guile starts a thread.
+  if (const std::string why = enter_sandbox_identity(limits.identity); !why.empty()) {
+    std::fprintf(stderr, "armmon: sandbox: %s\n", why.c_str());
+    return 1;
+  }
+  prctl(PR_SET_PDEATHSIG, SIGKILL);  // a change of user cleared it
+  if (getppid() != daemon) return 0;
   if (!limits.may_write_stderr) limit(RLIMIT_FSIZE, 0, 0);
   limit(RLIMIT_CORE, 0, 0);
   limit(RLIMIT_NOFILE, 64, 64);
@@ -223,6 +248,9 @@ int run_sandbox_worker(int fd, const SandboxLimits& limits) {
   limit(RLIMIT_CPU, cpu, cpu + 5);
   signal(SIGPIPE, SIG_IGN);
   setenv("GUILE_AUTO_COMPILE", "0", 1);
+  // One collector thread: an evaluation is one thread, and a marker per CPU in each of 64 sandboxes would be
+  // thousands of threads on a large machine (and against RLIMIT_NPROC).
+  setenv("GC_MARKERS", "1", 1);
   scm_with_guile(worker_main, nullptr);
   return 0;
 }

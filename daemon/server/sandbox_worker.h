@@ -6,11 +6,15 @@
 //
 // The process limits itself before Guile starts: address space and data (the client's memory), CPU seconds (the
 // client's CPU budget), no file may be written (RLIMIT_FSIZE 0), no core file, a few descriptors; every
-// inherited descriptor but FD and 0-2 is closed; it dies with the daemon (PR_SET_PDEATHSIG); it runs at nice 15,
-// so the control thread outranks every client's evaluation for the CPU.
+// inherited descriptor but FD and 0-2 is closed; it dies with the daemon (PR_SET_PDEATHSIG); it runs under
+// SCHED_IDLE, so the control thread and the daemon outrank every client's evaluation for the CPU. Behind the
+// allow-list, a second wall (daemon/server/sandbox_wall.h): no_new_privs, an unprivileged user when the daemon
+// runs as root, RLIMIT_NPROC, and a seccomp filter installed before the first client request.
 #pragma once
 
 #include <cstddef>
+
+#include "daemon/server/sandbox_wall.h"
 
 namespace armmon::daemon {
 
@@ -22,6 +26,7 @@ struct SandboxLimits {
   double client_seconds = 600;                          ///< CPU s of a session over its life
   bool may_write_stderr = false;                        ///< debugging: stderr is a file, so no RLIMIT_FSIZE
   bool scoring = false;  ///< ground truth ((armmon truth): hole-pose, peg-in-hole) bound in the session: serve --scoring
+  SandboxIdentity identity;  ///< who the process becomes (serve --sandbox-user, when the daemon runs as root)
 };
 
 /// The worker's main: returns the process exit status.

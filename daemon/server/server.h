@@ -36,6 +36,7 @@ struct ServerOptions {
   SandboxLimits sandbox;
   std::string executable;               ///< this program, for the sandbox processes
   bool sandbox_stderr = false;          ///< let sandbox processes write to the daemon's stderr (debugging)
+  int sandbox_starts = 2;               ///< sandbox processes starting at once; the others wait their turn
 };
 
 class Server {

@@ -17,6 +17,7 @@
 
 #include "daemon/server/control_token.h"
 #include "daemon/server/sandbox_process.h"  // Reaper
+#include "daemon/server/sandbox_starts.h"
 #include "daemon/server/server.h"
 #include "daemon/server/server_robot.h"
 #include "daemon/server/server_telemetry.h"
@@ -29,7 +30,7 @@ class Session;
 // timers that serve them all (telemetry, housekeeping), and the clean shutdown.
 struct Server::Impl {
   Impl(const ServerOptions& o, ControlLoop& l, TelemetryHub& h)
-      : options(o), loop(l), hub(h), acceptor(io), signals(io, SIGINT, SIGTERM), telemetry_timer(io), housekeeping_timer(io), shutdown_timer(io), reaper(io) {}
+      : options(o), loop(l), hub(h), acceptor(io), signals(io, SIGINT, SIGTERM), telemetry_timer(io), housekeeping_timer(io), shutdown_timer(io), starts(o.sandbox_starts), reaper(io) {}
   ~Impl();
 
   void start_accept();
@@ -58,6 +59,7 @@ struct Server::Impl {
   std::vector<std::unique_ptr<RobotExecutor>> retired;  // robot threads of closed sessions, finishing a call
   std::vector<TelemetrySample> samples;
   std::uint64_t workers_started = 0;
+  SandboxStarts starts;  // sandbox processes starting at once: at most options.sandbox_starts
   Reaper reaper;
   std::string endpoint;
 };

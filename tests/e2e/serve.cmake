@@ -10,6 +10,11 @@ if(ARMMON_PYTHON3)
     set_tests_properties(server/${name} PROPERTIES LABELS server TIMEOUT 150 FAIL_REGULAR_EXPRESSION "FAIL"
                          ENVIRONMENT "GUILE_AUTO_COMPILE=0;PYTHONDONTWRITEBYTECODE=1")
   endforeach()
+  # The second wall: a test build's deliberate hole in the allow-list, each escape refused by the kernel.
+  add_test(NAME server/wall COMMAND ${ARMMON_PYTHON3} ${ARMMON_SERVE_TESTS}/test_wall.py ${ARMMON}
+                                    $<TARGET_FILE:armmon_escape_test>)
+  set_tests_properties(server/wall PROPERTIES LABELS server TIMEOUT 150 FAIL_REGULAR_EXPRESSION "FAIL"
+                       ENVIRONMENT "GUILE_AUTO_COMPILE=0;PYTHONDONTWRITEBYTECODE=1")
   # The benchmark, cut short: it keeps working (the figures in docs/performance.md come from a full run by hand).
   add_test(NAME server/benchmark-smoke
            COMMAND ${ARMMON_PYTHON3} ${ARMMON_SERVE_TESTS}/bench_server.py ${ARMMON} --quick)
@@ -17,7 +22,7 @@ if(ARMMON_PYTHON3)
                        ENVIRONMENT "GUILE_AUTO_COMPILE=0;PYTHONDONTWRITEBYTECODE=1")
   # The server tests start many processes and measure timing: never two at once.
   set_tests_properties(server/protocol server/hostile server/control server/lifecycle server/scoring
-                       server/benchmark-smoke
+                       server/wall server/benchmark-smoke
                        PROPERTIES RESOURCE_LOCK armmon-server)
 else()
   message(STATUS "server tests not added: python3 not found")
