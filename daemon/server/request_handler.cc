@@ -152,7 +152,9 @@ bool RequestHandler::answer(const SexpNode& r, std::string& reply) {
       return bad("(server-stats [reset])");
     }
     reply = "(ok ((clients . " + std::to_string(server_.sessions.size()) + ") (sandboxes-started . " +
-            std::to_string(server_.workers_started) + ") (step-lateness . " +
+            std::to_string(server_.workers_started) + ") (sandboxes-starting . " +
+            std::to_string(server_.starts.starting()) + ") (sandboxes-waiting . " +
+            std::to_string(server_.starts.waiting()) + ") (step-lateness . " +
             lateness_alist(server_.hub.step_lateness()) + ") (cycle-lateness . " +
             lateness_alist(server_.hub.cycle_lateness()) + ") (telemetry-dropped . " +
             std::to_string(server_.hub.dropped() + telemetry_.dropped()) + ") (realtime . " +
