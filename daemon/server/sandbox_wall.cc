@@ -115,10 +115,6 @@ SandboxIdentity resolve_sandbox_user(const std::string& name, const std::string&
 }
 
 std::string enter_sandbox_identity(const SandboxIdentity& identity) {
-  // SCHED_IDLE: any thread of normal or real-time priority runs first, whatever the nice values; every thread
-  // Guile starts later inherits it. A process may always lower itself to it.
-  sched_param none{};
-  if (sched_setscheduler(0, SCHED_IDLE, &none) != 0) return failed("sched_setscheduler(SCHED_IDLE)");
   // Nothing this process executes can gain privileges (set-user-ID files, file capabilities); also what lets an
   // unprivileged process install a seccomp filter.
   if (prctl(PR_SET_NO_NEW_PRIVS, 1, 0, 0, 0) != 0) return failed("prctl(PR_SET_NO_NEW_PRIVS)");
@@ -135,6 +131,22 @@ std::string enter_sandbox_identity(const SandboxIdentity& identity) {
     if (setrlimit(RLIMIT_NPROC, &r) != 0) return failed("setrlimit(RLIMIT_NPROC)");
   }
   return "";
+}
+
+std::string lower_to_idle() {
+  // Every thread Guile has started so far (its collector's, its signal thread's if any); later ones inherit it.
+  DIR* tasks = opendir("/proc/self/task");
+  if (!tasks) return failed("/proc/self/task");
+  std::string why;
+  while (const dirent* e = readdir(tasks)) {
+    if (e->d_name[0] < '0' || e->d_name[0] > '9') continue;
+    const sched_param none{};
+    if (sched_setscheduler(static_cast<pid_t>(std::atoi(e->d_name)), SCHED_IDLE, &none) != 0 && errno != ESRCH) {
+      why = failed("sched_setscheduler(SCHED_IDLE)");
+    }
+  }
+  closedir(tasks);
+  return why;
 }
 
 std::string install_seccomp_wall() {

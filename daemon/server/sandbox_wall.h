@@ -4,10 +4,11 @@
 // (a binding that reaches `system`, a file port, the FFI) does not hand over the daemon's user. In the order the
 // worker applies them:
 //
-//   1. before Guile starts (enter_sandbox_identity): SCHED_IDLE for every thread it will have, no_new_privs, the
-//      unprivileged sandbox user when the daemon runs as root (its groups dropped), and RLIMIT_NPROC for that user;
-//   2. after Guile has started (its collector's threads, its modules loaded) and before it evaluates any client
-//      code (install_seccomp_wall): a seccomp filter, on every thread, that answers EPERM to process creation and
+//   1. before Guile starts (enter_sandbox_identity): no_new_privs, the unprivileged sandbox user when the daemon
+//      runs as root (its groups dropped), and RLIMIT_NPROC for that user;
+//   2. after Guile has started (at nice 15, one of at most --sandbox-starts at once) and before it evaluates any
+//      client code: SCHED_IDLE for every thread (lower_to_idle), then (install_seccomp_wall) a seccomp filter,
+//      on every thread, that answers EPERM to process creation and
 //      execution, new sockets, creating, writing, renaming, linking and deleting files, signals and ptrace to
 //      other processes, and the calls that change the system or the process's identity.
 //
@@ -33,8 +34,14 @@ struct SandboxIdentity {
 /// that cannot read scheme_dir (the worker loads its Scheme files from there after dropping to it).
 SandboxIdentity resolve_sandbox_user(const std::string& name, const std::string& scheme_dir, int max_clients);
 
-/// Step 1, before Guile starts and before any thread exists: SCHED_IDLE, no_new_privs, the user, RLIMIT_NPROC.
+/// Step 1, before Guile starts and before any thread exists: no_new_privs, the user, RLIMIT_NPROC.
 std::string enter_sandbox_identity(const SandboxIdentity& identity);
+
+/// Step 2a: every thread of the process to SCHED_IDLE. Any thread of normal or real-time priority then runs
+/// first, whatever the nice values, and wakes at once when a sandbox holds the CPU. A process may always lower
+/// itself to it. The start (Guile's boot, ~0.3 s of CPU) stays at nice 15: capped by the daemon, it does not
+/// wait behind every busy sandbox.
+std::string lower_to_idle();
 
 /// Step 2, after Guile has started and before client code: the seccomp filter, synchronised to every thread.
 std::string install_seccomp_wall();

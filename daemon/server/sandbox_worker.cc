@@ -48,7 +48,7 @@ struct Worker {
 
 Worker g_worker;
 
-constexpr int kSandboxNice = 15;  // what SCHED_IDLE leaves of it: the order among this user's own processes
+constexpr int kSandboxNice = 15;
 
 [[noreturn]] void lost_daemon() { _exit(0); }
 
@@ -195,7 +195,12 @@ void* worker_main(void*) {
 #ifdef ARMMON_TEST_ESCAPE
   install_test_escape(module);
 #endif
-  // The second wall, before any client code: Guile has started, its modules are loaded.
+  // Below every normal thread from now on, then the second wall, before any client code: Guile has started, its
+  // modules are loaded.
+  if (const std::string why = lower_to_idle(); !why.empty()) {
+    std::fprintf(stderr, "armmon: sandbox: %s\n", why.c_str());
+    _exit(1);
+  }
   if (const std::string why = wall_wanted() ? install_seccomp_wall() : ""; !why.empty()) {
     std::fprintf(stderr, "armmon: sandbox: %s; not serving without it\n", why.c_str());
     _exit(1);
@@ -232,8 +237,8 @@ int run_sandbox_worker(int fd, const SandboxLimits& limits) {
     if (other != fd) ::close(other);
   }
   if (chdir("/") != 0) return 1;
-  setpriority(PRIO_PROCESS, 0, kSandboxNice);
-  // Below the daemon (SCHED_IDLE), no new privileges, the sandbox user: before Guile starts a thread.
+  setpriority(PRIO_PROCESS, 0, kSandboxNice);  // while Guile starts; SCHED_IDLE before the first request
+  // No new privileges, the sandbox user: before Guile starts a thread.
   if (const std::string why = enter_sandbox_identity(limits.identity); !why.empty()) {
     std::fprintf(stderr, "armmon: sandbox: %s\n", why.c_str());
     return 1;

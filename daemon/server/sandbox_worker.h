@@ -6,10 +6,10 @@
 //
 // The process limits itself before Guile starts: address space and data (the client's memory), CPU seconds (the
 // client's CPU budget), no file may be written (RLIMIT_FSIZE 0), no core file, a few descriptors; every
-// inherited descriptor but FD and 0-2 is closed; it dies with the daemon (PR_SET_PDEATHSIG); it runs under
-// SCHED_IDLE, so the control thread and the daemon outrank every client's evaluation for the CPU. Behind the
-// allow-list, a second wall (daemon/server/sandbox_wall.h): no_new_privs, an unprivileged user when the daemon
-// runs as root, RLIMIT_NPROC, and a seccomp filter installed before the first client request.
+// inherited descriptor but FD and 0-2 is closed; it dies with the daemon (PR_SET_PDEATHSIG); it starts at nice 15
+// and evaluates under SCHED_IDLE, so the control thread and the daemon outrank every client's evaluation for the
+// CPU. Behind the allow-list, a second wall (daemon/server/sandbox_wall.h): no_new_privs, an unprivileged user
+// when the daemon runs as root, RLIMIT_NPROC, and a seccomp filter installed before the first client request.
 #pragma once
 
 #include <cstddef>

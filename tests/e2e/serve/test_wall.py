@@ -147,9 +147,12 @@ with Server(ARMMON, cwd=workdir) as server:
               st.get("Seccomp") == ["2"] and st.get("NoNewPrivs") == ["1"], st)
         if ROOT:
             check("armmon's sandbox runs as nobody", st.get("Uid", [""])[0] == "65534", st.get("Uid"))
-        with open("/proc/%d/stat" % pids[0]) as f:
-            policy = int(f.read().rsplit(")", 1)[1].split()[38])
-        check("armmon's sandbox runs SCHED_IDLE (policy 5)", policy == 5, policy)
+        policies = []
+        for task in os.listdir("/proc/%d/task" % pids[0]):
+            with open("/proc/%d/task/%s/stat" % (pids[0], task)) as f:
+                policies.append(int(f.read().rsplit(")", 1)[1].split()[38]))
+        check("every thread of armmon's sandbox runs SCHED_IDLE (policy 5)", policies and set(policies) == {5},
+              policies)
     check("armmon: no (%test-escape)", "unbound-variable" in c.request('(%test-escape "status")'))
     check("armmon: the session goes on", c.request("(+ 1 2)") == "(ok 3)")
 
