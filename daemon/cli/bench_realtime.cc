@@ -394,12 +394,13 @@ void load_client(Load* load, Connection* c) {
   }
 }
 
-// Each request spins the sandbox's CPU for a few tens of ms (2e6 turns of a Scheme loop), well inside a request's
-// 2 s of CPU; the client sends the next as soon as the reply comes.
+// Each request spins the sandbox's CPU for ~0.1 s (5e4 turns of a Scheme loop through the sandbox's checked
+// arithmetic), well inside a request's 2 s of CPU and, with 60 sharing 2 cores, inside the daemon's wall-clock
+// backstop of 18 s; the client sends the next as soon as the reply comes.
 void busy_client(Load* load, Connection* c) {
   bool counted = false;
   while (!load->stop.load(std::memory_order_relaxed)) {
-    const std::string reply = c->request("(let spin ((i 0)) (if (< i 2000000) (spin (+ i 1)) i))");
+    const std::string reply = c->request("(let spin ((i 0)) (if (< i 50000) (spin (+ i 1)) i))");
     if (reply.rfind("(ok", 0) != 0) {
       if (!load->stop.load()) load->errors.fetch_add(1);
       return;

@@ -22,7 +22,6 @@
 #include "daemon/cli/token_file.h"
 #include "daemon/control/control_loop.h"
 #include "daemon/guile/scheme_robot.h"
-#include "daemon/guile/shell.h"  // scheme_directory
 #include "daemon/server/sandbox_worker.h"
 #include "daemon/server/server.h"
 #include "daemon/server/server_telemetry.h"
@@ -257,8 +256,7 @@ int run_serve(const std::vector<std::string>& args, const ShellOptions& options)
                                 "as its own user (only root can start them as another)");
   }
   try {
-    s.sandbox.identity = resolve_sandbox_user(sandbox_user.empty() ? "nobody" : sandbox_user, scheme_directory(),
-                                              s.max_clients);
+    s.sandbox.identity = resolve_sandbox_user(sandbox_user.empty() ? "nobody" : sandbox_user, s.max_clients);
   } catch (const std::runtime_error& e) {
     std::fprintf(stderr, "armmon serve: %s\n", e.what());
     return 2;

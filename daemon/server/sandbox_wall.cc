@@ -9,7 +9,6 @@
 #include <seccomp.h>
 #include <sys/prctl.h>
 #include <sys/resource.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -20,48 +19,6 @@
 
 namespace armmon::daemon {
 namespace {
-
-// Whether uid/gid (no supplementary groups) may do `want` (R_OK, X_OK bits) on st, by its mode bits.
-bool may(const struct stat& st, uid_t uid, gid_t gid, int want) {
-  mode_t bits = st.st_mode & 07;
-  if (st.st_uid == uid) {
-    bits = (st.st_mode >> 6) & 07;
-  } else if (st.st_gid == gid) {
-    bits = (st.st_mode >> 3) & 07;
-  }
-  return (bits & static_cast<mode_t>(want)) == static_cast<mode_t>(want);
-}
-
-// The first of dir's path components, or of the entries the worker reads in it (dir, dir/armmon and its files),
-// that uid/gid cannot search or read; "" when all can be.
-std::string unreadable(const std::string& dir, uid_t uid, gid_t gid) {
-  std::string path;
-  for (std::size_t from = 1; from <= dir.size();) {  // every parent: searchable
-    const std::size_t slash = std::min(dir.find('/', from), dir.size());
-    path = dir.substr(0, slash);
-    struct stat st {};
-    if (stat(path.c_str(), &st) != 0) return path;
-    if (!may(st, uid, gid, X_OK)) return path;
-    from = slash + 1;
-  }
-  for (const std::string& sub : {dir, dir + "/armmon"}) {
-    struct stat st {};
-    if (stat(sub.c_str(), &st) != 0 || !may(st, uid, gid, R_OK | X_OK)) return sub;
-    DIR* d = opendir(sub.c_str());
-    if (!d) return sub;
-    while (const dirent* e = readdir(d)) {
-      const std::string name = e->d_name;
-      if (name.size() < 4 || name.compare(name.size() - 4, 4, ".scm") != 0) continue;
-      struct stat file {};
-      if (stat((sub + "/" + name).c_str(), &file) == 0 && !may(file, uid, gid, R_OK)) {
-        closedir(d);
-        return sub + "/" + name;
-      }
-    }
-    closedir(d);
-  }
-  return "";
-}
 
 // Tasks (threads count, as RLIMIT_NPROC counts them) whose real uid is uid, from /proc.
 long tasks_of(uid_t uid) {
@@ -90,7 +47,7 @@ std::string failed(const char* what) { return std::string(what) + ": " + std::st
 
 }  // namespace
 
-SandboxIdentity resolve_sandbox_user(const std::string& name, const std::string& scheme_dir, int max_clients) {
+SandboxIdentity resolve_sandbox_user(const std::string& name, int max_clients) {
   SandboxIdentity identity;
   if (geteuid() != 0) return identity;  // the sandboxes share the daemon's user, who is not root
   const passwd* user = getpwnam(name.c_str());
@@ -105,20 +62,19 @@ SandboxIdentity resolve_sandbox_user(const std::string& name, const std::string&
   // Each sandbox runs a main thread, Guile's signal and finalizer threads and one collector thread (GC_MARKERS=1):
   // 8 a client leaves room, and the sandbox user's other processes are counted at each start.
   identity.nproc_headroom = 8L * (max_clients + 8);
-  const std::string bad = unreadable(scheme_dir, identity.uid, identity.gid);
-  if (!bad.empty()) {
-    throw std::runtime_error("--sandbox-user " + name + ": cannot read " + bad + " (the daemon runs as root, so " +
-                             "each sandbox runs as " + name + " and loads the Scheme files of " + scheme_dir +
-                             " as that user: make them world-readable, or name another user)");
-  }
   return identity;
 }
 
-std::string enter_sandbox_identity(const SandboxIdentity& identity) {
+std::string forbid_new_privileges() {
   // Nothing this process executes can gain privileges (set-user-ID files, file capabilities); also what lets an
-  // unprivileged process install a seccomp filter.
+  // unprivileged process install a seccomp filter. Every thread started later inherits it.
   if (prctl(PR_SET_NO_NEW_PRIVS, 1, 0, 0, 0) != 0) return failed("prctl(PR_SET_NO_NEW_PRIVS)");
+  return "";
+}
+
+std::string become_sandbox_user(const SandboxIdentity& identity) {
   if (identity.drop) {
+    // glibc applies each of these to every thread of the process.
     if (setgroups(0, nullptr) != 0) return failed("setgroups");
     if (setresgid(identity.gid, identity.gid, identity.gid) != 0) return failed("setresgid");
     if (setresuid(identity.uid, identity.uid, identity.uid) != 0) return failed("setresuid");

@@ -44,6 +44,7 @@ struct Worker {
   ChannelDecoder decoder{std::size_t{4} << 20};
   std::uint64_t request_id = 0;
   std::uint64_t call_seq = 0;
+  pid_t daemon = 0;
 };
 
 Worker g_worker;
@@ -195,8 +196,14 @@ void* worker_main(void*) {
 #ifdef ARMMON_TEST_ESCAPE
   install_test_escape(module);
 #endif
-  // Below every normal thread from now on, then the second wall, before any client code: Guile has started, its
-  // modules are loaded.
+  // The second wall, before any client code: Guile has started, its modules are loaded. The sandbox user, below
+  // every normal thread, then the filter.
+  if (const std::string why = become_sandbox_user(g_worker.limits.identity); !why.empty()) {
+    std::fprintf(stderr, "armmon: sandbox: %s\n", why.c_str());
+    _exit(1);
+  }
+  prctl(PR_SET_PDEATHSIG, SIGKILL);  // a change of user cleared it
+  if (getppid() != g_worker.daemon) lost_daemon();
   if (const std::string why = lower_to_idle(); !why.empty()) {
     std::fprintf(stderr, "armmon: sandbox: %s\n", why.c_str());
     _exit(1);
@@ -238,13 +245,11 @@ int run_sandbox_worker(int fd, const SandboxLimits& limits) {
   }
   if (chdir("/") != 0) return 1;
   setpriority(PRIO_PROCESS, 0, kSandboxNice);  // while Guile starts; SCHED_IDLE before the first request
-  // No new privileges, the sandbox user: before Guile starts a thread.
-  if (const std::string why = enter_sandbox_identity(limits.identity); !why.empty()) {
+  if (const std::string why = forbid_new_privileges(); !why.empty()) {
     std::fprintf(stderr, "armmon: sandbox: %s\n", why.c_str());
     return 1;
   }
-  prctl(PR_SET_PDEATHSIG, SIGKILL);  // a change of user cleared it
-  if (getppid() != daemon) return 0;
+  g_worker.daemon = daemon;
   if (!limits.may_write_stderr) limit(RLIMIT_FSIZE, 0, 0);
   limit(RLIMIT_CORE, 0, 0);
   limit(RLIMIT_NOFILE, 64, 64);

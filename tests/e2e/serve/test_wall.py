@@ -156,5 +156,27 @@ with Server(ARMMON, cwd=workdir) as server:
     check("armmon: no (%test-escape)", "unbound-variable" in c.request('(%test-escape "status")'))
     check("armmon: the session goes on", c.request("(+ 1 2)") == "(ok 3)")
 
+# --- root: the Scheme files behind a directory the sandbox user cannot enter (a checkout under /root): Guile starts
+# as root and the worker becomes nobody before the first request ---
+if ROOT:
+    private = tempfile.mkdtemp(prefix="armmon-wall-private-")  # mode 700, root's
+    here = os.path.dirname(os.path.abspath(__file__))
+    scheme = os.path.join(private, "scheme")
+    shutil.copytree(os.path.join(here, "..", "..", "..", "scheme"), scheme)
+    for top, dirs, files in os.walk(scheme):
+        os.chmod(top, 0o755)
+        for name in files:
+            os.chmod(os.path.join(top, name), 0o644)
+    os.environ["ARMMON_SCHEME_DIR"] = scheme
+    try:
+        with Server(ARMMON, cwd=workdir) as server:
+            check("root, Scheme files under a directory nobody cannot enter: the sandbox still starts",
+                  server.client().request("(+ 1 2)", timeout=60) == "(ok 3)")
+            pids = server.sandbox_pids()
+            check("... and runs as nobody", pids and proc_status(pids[0]).get("Uid", [""])[0] == "65534", pids)
+    finally:
+        del os.environ["ARMMON_SCHEME_DIR"]
+        shutil.rmtree(private, ignore_errors=True)
+
 shutil.rmtree(workdir, ignore_errors=True)
 finish()
