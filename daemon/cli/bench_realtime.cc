@@ -57,7 +57,8 @@ const char* const kRealtimeBenchUsage =
     "  --seconds S       measured window of each run                                            [10]\n"
     "  --timing LIST     profiles measured, comma-separated (modern: 1 ms cycles, paper: 28 ms)  [modern,paper]\n"
     "  --rt-priority N   SCHED_FIFO priority of the daemon's control thread and the baseline; 0: none   [80]\n"
-    "  --alter-period MS, --sensor-period MS, --sensor-delay MS   laid over every profile (docs/timing.md)";
+    "  --alter-period MS, --sensor-period MS, --sensor-delay MS   laid over every profile (docs/timing.md)\n"
+    "  --daemon PATH     the armmon whose `serve` is measured (another build's, to compare)       [this one]";
 
 namespace {
 
@@ -74,6 +75,7 @@ struct Options {
   std::vector<std::string> timings{"modern", "paper"};
   int priority = 80;
   std::vector<std::string> timing_settings;  // --alter-period MS etc., passed to every daemon
+  std::string daemon;                        // the armmon run as `serve`; empty: this program
   TimingOverrides overrides;
 };
 
@@ -107,6 +109,9 @@ Options parse(const std::vector<std::string>& args) {
       if (o.load_kind != "mixed" && o.load_kind != "busy" && o.load_kind != "start") {
         fail("--load-kind: expected mixed, busy or start, got '" + o.load_kind + "'");
       }
+    } else if (a == "--daemon") {
+      o.daemon = value();
+      if (::access(o.daemon.c_str(), X_OK) != 0) fail("--daemon: cannot run '" + o.daemon + "'");
     } else if (a == "--seconds") {
       o.seconds = number(0.1, 3600);
     } else if (a == "--rt-priority") {
@@ -131,7 +136,7 @@ Options parse(const std::vector<std::string>& args) {
           parse_timing_ms(a, text);
       o.timing_settings.insert(o.timing_settings.end(), {a, text});
     } else {
-      fail("unknown argument " + a + did_you_mean(a, {"--load", "--load-kind", "--seconds", "--timing", "--rt-priority",
+      fail("unknown argument " + a + did_you_mean(a, {"--load", "--load-kind", "--daemon", "--seconds", "--timing", "--rt-priority",
                                                       "--alter-period", "--sensor-period", "--sensor-delay"}));
     }
   }
@@ -211,10 +216,11 @@ class Connection {
 // --- the daemon, as a child process ---
 class Daemon {
  public:
-  Daemon(const std::string& timing, const std::vector<std::string>& timing_settings, int priority, int max_clients) {
+  Daemon(const std::string& program, const std::string& timing, const std::vector<std::string>& timing_settings,
+         int priority, int max_clients) {
     int out[2];
     if (::pipe(out) != 0) throw std::runtime_error("pipe: " + std::string(std::strerror(errno)));
-    const std::string exe = self_exe();
+    const std::string exe = program.empty() ? self_exe() : program;
     const std::vector<std::string> argv_text = {exe, "serve", "--port", "0", "--pace", "realtime", "--timing", timing,
                                                 "--rt-priority", std::to_string(priority), "--max-clients",
                                                 std::to_string(max_clients)};
@@ -477,7 +483,7 @@ Row measure(const Options& o, const std::string& timing, int clients) {
   row.kind = clients > 0 ? o.load_kind : "idle";
   const bool starts = clients > 0 && o.load_kind == "start";
   // A start client's next connection may arrive before the daemon has seen its last one close.
-  Daemon daemon(timing, o.timing_settings, o.priority, (starts ? 2 * clients : clients) + 8);
+  Daemon daemon(o.daemon, timing, o.timing_settings, o.priority, (starts ? 2 * clients : clients) + 8);
   Connection probe(daemon.port());
   Load load;
   if (clients > 0) {
@@ -588,6 +594,7 @@ int run_realtime_bench(const std::vector<std::string>& args) {
   const char* what = o.load_kind == "busy"    ? "each spinning its sandbox's CPU"
                      : o.load_kind == "start" ? "each connecting, asking (+ 1 2) and disconnecting, in a loop"
                                               : "looping (status), (tool-pose), (+ 1 2)";
+  if (!o.daemon.empty()) std::printf("daemon: %s serve\n", o.daemon.c_str());
   std::printf("window %g s per run; loaded runs (%s): 1 client moving the arm + %d clients %s\n", o.seconds,
               o.load_kind.c_str(), o.load, what);
   std::fflush(stdout);

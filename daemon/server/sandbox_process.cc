@@ -68,17 +68,18 @@ void Reaper::run() {
   }
 }
 
-void SandboxBudget::request_started(double cpu) {
+void SandboxBudget::request_started(double cpu, double waited) {
   request_cpu_start_ = cpu;
+  request_waited_start_ = waited;
   request_wall_start_ = Clock::now();
   robot_wait_ = 0;
 }
 
 void SandboxBudget::request_ended(double cpu) { cpu_used_ += std::max(0.0, cpu - request_cpu_start_); }
 
-const char* SandboxBudget::overrun(double cpu, bool in_robot_call) const {
+const char* SandboxBudget::overrun(double cpu, bool in_robot_call, double waited) const {
   const double used = cpu - request_cpu_start_;
-  double wall = seconds_since(request_wall_start_) - robot_wait_;
+  double wall = seconds_since(request_wall_start_) - robot_wait_ - std::max(0.0, waited - request_waited_start_);
   if (in_robot_call) wall -= seconds_since(robot_since_);
   if (used > limits_.request_seconds + 1.0 || wall > 4 * limits_.request_seconds + 10) return "time-limit";
   if (cpu_used_ + used > limits_.client_seconds + 1.0) return "client-time-limit";
@@ -107,6 +108,18 @@ struct SandboxProcess::Child {
     timespec ts{};
     if (clock_gettime(cpu_clock, &ts) != 0) return 0;
     return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
+  }
+  // How long its main thread (the one that evaluates) has waited on a run queue, s: /proc/PID/schedstat's second
+  // field. 0 when it cannot be read.
+  double waited_seconds() const {
+    char path[40];
+    std::snprintf(path, sizeof path, "/proc/%d/schedstat", static_cast<int>(pid));
+    std::FILE* f = std::fopen(path, "r");
+    if (!f) return 0;
+    unsigned long long running = 0, waiting = 0;
+    const int n = std::fscanf(f, "%llu %llu", &running, &waiting);
+    std::fclose(f);
+    return n == 2 ? static_cast<double>(waiting) * 1e-9 : 0;
   }
   void kill_now(const std::string& reason) {
     if (kill_reason.empty()) kill_reason = reason;
@@ -173,7 +186,7 @@ void SandboxProcess::pump() {
   if (!child_ || !child_->ready) return;
   in_flight_ = std::move(jobs_.front());
   jobs_.pop_front();
-  budget_.request_started(child_->cpu_seconds());
+  budget_.request_started(child_->cpu_seconds(), child_->waited_seconds());
   write(protocol::encode_frame(ChannelType::eval, in_flight_->id, in_flight_->text));
   arm_watchdog();
 }
@@ -404,7 +417,7 @@ void SandboxProcess::arm_watchdog() {
   watchdog_.async_wait([this, weak](const boost::system::error_code& ec) {
     auto self = weak.lock();
     if (ec || !self || session_.closed() || !in_flight_ || !child_) return;
-    if (const char* reason = budget_.overrun(child_->cpu_seconds(), seat_.call_running())) {
+    if (const char* reason = budget_.overrun(child_->cpu_seconds(), seat_.call_running(), child_->waited_seconds())) {
       child_->kill_now(reason);
       return;
     }

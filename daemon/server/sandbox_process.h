@@ -60,21 +60,24 @@ class SandboxBudget {
   double remaining() const { return limits_.client_seconds - cpu_used_; }
   bool spent() const { return cpu_used_ > limits_.client_seconds; }
 
-  /// cpu: the process's CPU clock, s.
-  void request_started(double cpu);
+  /// cpu: the process's CPU clock, s; waited: how long it has waited for a CPU, s (its run queue delay).
+  void request_started(double cpu, double waited = 0);
   void request_ended(double cpu);
   /// The process died with the request: what it used is unknown, so a whole request is charged.
   void request_lost() { cpu_used_ += limits_.request_seconds; }
   void robot_call_started() { robot_since_ = Clock::now(); }
   void robot_call_ended() { robot_wait_ += seconds_since(robot_since_); }
   /// The watchdog's backstop (behind the sandbox's own limits, for single primitives that never reach a safe
-  /// point): "time-limit", "client-time-limit", or nullptr while the request is within both.
-  const char* overrun(double cpu, bool in_robot_call) const;
+  /// point): "time-limit", "client-time-limit", or nullptr while the request is within both. The wall-clock part
+  /// leaves out the time the process waited for a CPU: a sandbox runs SCHED_IDLE, and a machine busy with
+  /// anything else may keep it waiting for as long as it likes without that being the request's fault.
+  const char* overrun(double cpu, bool in_robot_call, double waited = 0) const;
 
  private:
   const SandboxLimits& limits_;
   double cpu_used_ = 0;  // s of sandbox CPU over the session
   double request_cpu_start_ = 0;
+  double request_waited_start_ = 0;
   Clock::time_point request_wall_start_;
   double robot_wait_ = 0;  // s of the request in flight spent in robot calls
   Clock::time_point robot_since_;
