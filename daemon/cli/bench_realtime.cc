@@ -400,13 +400,14 @@ void load_client(Load* load, Connection* c) {
   }
 }
 
-// Each request spins the sandbox's CPU for ~0.1 s (5e4 turns of a Scheme loop through the sandbox's checked
-// arithmetic), well inside a request's 2 s of CPU and, with 60 sharing 2 cores, inside the daemon's wall-clock
-// backstop of 18 s; the client sends the next as soon as the reply comes.
+// Each request spins the sandbox's CPU for ~10 ms (5000 turns of a Scheme loop through the sandbox's checked
+// arithmetic) and the client sends the next as soon as the reply comes, so the sandbox is always runnable. Short,
+// so that even a sandbox starved by a loaded machine stays inside the daemon's wall-clock backstop (18 s: a
+// build before its run-queue correction killed longer requests there).
 void busy_client(Load* load, Connection* c) {
   bool counted = false;
   while (!load->stop.load(std::memory_order_relaxed)) {
-    const std::string reply = c->request("(let spin ((i 0)) (if (< i 50000) (spin (+ i 1)) i))");
+    const std::string reply = c->request("(let spin ((i 0)) (if (< i 5000) (spin (+ i 1)) i))");
     if (reply.rfind("(ok", 0) != 0) {
       if (!load->stop.load()) load->errors.fetch_add(1);
       return;
