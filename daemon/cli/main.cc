@@ -87,7 +87,7 @@ const std::vector<std::string> kServeOptions = {"--bind", "--port", "--token-fil
                                                 "--idle-timeout", "--max-request-bytes", "--request-seconds",
                                                 "--request-mib", "--client-mib", "--client-seconds",
                                                 "--sandbox-stderr", "--scoring", "--sandbox-user", "--sandbox-starts",
-                                                "--worker"};
+                                                "--worker", "--sandbox-identity"};
 const std::vector<std::string> kClientOptions = {"--host", "--port", "--token-file"};
 
 std::vector<std::string> with(std::vector<std::string> a, const std::vector<std::string>& b) {
@@ -305,6 +305,7 @@ int main(int argc, char** argv) {
                   "  --sandbox-user NAME      who the sandboxes run as when the daemon runs as root      [nobody]\n"
                   "  --sandbox-starts N       sandbox processes starting at once; the others wait, 1..64 [2]\n"
                   "  --worker FD              internal: run as a client's sandbox process on FD\n"
+                  "  --sandbox-identity U:G:N internal: the sandbox process's user, group and NPROC headroom\n"
                   "  The pace defaults to realtime.\n");
         std::fputs(kCellHelp, stdout);
         return 0;
