@@ -97,8 +97,8 @@ struct SandboxProcess::Child {
   std::deque<std::string> out;
   bool writing = false;
   bool ready = false;
-  bool holds_start = false; // one of the server's start slots, until ready or ended
-  bool ended = false;       // the channel closed: waiting for the reaper
+  bool holds_start = false;  // one of the server's start slots, until ready or ended
+  bool ended = false;        // the channel closed: waiting for the reaper
   std::string kill_reason;  // set when the daemon killed it: time-limit, closed, shutdown, protocol
   clockid_t cpu_clock{};
   bool has_cpu_clock = false;
@@ -417,7 +417,8 @@ void SandboxProcess::arm_watchdog() {
   watchdog_.async_wait([this, weak](const boost::system::error_code& ec) {
     auto self = weak.lock();
     if (ec || !self || session_.closed() || !in_flight_ || !child_) return;
-    if (const char* reason = budget_.overrun(child_->cpu_seconds(), seat_.call_running(), child_->waited_seconds())) {
+    const double waited = child_->waited_seconds();
+    if (const char* reason = budget_.overrun(child_->cpu_seconds(), seat_.call_running(), waited)) {
       child_->kill_now(reason);
       return;
     }
