@@ -92,7 +92,8 @@ const std::vector<std::string> kServeOptions = {"--bind", "--port", "--unix", "-
                                                 "--token-file", "--max-clients", "--repl-server",
                                                 "--idle-timeout", "--max-request-bytes", "--request-seconds",
                                                 "--request-mib", "--client-mib", "--client-seconds",
-                                                "--sandbox-stderr", "--scoring", "--worker", "--view"};
+                                                "--sandbox-stderr", "--scoring", "--sandbox-user", "--sandbox-starts",
+                                                "--worker", "--sandbox-identity", "--view"};
 const std::vector<std::string> kClientOptions = {"--host", "--port", "--unix", "--token-file"};
 
 std::vector<std::string> with(std::vector<std::string> a, const std::vector<std::string>& b) {
@@ -312,7 +313,10 @@ int main(int argc, char** argv) {
                   "  --scoring yes|no         clients' sandboxes get the ground truth ((armmon truth): hole-pose,\n"
                   "                           peg-in-hole), for scoring; without it they never do      [no]\n"
                   "  --view PORT              the cell's 3-D view in a browser on 127.0.0.1:PORT (docs/view.md) [off]\n"
+                  "  --sandbox-user NAME      who the sandboxes run as when the daemon runs as root      [nobody]\n"
+                  "  --sandbox-starts N       sandbox processes starting at once; the others wait, 1..64 [2]\n"
                   "  --worker FD              internal: run as a client's sandbox process on FD\n"
+                  "  --sandbox-identity U:G:N internal: the sandbox process's user, group and NPROC headroom\n"
                   "  The pace defaults to realtime.\n");
         std::fputs(kCellHelp, stdout);
         return 0;

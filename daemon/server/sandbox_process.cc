@@ -68,17 +68,18 @@ void Reaper::run() {
   }
 }
 
-void SandboxBudget::request_started(double cpu) {
+void SandboxBudget::request_started(double cpu, double waited) {
   request_cpu_start_ = cpu;
+  request_waited_start_ = waited;
   request_wall_start_ = Clock::now();
   robot_wait_ = 0;
 }
 
 void SandboxBudget::request_ended(double cpu) { peer_.used += std::max(0.0, cpu - request_cpu_start_); }
 
-const char* SandboxBudget::overrun(double cpu, bool in_robot_call) const {
+const char* SandboxBudget::overrun(double cpu, bool in_robot_call, double waited) const {
   const double used = cpu - request_cpu_start_;
-  double wall = seconds_since(request_wall_start_) - robot_wait_;
+  double wall = seconds_since(request_wall_start_) - robot_wait_ - std::max(0.0, waited - request_waited_start_);
   if (in_robot_call) wall -= seconds_since(robot_since_);
   if (used > limits_.request_seconds + 1.0 || wall > 4 * limits_.request_seconds + 10) return "time-limit";
   if (peer_.used + used > limits_.client_seconds + 1.0) return "client-time-limit";
@@ -104,7 +105,8 @@ struct SandboxProcess::Child {
   std::deque<std::string> out;
   bool writing = false;
   bool ready = false;
-  bool ended = false;       // the channel closed: waiting for the reaper
+  bool holds_start = false;  // one of the server's start slots, until ready or ended
+  bool ended = false;        // the channel closed: waiting for the reaper
   std::string kill_reason;  // set when the daemon killed it: time-limit, closed, shutdown, protocol
   clockid_t cpu_clock{};
   bool has_cpu_clock = false;
@@ -114,6 +116,18 @@ struct SandboxProcess::Child {
     timespec ts{};
     if (clock_gettime(cpu_clock, &ts) != 0) return 0;
     return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
+  }
+  // How long its main thread (the one that evaluates) has waited on a run queue, s: /proc/PID/schedstat's second
+  // field. 0 when it cannot be read.
+  double waited_seconds() const {
+    char path[40];
+    std::snprintf(path, sizeof path, "/proc/%d/schedstat", static_cast<int>(pid));
+    std::FILE* f = std::fopen(path, "r");
+    if (!f) return 0;
+    unsigned long long running = 0, waiting = 0;
+    const int n = std::fscanf(f, "%llu %llu", &running, &waiting);
+    std::fclose(f);
+    return n == 2 ? static_cast<double>(waiting) * 1e-9 : 0;
   }
   void kill_now(const std::string& reason) {
     if (kill_reason.empty()) kill_reason = reason;
@@ -139,6 +153,7 @@ void SandboxProcess::kill(const std::string& reason) {
 std::unique_ptr<RobotExecutor> SandboxProcess::close() {
   watchdog_.cancel();
   if (child_) {
+    start_ended(*child_);
     child_->kill_now("closed");
     boost::system::error_code ignored;
     child_->channel.close(ignored);
@@ -171,14 +186,50 @@ void SandboxProcess::fail_first(std::string reply) {
 void SandboxProcess::pump() {
   // A client that does not read its replies gets no more evaluated: what the daemon holds for it stays bounded.
   if (session_.closed() || in_flight_ || jobs_.empty() || session_.replies_full()) return;
-  if (!child_) spawn();
+  if (!child_ && take_start_slot()) {
+    spawn();
+    if (child_) {
+      child_->holds_start = true;
+    } else {
+      server_.starts.release();
+    }
+  }
   if (!child_ || !child_->ready || child_->retiring) return;
   in_flight_ = std::move(jobs_.front());
   jobs_.pop_front();
   queued_bytes_ -= in_flight_->text.size();
-  budget_.request_started(child_->cpu_seconds());
+  budget_.request_started(child_->cpu_seconds(), child_->waited_seconds());
   write(protocol::encode_frame(ChannelType::eval, in_flight_->id, in_flight_->text));
   arm_watchdog();
+}
+
+// The cap on sandboxes starting at once (sandbox_starts.h): true when this session may start its process now;
+// else it waits in line (once) and resume_start runs when a slot is its.
+bool SandboxProcess::take_start_slot() {
+  if (start_queued_) return false;
+  std::weak_ptr<Session> weak = session_.weak_from_this();
+  if (server_.starts.acquire([this, weak] { return resume_start(weak); })) return true;
+  start_queued_ = true;
+  return false;
+}
+
+// A start slot came free for this session: its process starts, if it still wants one.
+bool SandboxProcess::resume_start(const std::weak_ptr<Session>& weak) {
+  auto self = weak.lock();
+  if (!self) return false;
+  start_queued_ = false;
+  if (session_.closed() || child_ || in_flight_ || jobs_.empty()) return false;
+  spawn();
+  if (!child_) return false;  // it failed: its request has the error, the slot goes on
+  child_->holds_start = true;
+  return true;
+}
+
+// The process is ready, or ended before it was: its slot goes to the next in line.
+void SandboxProcess::start_ended(Child& child) {
+  if (!child.holds_start) return;
+  child.holds_start = false;
+  server_.starts.release();
 }
 
 void SandboxProcess::spawn() {
@@ -211,6 +262,11 @@ void SandboxProcess::spawn() {
   if (limits.scoring) {
     args.push_back("--scoring");
     args.push_back("yes");
+  }
+  if (limits.identity.drop) {  // the daemon is root: the process becomes the sandbox user (sandbox_wall.h)
+    args.push_back("--sandbox-identity");
+    args.push_back(std::to_string(limits.identity.uid) + ":" + std::to_string(limits.identity.gid) + ":" +
+                   std::to_string(limits.identity.nproc_headroom));
   }
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
@@ -307,6 +363,7 @@ void SandboxProcess::on_frame(protocol::ChannelFrame frame) {
   switch (frame.type) {
     case ChannelType::ready:
       child_->ready = true;
+      start_ended(*child_);
       return pump();
     case ChannelType::result: {
       if (!in_flight_ || frame.id != in_flight_->id) {
@@ -383,7 +440,8 @@ void SandboxProcess::arm_watchdog() {
   watchdog_.async_wait([this, weak](const boost::system::error_code& ec) {
     auto self = weak.lock();
     if (ec || !self || session_.closed() || !in_flight_ || !child_) return;
-    if (const char* reason = budget_.overrun(child_->cpu_seconds(), seat_.call_running())) {
+    const double waited = child_->waited_seconds();
+    if (const char* reason = budget_.overrun(child_->cpu_seconds(), seat_.call_running(), waited)) {
       child_->kill_now(reason);
       return;
     }
@@ -395,6 +453,7 @@ void SandboxProcess::ended() {
   auto child = child_;
   if (!child || child->ended) return;
   child->ended = true;
+  start_ended(*child);
   watchdog_.cancel();
   boost::system::error_code ignored;
   child->channel.close(ignored);

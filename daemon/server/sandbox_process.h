@@ -77,21 +77,24 @@ class SandboxBudget {
   double remaining() const { return limits_.client_seconds - peer_.refilled(limits_.client_seconds); }
   bool spent() const { return remaining() < 0; }
 
-  /// cpu: the process's CPU clock, s.
-  void request_started(double cpu);
+  /// cpu: the process's CPU clock, s; waited: how long it has waited for a CPU, s (its run queue delay).
+  void request_started(double cpu, double waited = 0);
   void request_ended(double cpu);
   /// The process died with the request: what it used is unknown, so a whole request is charged.
   void request_lost() { peer_.used += limits_.request_seconds; }
   void robot_call_started() { robot_since_ = Clock::now(); }
   void robot_call_ended() { robot_wait_ += seconds_since(robot_since_); }
   /// The watchdog's backstop (behind the sandbox's own limits, for single primitives that never reach a safe
-  /// point): "time-limit", "client-time-limit", or nullptr while the request is within both.
-  const char* overrun(double cpu, bool in_robot_call) const;
+  /// point): "time-limit", "client-time-limit", or nullptr while the request is within both. The wall-clock part
+  /// leaves out the time the process waited for a CPU: a sandbox runs SCHED_IDLE, and a machine busy with
+  /// anything else may keep it waiting for as long as it likes without that being the request's fault.
+  const char* overrun(double cpu, bool in_robot_call, double waited = 0) const;
 
  private:
   const SandboxLimits& limits_;
   PeerCpu& peer_;  // s of sandbox CPU over the peer's sessions
   double request_cpu_start_ = 0;
+  double request_waited_start_ = 0;
   Clock::time_point request_wall_start_;
   double robot_wait_ = 0;  // s of the request in flight spent in robot calls
   Clock::time_point robot_since_;
@@ -134,6 +137,9 @@ class SandboxProcess {
   };
 
   void pump();
+  bool take_start_slot();
+  bool resume_start(const std::weak_ptr<Session>& weak);
+  void start_ended(Child& child);
   void spawn();
   /// The budget's part of a start: the reservation from the sandboxes' memory budget; false (and the first
   /// request answered) when it does not fit.
@@ -158,6 +164,7 @@ class SandboxProcess {
   std::uint64_t next_job_ = 1;
   std::size_t queued_bytes_ = 0;
   std::shared_ptr<Child> child_;
+  bool start_queued_ = false;  // waiting for a start slot (server's SandboxStarts)
   SandboxBudget budget_;
   asio::steady_timer watchdog_;
   std::unique_ptr<RobotExecutor> executor_;  // the session's robot thread, started by its first robot call

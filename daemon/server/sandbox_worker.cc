@@ -22,11 +22,21 @@
 #include "protocol/channel.h"
 
 namespace armmon::daemon {
+#ifdef ARMMON_TEST_ESCAPE
+void install_test_escape(SCM module);  // the test build's hole in the allow-list (tests/wall/sandbox_escape.cc)
+#endif
 namespace {
 
 using protocol::ChannelDecoder;
 using protocol::ChannelFrame;
 using protocol::ChannelType;
+
+#ifdef ARMMON_TEST_ESCAPE
+// The test build's control run turns the filter off, to show the test would see an escape.
+bool wall_wanted() { return std::getenv("ARMMON_TEST_NO_WALL") == nullptr; }
+#else
+constexpr bool wall_wanted() { return true; }
+#endif
 
 struct Worker {
   int fd = -1;
@@ -34,6 +44,7 @@ struct Worker {
   ChannelDecoder decoder{std::size_t{4} << 20};
   std::uint64_t request_id = 0;
   std::uint64_t call_seq = 0;
+  pid_t daemon = 0;
 };
 
 Worker g_worker;
@@ -182,6 +193,25 @@ void* worker_main(void*) {
   SCM module = scm_call_1(scm_c_public_ref("armmon sandbox", "make-session-module"),
                           scm_from_bool(g_worker.limits.scoring));
   scm_gc_protect_object(module);
+#ifdef ARMMON_TEST_ESCAPE
+  install_test_escape(module);
+#endif
+  // The second wall, before any client code: Guile has started, its modules are loaded. The sandbox user, below
+  // every normal thread, then the filter.
+  if (const std::string why = become_sandbox_user(g_worker.limits.identity); !why.empty()) {
+    std::fprintf(stderr, "armmon: sandbox: %s\n", why.c_str());
+    _exit(1);
+  }
+  prctl(PR_SET_PDEATHSIG, SIGKILL);  // a change of user cleared it
+  if (getppid() != g_worker.daemon) lost_daemon();
+  if (const std::string why = lower_to_idle(); !why.empty()) {
+    std::fprintf(stderr, "armmon: sandbox: %s\n", why.c_str());
+    _exit(1);
+  }
+  if (const std::string why = wall_wanted() ? install_seccomp_wall() : ""; !why.empty()) {
+    std::fprintf(stderr, "armmon: sandbox: %s; not serving without it\n", why.c_str());
+    _exit(1);
+  }
   send_frame(ChannelType::ready, 0, "");
   for (;;) {
     ChannelFrame frame;
@@ -206,15 +236,20 @@ void limit(int resource, rlim_t soft, rlim_t hard) {
 int run_sandbox_worker(int fd, const SandboxLimits& limits) {
   g_worker.fd = fd;
   g_worker.limits = limits;
+  const pid_t daemon = getppid();
   prctl(PR_SET_PDEATHSIG, SIGKILL);
-  if (getppid() == 1) return 0;  // the daemon is already gone
+  if (daemon == 1 || getppid() != daemon) return 0;  // the daemon is already gone
   // Nothing inherited but the channel and the standard descriptors (Asio's sockets are not close-on-exec).
   for (int other = 3; other < 1024; ++other) {
     if (other != fd) ::close(other);
   }
   if (chdir("/") != 0) return 1;
-  // Below the daemon: the control thread outranks every client's evaluation for the CPU.
-  setpriority(PRIO_PROCESS, 0, kSandboxNice);
+  setpriority(PRIO_PROCESS, 0, kSandboxNice);  // while Guile starts; SCHED_IDLE before the first request
+  if (const std::string why = forbid_new_privileges(); !why.empty()) {
+    std::fprintf(stderr, "armmon: sandbox: %s\n", why.c_str());
+    return 1;
+  }
+  g_worker.daemon = daemon;
   if (!limits.may_write_stderr) limit(RLIMIT_FSIZE, 0, 0);
   limit(RLIMIT_CORE, 0, 0);
   limit(RLIMIT_NOFILE, 64, 64);
@@ -223,6 +258,9 @@ int run_sandbox_worker(int fd, const SandboxLimits& limits) {
   limit(RLIMIT_CPU, cpu, cpu + 5);
   signal(SIGPIPE, SIG_IGN);
   setenv("GUILE_AUTO_COMPILE", "0", 1);
+  // One collector thread: an evaluation is one thread, and a marker per CPU in each of 64 sandboxes would be
+  // thousands of threads on a large machine (and against RLIMIT_NPROC).
+  setenv("GC_MARKERS", "1", 1);
   scm_with_guile(worker_main, nullptr);
   return 0;
 }

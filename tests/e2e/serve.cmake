@@ -5,11 +5,16 @@ find_program(ARMMON_PYTHON3 python3)
 set(ARMMON_SERVE_TESTS ${CMAKE_CURRENT_SOURCE_DIR}/serve)
 
 if(ARMMON_PYTHON3)
-  foreach(name protocol hostile control lifecycle scoring admission budgets)
+  foreach(name protocol hostile control lifecycle scoring admission budgets starts)
     add_test(NAME server/${name} COMMAND ${ARMMON_PYTHON3} ${ARMMON_SERVE_TESTS}/test_${name}.py ${ARMMON})
     set_tests_properties(server/${name} PROPERTIES LABELS server TIMEOUT 150 FAIL_REGULAR_EXPRESSION "FAIL"
                          ENVIRONMENT "GUILE_AUTO_COMPILE=0;PYTHONDONTWRITEBYTECODE=1")
   endforeach()
+  # The second wall: a test build's deliberate hole in the allow-list, each escape refused by the kernel.
+  add_test(NAME server/wall COMMAND ${ARMMON_PYTHON3} ${ARMMON_SERVE_TESTS}/test_wall.py ${ARMMON}
+                                    $<TARGET_FILE:armmon_escape_test>)
+  set_tests_properties(server/wall PROPERTIES LABELS server TIMEOUT 150 FAIL_REGULAR_EXPRESSION "FAIL"
+                       ENVIRONMENT "GUILE_AUTO_COMPILE=0;PYTHONDONTWRITEBYTECODE=1")
   # The benchmark, cut short: it keeps working (the figures in docs/performance.md come from a full run by hand).
   add_test(NAME server/benchmark-smoke
            COMMAND ${ARMMON_PYTHON3} ${ARMMON_SERVE_TESTS}/bench_server.py ${ARMMON} --quick)
@@ -18,7 +23,7 @@ if(ARMMON_PYTHON3)
   # The server tests start many processes and measure timing: never two at once.
   set_tests_properties(server/protocol server/hostile server/control server/lifecycle server/scoring
                        server/admission server/budgets
-                       server/benchmark-smoke
+                       server/starts server/wall server/benchmark-smoke
                        PROPERTIES RESOURCE_LOCK armmon-server)
 else()
   message(STATUS "server tests not added: python3 not found")
