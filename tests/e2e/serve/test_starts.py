@@ -4,6 +4,8 @@ NPROC"): with --sandbox-starts 1, a crowd of clients asking their first evaluati
 time, in turn, every one answered; a client that leaves while it waits gives its turn away; the cap never leaks.
 Usage: test_starts.py ARMMON"""
 
+import socket
+import struct
 import sys
 import threading
 import time
@@ -35,7 +37,8 @@ with Server(ARMMON, "--sandbox-starts", "1", "--max-clients", "40") as server:
     for c in leavers:  # they ask, then leave while they wait their turn
         c.send("(+ 1 1)\n")
     time.sleep(0.2)
-    for c in leavers:
+    for c in leavers:  # gone for good: a reset (a half-close would still be answered, docs/protocol.md)
+        c.sock.setsockopt(socket.SOL_SOCKET, socket.SO_LINGER, struct.pack("ii", 1, 0))
         c.close()
     replies = [c.reply(timeout=120) for c in crowd]
     stop.set()

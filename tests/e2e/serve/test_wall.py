@@ -170,8 +170,9 @@ if ROOT:
     os.environ["ARMMON_SCHEME_DIR"] = scheme
     try:
         with Server(ARMMON, cwd=workdir) as server:
+            held = server.client()  # held open: a closed session's sandbox is gone
             check("root, Scheme files under a directory nobody cannot enter: the sandbox still starts",
-                  server.client().request("(+ 1 2)", timeout=60) == "(ok 3)")
+                  held.request("(+ 1 2)", timeout=60) == "(ok 3)")
             pids = server.sandbox_pids()
             check("... and runs as nobody", pids and proc_status(pids[0]).get("Uid", [""])[0] == "65534", pids)
     finally:
