@@ -456,6 +456,9 @@ std::string rerun_command(const Json& header, const Shard& shard, const std::str
            member(c, "perturb").as_string() + " --start " + member(c, "start").as_string() + " --block " +
            member(c, "block").as_string();
   }
+  for (const auto& [key, value] : member(c, "timing_settings").members) {  // {"alter-period_ms": 4}: --alter-period 4
+    cmd += " --" + key.substr(0, key.size() - 3) + " " + value.dump();
+  }
   if (shard.n > 1) cmd += " --shard " + shard.text();
   if (!results.empty()) cmd += " --results " + quoted(results);
   return cmd;

@@ -186,4 +186,14 @@ TEST_CASE("the re-run command names every parameter of the campaign", "[quick][c
   CHECK(rerun_command(v2, Shard{}, "") ==
         "armmon insert --peg square --clearance 0.05 --vision-error 12.7,10 --timing both --trials 800 --seed 3 "
         "--assumed-error 6.35,5 --vision-model gaussian --perturb nominal --start home --block drawn");
+  // A sweep point: the free timing settings laid over the profiles.
+  const Json swept = Json::parse(
+      "{\"format\":\"armmon-campaign\",\"version\":2,\"campaign\":{\"peg\":\"round\",\"clearance_mm\":null,"
+      "\"vision_error_mm\":6.35,\"vision_error_deg\":5,\"assumed_error_mm\":6.35,\"assumed_error_deg\":5,"
+      "\"vision_model\":\"uniform\",\"start\":\"home\",\"block\":\"drawn\",\"timings\":[\"modern\"],"
+      "\"perturb\":\"none\",\"trials\":4,\"seed\":1,"
+      "\"timing_settings\":{\"alter-period_ms\":8,\"sensor-delay_ms\":2.5}},\"shard\":null}");
+  CHECK(rerun_command(swept, Shard{}, "") ==
+        "armmon insert --peg round --vision-error 6.35,5 --timing modern --trials 4 --seed 1 --assumed-error 6.35,5 "
+        "--vision-model uniform --perturb none --start home --block drawn --alter-period 8 --sensor-delay 2.5");
 }
