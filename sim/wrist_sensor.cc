@@ -75,11 +75,13 @@ void validate(const WristSensorSettings& s) {
   check_axes(
       s.bias_drift_rate, "bias_drift_rate", [](double x) { return std::isfinite(x); }, "finite");
   check_vector3(s.gravity_W, "gravity_W");
+  check(std::isfinite(s.fault.at) && s.fault.at >= 0, "fault.at", "finite and >= 0 s", s.fault.at);
 }
 
 WristSensor::WristSensor(const WristSensorSettings& settings)
     : settings_(settings),
-      clock_(settings.period, settings.phase, settings.rate_error, settings.clock, Rng(settings.clock_seed)) {
+      clock_(settings.period, settings.phase, settings.rate_error, settings.clock, Rng(settings.clock_seed)),
+      injector_(settings.fault) {
   validate(settings_);
   ring_.resize(ring_capacity(settings_));
 }
@@ -123,6 +125,7 @@ bool WristSensor::update(double t, const Vector6& true_wrench_E, const Eigen::Ma
     tick = clock_.next();
     clock_.advance();
   }
+  if (injector_.drops(tick)) return false;  // an injected dropout: the monitor receives nothing
 
   SensorSample& sample = ring_[ring_next_];
   // Between the previous update and this one: the wrench at the tick, interpolated. A tick on this update's time (or
@@ -163,6 +166,7 @@ bool WristSensor::update(double t, const Vector6& true_wrench_E, const Eigen::Ma
   history_count_ = std::min(history_count_ + 1, kTareHistory);
 
   sample.wrench_S = inverse_transform_wrench(X_ES_, w_E - tare_offset_E_);
+  injector_.corrupt(measured_at, sample, latest_taken(), settings_.range);
 
   ring_next_ = (ring_next_ + 1) % ring_.size();
   ring_count_ = std::min(ring_count_ + 1, ring_.size());

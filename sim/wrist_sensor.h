@@ -30,6 +30,7 @@
 
 #include "sim/rng.h"
 #include "sim/sensor_clock.h"
+#include "sim/sensor_fault.h"
 #include "sim/types.h"
 
 namespace armmon::sim {
@@ -71,6 +72,8 @@ struct WristSensorSettings {
   Vector6 bias_drift_rate = Vector6::Zero();
   /// m/s², gravity expressed in W.
   Eigen::Vector3d gravity_W{0, 0, -9.81};
+  /// A fault injected into the output, for tests only (sim/sensor_fault.h); none in a normal run.
+  SensorFault fault;
 };
 
 /// Throws std::invalid_argument naming the field (and axis) on a bad setting: a NaN or infinity (except +infinity in
@@ -175,6 +178,7 @@ class WristSensor {
   Vector6 last_wrench_E_ = Vector6::Zero();
   std::uint64_t sequence_ = 0;
   std::uint64_t missed_ = 0;
+  SensorFaultInjector injector_;
 
   // Ring of the newest samples, oldest overwritten first; sized in the constructor to hold every sample still in
   // transport plus the newest available one.

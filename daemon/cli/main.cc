@@ -55,6 +55,9 @@ const char* kCellHelp =
     "                                                                            [uniform]\n"
     "  --perturb NAME       the per-trial perturbation of the cell: none, nominal or wide (docs/cell.md)\n"
     "                                                                            [none]\n"
+    "  --inject-fault KIND@S  for tests: inject a fault at S s of simulated time: dropout, stuck, spike or nan\n"
+    "                       (the wrist sensor), overrun (a controller cycle); each ends the motion running\n"
+    "                       then with a protective stop (docs/faults.md)        [none]\n"
 ;
 
 const char* kUsage =
@@ -82,7 +85,8 @@ const char* kUsage =
 const std::vector<std::string> kCellOptions = {"--peg",   "--clearance", "--depth",        "--contact",      "--seed",
                                                "--timing", "--alter-period", "--sensor-period", "--sensor-delay",
                                                "--pace",  "--rt-priority", "--trace",       "--start",        "--block",
-                                               "--vision-error", "--vision-model", "--perturb"};
+                                               "--vision-error", "--vision-model", "--perturb",
+                                               "--inject-fault"};
 const std::vector<std::string> kServeOptions = {"--bind", "--port", "--token-file", "--max-clients", "--repl-server",
                                                 "--idle-timeout", "--max-request-bytes", "--request-seconds",
                                                 "--request-mib", "--client-mib", "--client-seconds",
@@ -189,6 +193,12 @@ std::vector<std::string> parse_cell_options(const std::vector<std::string>& args
     } else if (a == "--perturb") {
       if (!sim::parse_perturb_level(value(), &options.robot.cell.perturb))
         throw UsageError{"--perturb: expected none, nominal or wide"};
+    } else if (a == "--inject-fault") {
+      try {
+        options.robot.fault = parse_fault_injection(value());
+      } catch (const std::invalid_argument& e) {
+        throw UsageError{std::string("--inject-fault: ") + e.what()};
+      }
     } else if (a.size() > 1 && a[0] == '-' && a != "-") {
       throw UsageError{"unknown option " + a + did_you_mean(a, with(kCellOptions, {}))};
     } else {

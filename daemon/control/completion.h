@@ -29,6 +29,8 @@ struct Completion {
   std::int64_t cycles = 0;                            ///< controller cycles the motion ran
   double elapsed = 0;                                 ///< s of simulated time the motion ran
   double end_time = 0;                                ///< s: simulated time at the stop
+  /// s: for a fault's protective stop (docs/faults.md), the simulated time its detector fired; -1 otherwise.
+  double detected_at = -1;
 };
 
 /// A motion that cannot start: nothing has moved. `key` is the Scheme error key (unreachable, joint-limit, ...).

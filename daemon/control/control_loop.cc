@@ -37,12 +37,21 @@ const RobotSettings& checked(const RobotSettings& s) {
 }
 }  // namespace
 
+namespace {
+// The cell with its sensor's part of an injected fault (a test's; none otherwise).
+sim::CellSettings with_fault(sim::CellSettings cell, const FaultInjection& fault) {
+  cell.sensor.fault = sensor_fault(fault);
+  return cell;
+}
+}  // namespace
+
 World::World(const RobotSettings& s)
     : settings(checked(s)),
-      cell(with_timing(s.cell, s.timing)),
+      cell(with_fault(with_timing(s.cell, s.timing), s.fault)),
       controller(cell, s.timing, s.controller, configuration_or_throw(s.cell.arm_configuration)) {
   // The paper's monitor reported forces at the centre of the peg's bottom face: the sensor frame starts at T.
   cell.sensor().set_reference_frame(cell.X_FT());
+  if (s.fault.kind == FaultInjection::Kind::overrun) controller.inject_overrun(s.fault.at);
 }
 
 ControlLoop::ControlLoop(const RobotSettings& settings) : pace_(settings.pace) {
@@ -138,7 +147,15 @@ void ControlLoop::run_tasks() {
 void ControlLoop::step_once() {
   World& world = *world_;
   const bool abort = running_id_ != 0 && running_id_ <= abort_upto_.load(std::memory_order_acquire);
-  const bool cycled = world.controller.before_physics_step(abort);
+  ProtectiveCause external = ProtectiveCause::none;
+  if (running_id_ != 0 && running_id_ <= stop_upto_.load(std::memory_order_acquire)) {
+    external = static_cast<ProtectiveCause>(stop_cause_.load(std::memory_order_acquire));
+  } else if (behind_ && running_id_ != 0) {
+    external = ProtectiveCause::cycle_overrun;
+  }
+  if (running_id_ == 0) behind_ = false;
+  const bool cycled = world.controller.before_physics_step(abort, external);
+  if (cycled) behind_ = false;
   world.cell.step();
   if (cycled && world.trace) world.trace->record(world.cell, world.controller);
   if (motion_promise_ && !world.controller.busy()) {
@@ -167,6 +184,7 @@ void ControlLoop::step_once() {
       wall_origin_ns_ = now - (world.cell.steps() - origin_steps_) * step_ns_;
       due_ns = now;
       overruns_.fetch_add(1, std::memory_order_relaxed);
+      if (world.controller.busy()) behind_ = true;  // the motion ran blind: a protective stop at its next cycle
     }
     due = std::chrono::steady_clock::time_point(std::chrono::nanoseconds(due_ns));
   }

@@ -78,6 +78,15 @@ class ControlLoop {
     while (upto < id && !abort_upto_.compare_exchange_weak(upto, id, std::memory_order_acq_rel)) {
     }
   }
+  /// Ends the motions with ids up to `id` at their next controller cycle with a protective stop of `cause` (the
+  /// server's sandbox-lost: the client's sandbox process died mid-motion); the arm holds and the stop latches.
+  /// Safe from any thread.
+  void protective_stop_through(MotionId id, ProtectiveCause cause) noexcept {
+    stop_cause_.store(static_cast<int>(cause), std::memory_order_release);
+    MotionId upto = stop_upto_.load(std::memory_order_relaxed);
+    while (upto < id && !stop_upto_.compare_exchange_weak(upto, id, std::memory_order_acq_rel)) {
+    }
+  }
   /// An id for a motion that another thread will start (a server hands a session's call to its robot thread):
   /// an abort requested from now on stops it, even before it starts. That thread starts it in a MotionIdScope.
   MotionId reserve_motion_id() noexcept { return issued_.fetch_add(1, std::memory_order_acq_rel) + 1; }
@@ -98,7 +107,8 @@ class ControlLoop {
   /// What real-time pace was granted (SCHED_FIFO, locked memory), asked on the control thread before the
   /// constructor returned; nothing asked at fast pace. The constructor printed realtime_warning() if refused.
   const RealtimeGrant& realtime_grant() const { return grant_; }
-  /// Times the control thread fell more than kMaxBehind behind the wall clock and let it go (real-time pace).
+  /// Times the control thread fell more than kMaxBehind behind the wall clock and let it go (real-time pace). A
+  /// motion running then ends with a protective stop, cycle-overrun (docs/faults.md).
   std::uint64_t overruns() const noexcept { return overruns_.load(std::memory_order_relaxed); }
   /// SCHED_FIFO was granted, then given up after kMaxBusy_ns without sleeping.
   bool realtime_dropped() const noexcept { return fifo_dropped_.load(std::memory_order_relaxed); }
@@ -126,6 +136,9 @@ class ControlLoop {
   std::atomic<bool> stopping_{false};
   std::atomic<MotionId> issued_{0};      // the last id given to a motion (requested or reserved)
   std::atomic<MotionId> abort_upto_{0};  // motions with ids up to this one stop
+  std::atomic<MotionId> stop_upto_{0};   // motions with ids up to this one end with a protective stop of:
+  std::atomic<int> stop_cause_{0};       // a ProtectiveCause
+  bool behind_ = false;                  // control thread: real-time pace fell kMaxBehind behind in a motion
   MotionId running_id_ = 0;              // control thread: the motion the controller runs, or waits to report
   std::atomic<StepObserver*> observer_{nullptr};
   std::unique_ptr<World> world_;

@@ -4,6 +4,7 @@
 // both depend on it, and not on each other.
 #pragma once
 
+#include "daemon/control/fault_injection.h"
 #include "daemon/control/timing.h"
 #include "daemon/control/val_controller.h"
 #include "sim/cell.h"
@@ -17,6 +18,8 @@ struct RobotSettings {
   Pace pace = Pace::fast;
   /// SCHED_FIFO priority the control thread asks at real-time pace (1..99; 0: ask none). Never at fast pace.
   int realtime_priority = 80;
+  /// A fault injected for a test (docs/faults.md); none in a normal run.
+  FaultInjection fault;
 };
 
 }  // namespace armmon::daemon

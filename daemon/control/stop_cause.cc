@@ -25,6 +25,12 @@ const char* to_string(ProtectiveCause cause) noexcept {
     case ProtectiveCause::singularity: return "singularity";
     case ProtectiveCause::unreachable: return "unreachable";
     case ProtectiveCause::offset_limit: return "offset-limit";
+    case ProtectiveCause::sensor_dropout: return "sensor-dropout";
+    case ProtectiveCause::sensor_stuck: return "sensor-stuck";
+    case ProtectiveCause::sensor_spike: return "sensor-spike";
+    case ProtectiveCause::sensor_nan: return "sensor-nan";
+    case ProtectiveCause::cycle_overrun: return "cycle-overrun";
+    case ProtectiveCause::sandbox_lost: return "sandbox-lost";
   }
   return "unknown";
 }
@@ -45,6 +51,18 @@ const char* how_to_clear(ProtectiveCause cause) noexcept {
     case ProtectiveCause::unreachable: return "(clear-protective-stop!) clears it; then command a pose within reach";
     case ProtectiveCause::offset_limit:
       return "(clear-protective-stop!) clears it; then command a slower motion (gain, bias or #:max-speed)";
+    case ProtectiveCause::sensor_dropout:
+      return "(clear-protective-stop!) clears it once the sensor's samples arrive again";
+    case ProtectiveCause::sensor_stuck:
+      return "(clear-protective-stop!) clears it once the sensor's samples vary again";
+    case ProtectiveCause::sensor_spike:
+      return "(clear-protective-stop!) clears it; check the sensor's cable and readings before moving on";
+    case ProtectiveCause::sensor_nan:
+      return "(clear-protective-stop!) clears it once the sensor reads finite numbers";
+    case ProtectiveCause::cycle_overrun:
+      return "(clear-protective-stop!) clears it; the controller's cycles run on time again";
+    case ProtectiveCause::sandbox_lost:
+      return "(clear-protective-stop!) clears it; the client's session lost its definitions";
   }
   return "unknown";
 }

@@ -26,11 +26,19 @@ enum class ProtectiveCause {
   singularity,   ///< the arm is at or near a singular configuration
   unreachable,   ///< no inverse-kinematics solution for the commanded pose
   offset_limit,  ///< the ALTER port refused the offset (beyond what VAL II accepts)
+  // The cell's faults (docs/faults.md): the monitor's detectors (sensor_watch.h), the controller's cycle, the server.
+  sensor_dropout,  ///< no new sensor sample for longer than the sensor's period allows
+  sensor_stuck,    ///< consecutive samples identical bit for bit, which a noisy sensor cannot give
+  sensor_spike,    ///< a step between consecutive samples beyond what the cell can produce
+  sensor_nan,      ///< a sample with NaN or infinity in it
+  cycle_overrun,   ///< a controller cycle started late past its period's margin (or the real-time pace fell behind)
+  sandbox_lost,    ///< the client's sandbox process that ran the motion died
 };
 
 /// Lower-case names with hyphens, as the Scheme face spells them as symbols: "none", "force", "constraint",
 /// "timeout", "abort", "protective-stop"; "sensor-range", "deviation", "non-finite", "joint-limit",
-/// "singularity", "unreachable", "offset-limit". "unknown" for an out-of-range value. Static strings.
+/// "singularity", "unreachable", "offset-limit", "sensor-dropout", "sensor-stuck", "sensor-spike", "sensor-nan",
+/// "cycle-overrun", "sandbox-lost". "unknown" for an out-of-range value. Static strings.
 const char* to_string(StopReason reason) noexcept;
 const char* to_string(ProtectiveCause cause) noexcept;
 

@@ -23,6 +23,19 @@ std::string protective_detail(ProtectiveCause cause, int axis) {
     case ProtectiveCause::deviation: out << "the commanded offset left the deviation limit on " << kAxisNames[std::max(axis, 0)]; break;
     case ProtectiveCause::non_finite: out << "a non-finite number in the loop"; break;
     case ProtectiveCause::singularity: out << "the arm is at a singular configuration"; break;
+    case ProtectiveCause::sensor_dropout:
+      out << "no new sample from the wrist sensor for longer than its delay and " << SensorWatch::kStalePeriods
+          << " periods";
+      break;
+    case ProtectiveCause::sensor_stuck:
+      out << SensorWatch::kStuckSamples << " samples from the wrist sensor in a row identical bit for bit";
+      break;
+    case ProtectiveCause::sensor_spike:
+      out << "a step between two samples of the wrist sensor beyond half its range";
+      break;
+    case ProtectiveCause::sensor_nan: out << "the wrist sensor sent a non-finite number"; break;
+    case ProtectiveCause::cycle_overrun: out << "a controller cycle overran its period"; break;
+    case ProtectiveCause::sandbox_lost: out << "the sandbox process of the client running the motion died"; break;
     default: out << to_string(cause); break;
   }
   return out.str();
@@ -56,6 +69,8 @@ ValController::ValController(sim::Cell& cell, const TimingSettings& timing, cons
   q_servo_ = q_command_;
   q_interpolated_ = q_command_;
   cycle_start_step_ = cell.steps();
+  watch_.reset(cell.sensor().settings(), cell.time());
+  overrun_limit_ = std::max(kOverrunMargin * period_, dt) + sim::WristSensor::kTimeTolerance;
 }
 
 Pose ValController::X_WT_command() const {
@@ -159,6 +174,10 @@ std::string ValController::clear_protective_stop() {
   if (latched_.cause == ProtectiveCause::non_finite && !sample.wrench_C.allFinite()) {
     return "the sensor still reads a non-finite number";
   }
+  if (watch_.still_holds(latched_.cause)) {
+    why << "the fault is still there (" << to_string(latched_.cause) << "): " << how_to_clear(latched_.cause);
+    return why.str();
+  }
   // The other causes were a step the controller refused: the arm holds the last step it accepted, so they are gone.
   latched_ = LatchedStop{};
   return "";
@@ -177,10 +196,13 @@ void ValController::start(std::unique_ptr<Motion> motion) {
   report_.in_motion = true;
 }
 
-bool ValController::before_physics_step(bool abort_requested) {
+bool ValController::before_physics_step(bool abort_requested, ProtectiveCause external) {
   const std::int64_t step = cell_.steps();
-  const bool cycle_due = cell_.time() >= clock_.next() - sim::WristSensor::kTimeTolerance;
+  watch_.observe(cell_.sensor(), cell_.time());
+  const bool cycle_due = cell_.time() >= clock_.next() - sim::WristSensor::kTimeTolerance &&
+                         cell_.time() >= stall_until_ - sim::WristSensor::kTimeTolerance;
   if (cycle_due) {
+    const double lateness = cell_.time() - clock_.next();  // against this cycle's tick
     clock_.advance();
     while (clock_.next() <= cell_.time() + sim::WristSensor::kTimeTolerance) clock_.advance();  // never two at once
     // The previous cycle's set-point has been reached by the interpolation, unless the cycle came early (its
@@ -193,9 +215,28 @@ bool ValController::before_physics_step(bool abort_requested) {
     report_.time = cell_.time();
     report_.cycle = cycle_;
     if (motion_) {
-      run_motion_cycle(abort_requested);
+      // The cell's faults, at the first cycle after their detection; an abort is the client's own stop.
+      const bool moves = latched_.cause == ProtectiveCause::none && !motion_->runs_while_stopped();
+      if (abort_requested) {
+        run_motion_cycle(true);
+      } else if (external != ProtectiveCause::none) {
+        finish(Stop{Outcome::protective_stop, -1, external}, protective_detail(external, -1), cell_.time());
+      } else if (lateness > overrun_limit_ && latched_.cause == ProtectiveCause::none) {
+        finish(Stop{Outcome::protective_stop, -1, ProtectiveCause::cycle_overrun},
+               protective_detail(ProtectiveCause::cycle_overrun, -1), cell_.time());
+      } else if (moves && watch_.flagged() != ProtectiveCause::none) {
+        finish(Stop{Outcome::protective_stop, -1, watch_.flagged()}, protective_detail(watch_.flagged(), -1),
+               watch_.flagged_at());
+      } else {
+        run_motion_cycle(false);
+      }
     } else {
       q_next_ = q_command_;
+    }
+    watch_.clear_flag();  // a flag is for the next cycle's motion; a condition that lasts flags itself again
+    if (overrun_at_ >= 0 && cell_.time() >= overrun_at_ - sim::WristSensor::kTimeTolerance) {
+      stall_until_ = cell_.time() + 2.5 * period_;  // this cycle "takes" 2.5 periods: the next tick is missed
+      overrun_at_ = -1;
     }
   }
   // The servo interpolates the cycle's set-point linearly, as VAL II's servo did between trajectory points.
@@ -274,10 +315,11 @@ void ValController::apply_alter(const MotionResult& request) {
   finish(Stop{Outcome::protective_stop, cause == ProtectiveCause::offset_limit ? axis : -1, cause}, std::move(detail));
 }
 
-void ValController::finish(const Stop& stop, std::string detail) {
+void ValController::finish(const Stop& stop, std::string detail, double detected_at) {
   // What the motion commanded before this cycle still runs; after that the arm holds.
   last_completion_ = Completion{};
   motion_->complete(*this, last_completion_);
+  last_completion_.detected_at = detected_at;
   last_completion_.outcome = stop.outcome;
   last_completion_.axis = stop.axis;
   last_completion_.cause = stop.cause;

@@ -10,6 +10,7 @@
 
 #include "daemon/control/completion.h"
 #include "daemon/control/motion.h"
+#include "daemon/control/sensor_watch.h"
 #include "daemon/control/stop_cause.h"
 #include "daemon/control/timing.h"
 #include "daemon/control/units.h"
@@ -70,7 +71,18 @@ class ValController {
   /// motion says what it wants and the controller checks it before anything is sent: an ALTER offset against the
   /// port's step limit (alter_step_limit), the inverse kinematics and check_step; a set-point with
   /// check_set_point. A refusal ends the motion with a protective stop, worded here for every motion.
-  bool before_physics_step(bool abort_requested);
+  /// The cell's faults (docs/faults.md) end it too, at the cycle after their detection: `external` (a stop asked
+  /// from outside the controller: sandbox-lost, the real-time pace's cycle-overrun; none otherwise), a cycle
+  /// that starts more than kOverrunMargin of its period late (cycle-overrun), and the sensor watch's flags
+  /// (sensor-*, for a motion that moves the arm while nothing is latched).
+  bool before_physics_step(bool abort_requested, ProtectiveCause external = ProtectiveCause::none);
+  /// A cycle later than this fraction of the period past its tick (and at least a physics step) is an overrun.
+  static constexpr double kOverrunMargin = 0.25;
+  /// For tests (docs/faults.md): the first cycle at or after `at` (s) takes 2.5 periods, so the next tick is
+  /// missed and the cycle after it starts late.
+  void inject_overrun(double at) noexcept { overrun_at_ = at; }
+  /// The monitor's watch over the sensor's samples (its rules: sensor_watch.h).
+  const SensorWatch& sensor_watch() const { return watch_; }
   /// Starts a motion at the next cycle; start() runs now and may throw MotionError (then nothing changes). While a
   /// protective stop is latched a motion that does not run_while_stopped() is refused: it ends at its first cycle
   /// with the latched stop's cause, having moved nothing.
@@ -131,7 +143,7 @@ class ValController {
   /// The ALTER port: the step limit, the IK and check_step; sends the offset or ends the motion.
   void apply_alter(const MotionResult& request);
   /// Ends the running motion with stop; detail (when stop.detail is null) is the controller's sentence.
-  void finish(const Stop& stop, std::string detail);
+  void finish(const Stop& stop, std::string detail, double detected_at = -1);
 
   sim::Cell& cell_;
   ControllerSettings settings_;
@@ -157,6 +169,10 @@ class ValController {
   Completion last_completion_;
   LatchedStop latched_;
   CycleReport report_;
+  SensorWatch watch_;
+  double overrun_limit_ = 0;            // s: a cycle later than this past its tick is an overrun
+  double overrun_at_ = -1;              // s: the injected overrun's time (-1: none)
+  double stall_until_ = 0;              // s: no cycle before this (an injected overrun)
 };
 
 }  // namespace armmon::daemon

@@ -139,6 +139,7 @@ SCM completion_to_scm(const Completion& c) {
       {"cause", c.cause == ProtectiveCause::none ? SCM_BOOL_F : symbol(to_string(c.cause))},
       {"detail", c.detail.empty() ? SCM_BOOL_F : scm_from_utf8_string(c.detail.c_str())},
       {"clear", c.outcome == Outcome::protective_stop ? scm_from_utf8_string(how_to_clear(c.cause)) : SCM_BOOL_F},
+      {"detected-at", c.detected_at >= 0 ? scm_from_double(c.detected_at) : SCM_BOOL_F},
   });
 }
 

@@ -50,6 +50,10 @@ void ControlSeat::stop_motion() {
   if (motion_running_) loop_.abort_through(motion_id_);
 }
 
+void ControlSeat::lose_motion() {
+  if (motion_running_) loop_.protective_stop_through(motion_id_, ProtectiveCause::sandbox_lost);
+}
+
 void ControlSeat::leave() {
   // The arm first: a controller that leaves mid-motion stops it within a cycle.
   if (motion_running_) {

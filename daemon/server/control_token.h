@@ -59,6 +59,9 @@ class ControlSeat {
   bool motion_running() const { return motion_running_; }
   /// Aborts this session's motion, if one runs (and no motion requested after it).
   void stop_motion();
+  /// The sandbox process that asked for the motion died while it ran: it ends with a protective stop,
+  /// sandbox-lost (docs/faults.md), and the arm holds.
+  void lose_motion();
   /// The session closes: a motion running is stopped and counted abandoned until its call returns; control goes.
   void leave();
 

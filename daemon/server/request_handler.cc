@@ -91,8 +91,10 @@ std::string RequestHandler::status_reply() const {
   const char* control = server_.control.holder() == 0 ? "none" : seat_.holds() ? "self" : "other";
   std::string alist = sample_alist(s);
   alist.pop_back();  // extend the sample's alist
+  const auto latched = static_cast<ProtectiveCause>(s.latched_cause);
   return "(ok " + alist + " (control . " + control + ") (clients . " + std::to_string(server_.sessions.size()) +
-         ") (pace . " + to_string(server_.loop.pace()) + ")))";
+         ") (pace . " + to_string(server_.loop.pace()) + ") (protective-stop . " +
+         (latched == ProtectiveCause::none ? "#f" : to_string(latched)) + ")))";
 }
 
 bool RequestHandler::answer(const SexpNode& r, std::string& reply) {

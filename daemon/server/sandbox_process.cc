@@ -372,6 +372,8 @@ void SandboxProcess::ended() {
   auto child = child_;
   if (!child || child->ended) return;
   child->ended = true;
+  // A motion it asked for is still running on the robot thread: nobody waits for it any more, so the arm stops.
+  if (!session_.closed()) seat_.lose_motion();
   watchdog_.cancel();
   boost::system::error_code ignored;
   child->channel.close(ignored);

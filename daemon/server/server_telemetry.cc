@@ -48,6 +48,7 @@ void TelemetryHub::pack(const TelemetrySample& s, double* f) noexcept {
   std::copy(s.X_WT.begin(), s.X_WT.end(), f + 3);
   std::copy(s.wrench.begin(), s.wrench.end(), f + 15);
   std::copy(s.q_deg.begin(), s.q_deg.end(), f + 21);
+  f[27] = s.latched_cause;
 }
 
 void TelemetryHub::unpack(const double* f, TelemetrySample& s) noexcept {
@@ -57,6 +58,7 @@ void TelemetryHub::unpack(const double* f, TelemetrySample& s) noexcept {
   std::copy(f + 3, f + 15, s.X_WT.begin());
   std::copy(f + 15, f + 21, s.wrench.begin());
   std::copy(f + 21, f + 27, s.q_deg.begin());
+  s.latched_cause = static_cast<int>(f[27]);
 }
 
 void TelemetryHub::after_step(const World& world, const std::chrono::steady_clock::time_point* due) noexcept {
@@ -75,6 +77,7 @@ void TelemetryHub::after_step(const World& world, const std::chrono::steady_cloc
   s.time = world.cell.time();
   s.cycle = world.controller.cycle_index();
   s.in_motion = world.controller.busy();
+  s.latched_cause = static_cast<int>(world.controller.latched_stop().cause);
   // The Scheme face's units, through units.h (fixed-size Eigen values: no allocation).
   const Pose X = pose_to_mm(world.cell.X_WT_arm());
   for (int r = 0; r < 3; ++r) {

@@ -300,3 +300,32 @@ TEST_CASE("The controller's cycle performs no heap allocation while a motion run
   const Pose target = world.controller.X_WT_command() * pose_from_offset(v6(0.005, 0, 0, 0, 0, 0));
   CHECK(run(std::make_unique<StraightMove>(target, v6(0, 0, 50, 0, 0, 0), Pose::Identity())) == 0);
 }
+
+TEST_CASE("The sensor watch and the fault injectors perform no heap allocation up to the stop",
+          "[sim][no_alloc][faults]") {
+  // Every injected fault (docs/faults.md), detected by the monitor's watch: each physics step's watch and each
+  // cycle's checks allocate nothing; only the cycle that ends the motion may (its completion's sentence).
+  for (auto kind : {FaultInjection::Kind::dropout, FaultInjection::Kind::stuck, FaultInjection::Kind::spike,
+                    FaultInjection::Kind::nan, FaultInjection::Kind::overrun}) {
+    INFO(to_string(kind));
+    RobotSettings settings;
+    settings.cell.start_height = 0.060;  // free space
+    settings.fault = FaultInjection{kind, 0.2};
+    World world(settings);
+    MComplyParameters p;
+    p.bias = v6(0.004, 0, 0, 0, 0, 0);
+    p.timeout = 2;
+    world.controller.start(std::make_unique<MComplyMotion>(p, Pose::Identity()));
+    std::size_t allocations = 0;
+    while (world.controller.busy()) {
+      const std::size_t before = allocations_on_this_thread();
+      world.controller.before_physics_step(false);
+      const bool still_running = world.controller.busy();
+      world.cell.step();
+      const std::size_t after = allocations_on_this_thread();
+      if (still_running) allocations += after - before;
+    }
+    CHECK(world.controller.last_completion().outcome == Outcome::protective_stop);
+    CHECK(allocations == 0);
+  }
+}

@@ -15,6 +15,18 @@ armmon_scheme_test(shapes test-shapes.scm quick)
 armmon_scheme_test(help test-help.scm quick)
 armmon_scheme_test(truth test-truth.scm quick)
 armmon_scheme_test(recovery test-recovery.scm sim --pace fast)
+# Faults in the cell (docs/faults.md): one run per injected fault, the expected cause as the script's argument.
+foreach(fault dropout:sensor-dropout stuck:sensor-stuck spike:sensor-spike nan:sensor-nan overrun:cycle-overrun)
+  string(REPLACE ":" ";" pair ${fault})
+  list(GET pair 0 kind)
+  list(GET pair 1 cause)
+  add_test(NAME scheme/fault-${kind}
+           COMMAND ${ARMMON} run --pace fast --inject-fault ${kind}@0.5 ${SCHEME_TESTS}/test-faults.scm ${cause})
+  set_tests_properties(scheme/fault-${kind} PROPERTIES LABELS sim PASS_REGULAR_EXPRESSION " 0 failed"
+                       FAIL_REGULAR_EXPRESSION "FAIL:" ENVIRONMENT "GUILE_AUTO_COMPILE=0")
+endforeach()
+add_test(NAME cli/inject-fault-bad COMMAND ${ARMMON} eval --inject-fault melt@1 "1")
+set_tests_properties(cli/inject-fault-bad PROPERTIES LABELS quick WILL_FAIL TRUE)
 
 # The command line itself.
 add_test(NAME cli/help COMMAND ${ARMMON} --help)

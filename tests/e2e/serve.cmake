@@ -5,7 +5,7 @@ find_program(ARMMON_PYTHON3 python3)
 set(ARMMON_SERVE_TESTS ${CMAKE_CURRENT_SOURCE_DIR}/serve)
 
 if(ARMMON_PYTHON3)
-  foreach(name protocol hostile control lifecycle scoring)
+  foreach(name protocol hostile control lifecycle scoring faults)
     add_test(NAME server/${name} COMMAND ${ARMMON_PYTHON3} ${ARMMON_SERVE_TESTS}/test_${name}.py ${ARMMON})
     set_tests_properties(server/${name} PROPERTIES LABELS server TIMEOUT 150 FAIL_REGULAR_EXPRESSION "FAIL"
                          ENVIRONMENT "GUILE_AUTO_COMPILE=0;PYTHONDONTWRITEBYTECODE=1")
@@ -16,7 +16,7 @@ if(ARMMON_PYTHON3)
   set_tests_properties(server/benchmark-smoke PROPERTIES LABELS server TIMEOUT 150
                        ENVIRONMENT "GUILE_AUTO_COMPILE=0;PYTHONDONTWRITEBYTECODE=1")
   # The server tests start many processes and measure timing: never two at once.
-  set_tests_properties(server/protocol server/hostile server/control server/lifecycle server/scoring
+  set_tests_properties(server/protocol server/hostile server/control server/lifecycle server/scoring server/faults
                        server/benchmark-smoke
                        PROPERTIES RESOURCE_LOCK armmon-server)
 else()
