@@ -146,6 +146,14 @@ void ControlLoop::run_tasks() {
 
 void ControlLoop::step_once() {
   World& world = *world_;
+  if (pace_ == Pace::realtime) {
+    // A stall: the thread did not come back to the cell for kMaxBehind (a cycle's work, a task or the scheduler
+    // held it), so the motion ran blind for several cycles: a protective stop at its next cycle. A simulation that
+    // is merely slower than the wall clock falls behind step by step and is not a stall.
+    const std::int64_t now = monotonic_ns();
+    if (last_step_ns_ > 0 && now - last_step_ns_ > kMaxBehind_ns && running_id_ != 0) behind_ = true;
+    last_step_ns_ = now;
+  }
   const bool abort = running_id_ != 0 && running_id_ <= abort_upto_.load(std::memory_order_acquire);
   ProtectiveCause external = ProtectiveCause::none;
   if (running_id_ != 0 && running_id_ <= stop_upto_.load(std::memory_order_acquire)) {
@@ -184,7 +192,6 @@ void ControlLoop::step_once() {
       wall_origin_ns_ = now - (world.cell.steps() - origin_steps_) * step_ns_;
       due_ns = now;
       overruns_.fetch_add(1, std::memory_order_relaxed);
-      if (world.controller.busy()) behind_ = true;  // the motion ran blind: a protective stop at its next cycle
     }
     due = std::chrono::steady_clock::time_point(std::chrono::nanoseconds(due_ns));
   }

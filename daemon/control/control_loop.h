@@ -108,7 +108,8 @@ class ControlLoop {
   /// constructor returned; nothing asked at fast pace. The constructor printed realtime_warning() if refused.
   const RealtimeGrant& realtime_grant() const { return grant_; }
   /// Times the control thread fell more than kMaxBehind behind the wall clock and let it go (real-time pace). A
-  /// motion running then ends with a protective stop, cycle-overrun (docs/faults.md).
+  /// stall of more than kMaxBehind between two steps while a motion runs (the thread held by a cycle, a task or the
+  /// scheduler, not a simulation slower than the wall clock) ends it with a protective stop, cycle-overrun.
   std::uint64_t overruns() const noexcept { return overruns_.load(std::memory_order_relaxed); }
   /// SCHED_FIFO was granted, then given up after kMaxBusy_ns without sleeping.
   bool realtime_dropped() const noexcept { return fifo_dropped_.load(std::memory_order_relaxed); }
@@ -138,7 +139,8 @@ class ControlLoop {
   std::atomic<MotionId> abort_upto_{0};  // motions with ids up to this one stop
   std::atomic<MotionId> stop_upto_{0};   // motions with ids up to this one end with a protective stop of:
   std::atomic<int> stop_cause_{0};       // a ProtectiveCause
-  bool behind_ = false;                  // control thread: real-time pace fell kMaxBehind behind in a motion
+  bool behind_ = false;                  // control thread: at real-time pace a motion's steps stalled
+  std::int64_t last_step_ns_ = 0;        // control thread: CLOCK_MONOTONIC at the last step's start
   MotionId running_id_ = 0;              // control thread: the motion the controller runs, or waits to report
   std::atomic<StepObserver*> observer_{nullptr};
   std::unique_ptr<World> world_;
