@@ -151,7 +151,7 @@ void ControlLoop::step_once() {
     // held it), so the motion ran blind for several cycles: a protective stop at its next cycle. A simulation that
     // is merely slower than the wall clock falls behind step by step and is not a stall.
     const std::int64_t now = monotonic_ns();
-    if (last_step_ns_ > 0 && now - last_step_ns_ > kMaxBehind_ns && running_id_ != 0) behind_ = true;
+    if (now - last_step_ns_ > kMaxBehind_ns && running_id_ != 0) behind_ = true;
     last_step_ns_ = now;
   }
   const bool abort = running_id_ != 0 && running_id_ <= abort_upto_.load(std::memory_order_acquire);
@@ -213,6 +213,7 @@ void ControlLoop::run(const RobotSettings& settings, std::promise<void> ready) {
   ready.set_value();
   wall_origin_ns_ = monotonic_ns();
   last_slept_ns_ = wall_origin_ns_;
+  last_step_ns_ = wall_origin_ns_;
   origin_steps_ = world_->cell.steps();
   std::int64_t last_cycle = -1;
   for (;;) {

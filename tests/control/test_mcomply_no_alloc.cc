@@ -319,13 +319,32 @@ TEST_CASE("The sensor watch and the fault injectors perform no heap allocation u
     std::size_t allocations = 0;
     while (world.controller.busy()) {
       const std::size_t before = allocations_on_this_thread();
-      world.controller.before_physics_step(false);
+      world.controller.before_physics_step(false);  // the watch, then the cycle's checks
       const bool still_running = world.controller.busy();
-      world.cell.step();
       const std::size_t after = allocations_on_this_thread();
       if (still_running) allocations += after - before;
+      world.cell.step();
     }
     CHECK(world.controller.last_completion().outcome == Outcome::protective_stop);
     CHECK(allocations == 0);
+  }
+  // The sensor's injector, in its update (the cell's step is Bullet's; the sensor alone is measured here).
+  for (auto kind : {SensorFaultKind::dropout, SensorFaultKind::stuck, SensorFaultKind::spike, SensorFaultKind::nan}) {
+    INFO(to_string(kind));
+    WristSensorSettings settings;
+    settings.fault = SensorFault{kind, 0.5};
+    WristSensor sensor(settings);
+    Rng rng(3);
+    const Eigen::Matrix3d R_WE = Eigen::Matrix3d::Identity();
+    double checksum = 0;
+    const std::size_t before = allocations_on_this_thread();
+    double t = 0;
+    for (int step = 0; step < 2000; ++step, t += 0.001) {
+      if (sensor.sample_due(t)) sensor.update(t, v6(0, 0, -step * 0.01, 0, 0, 0), R_WE, rng);
+      if (const SensorSample* s = sensor.latest_available(t)) checksum += s->wrench_S.sum();
+    }
+    const std::size_t after = allocations_on_this_thread();
+    g_checksum = checksum;
+    CHECK(after == before);
   }
 }
