@@ -12,6 +12,7 @@ void SensorWatch::reset(const sim::WristSensorSettings& s, double t) noexcept {
   started_ = t;
   last_sequence_ = 0;
   repeats_ = 0;
+  spike_candidate_ = false;
   stale_ = nan_ = false;
   flagged_ = ProtectiveCause::none;
   flagged_at_ = -1;
@@ -33,11 +34,18 @@ void SensorWatch::observe(const sim::WristSensor& sensor, double t) noexcept {
       // Bit for bit: == on doubles is exact (and a NaN never equals, but a NaN sample is caught first).
       const bool same = sample->wrench_S == last_wrench_ && sample->saturated == last_saturated_;
       repeats_ = same ? repeats_ + 1 : 0;
-      if (((sample->wrench_S - last_wrench_).cwiseAbs().array() > spike_step_.array()).any()) {
+      // A spike is a lone sample: the one after it is back where the one before it was. A real impact jumps as
+      // far but stays (or saturates: sensor-range), so a jump alone proves nothing.
+      if (spike_candidate_ &&
+          ((sample->wrench_S - before_jump_).cwiseAbs().array() <= 0.5 * spike_step_.array()).all()) {
         flag(ProtectiveCause::sensor_spike, t);
       }
+      spike_candidate_ = !sample->saturated &&
+                         ((sample->wrench_S - last_wrench_).cwiseAbs().array() > spike_step_.array()).any();
+      before_jump_ = last_wrench_;
     } else {
       repeats_ = 0;
+      spike_candidate_ = false;
     }
     if (finite) {
       last_wrench_ = sample->wrench_S;

@@ -5,8 +5,10 @@
 //   - sensor-nan:     the newest sample has NaN or infinity on an axis;
 //   - sensor-dropout: the newest sample is older than transport_delay + 3 periods (50 ms under paper timing;
 //                     a working sensor's newest is at most one period plus its jitter and the delay old);
-//   - sensor-spike:   a sample differs from the one before it by more than half the range on an axis (60 N,
-//                     6 N·m: the wrist spring cannot change that fast; a violent impact saturates first);
+//   - sensor-spike:   a lone outlier: a sample jumps from the one before it by more than half the range on an
+//                     axis (60 N, 6 N·m), and the next sample is back within a quarter of the range of the one
+//                     before the jump. A real impact jumps as far (a 40 mm/s press on the block: 128 N in 16 ms)
+//                     but stays or saturates, so the jump alone proves nothing; the spike is known one sample late;
 //   - sensor-stuck:   6 consecutive samples identical bit for bit on all six axes (a noisy sensor repeats a whole
 //                     sample with odds of about 1 in 100 per pair even after 12-bit quantisation, 1e-10 for five
 //                     pairs in a row); off when the sensor has no noise.
@@ -55,6 +57,8 @@ class SensorWatch {
   Vector6 last_wrench_ = Vector6::Zero();
   bool last_saturated_ = false;
   int repeats_ = 0;  // samples in a row equal to the one before them
+  bool spike_candidate_ = false;  // the last new sample jumped: a spike if the next one comes back
+  Vector6 before_jump_ = Vector6::Zero();
   bool stale_ = false, nan_ = false;
   ProtectiveCause flagged_ = ProtectiveCause::none;
   double flagged_at_ = -1;
