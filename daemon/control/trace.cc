@@ -34,6 +34,8 @@ std::string describe_settings(const RobotSettings& s, const sim::Cell& cell, con
   const auto& c = cell.settings();  // the nominal cell; what this trial drew follows below
   const auto& actual = cell.actual_settings();
   out << "# seed = " << c.seed << '\n';
+  // Only a test's run has one (docs/faults.md); a normal trace's header is unchanged.
+  if (s.fault.kind != FaultInjection::Kind::none) out << "# inject_fault = " << describe(s.fault) << '\n';
   out << "# peg = " << describe_shape(c.peg_shape) << '\n';
   out << "# peg_length_mm = " << to_mm(c.peg_length) << "\n# peg_tip_chamfer_mm = " << to_mm(c.peg_tip_chamfer)
       << "\n# clearance_mm = " << to_mm(c.clearance) << "\n# hole_depth_mm = " << to_mm(c.hole_depth)
