@@ -37,12 +37,21 @@ const RobotSettings& checked(const RobotSettings& s) {
 }
 }  // namespace
 
+namespace {
+// The cell with its sensor's part of an injected fault (a test's; none otherwise).
+sim::CellSettings with_fault(sim::CellSettings cell, const FaultInjection& fault) {
+  cell.sensor.fault = sensor_fault(fault);
+  return cell;
+}
+}  // namespace
+
 World::World(const RobotSettings& s)
     : settings(checked(s)),
-      cell(with_timing(s.cell, s.timing)),
+      cell(with_fault(with_timing(s.cell, s.timing), s.fault)),
       controller(cell, s.timing, s.controller, configuration_or_throw(s.cell.arm_configuration)) {
   // The paper's monitor reported forces at the centre of the peg's bottom face: the sensor frame starts at T.
   cell.sensor().set_reference_frame(cell.X_FT());
+  if (s.fault.kind == FaultInjection::Kind::overrun) controller.inject_overrun(s.fault.at);
 }
 
 ControlLoop::ControlLoop(const RobotSettings& settings) : pace_(settings.pace) {
@@ -137,8 +146,24 @@ void ControlLoop::run_tasks() {
 
 void ControlLoop::step_once() {
   World& world = *world_;
+  if (pace_ == Pace::realtime) {
+    // A stall: the thread did not come back to the cell for kMaxBehind (a cycle's work, a task or the scheduler
+    // held it), so the motion ran blind for several cycles: a protective stop at its next cycle. A simulation that
+    // is merely slower than the wall clock falls behind step by step and is not a stall.
+    const std::int64_t now = monotonic_ns();
+    if (now - last_step_ns_ > kMaxBehind_ns && running_id_ != 0) behind_ = true;
+    last_step_ns_ = now;
+  }
   const bool abort = running_id_ != 0 && running_id_ <= abort_upto_.load(std::memory_order_acquire);
-  const bool cycled = world.controller.before_physics_step(abort);
+  ProtectiveCause external = ProtectiveCause::none;
+  if (running_id_ != 0 && running_id_ <= stop_upto_.load(std::memory_order_acquire)) {
+    external = static_cast<ProtectiveCause>(stop_cause_.load(std::memory_order_acquire));
+  } else if (behind_ && running_id_ != 0) {
+    external = ProtectiveCause::cycle_overrun;
+  }
+  if (running_id_ == 0) behind_ = false;
+  const bool cycled = world.controller.before_physics_step(abort, external);
+  if (cycled) behind_ = false;
   world.cell.step();
   if (cycled && world.trace) world.trace->record(world.cell, world.controller);
   if (motion_promise_ && !world.controller.busy()) {
@@ -188,6 +213,7 @@ void ControlLoop::run(const RobotSettings& settings, std::promise<void> ready) {
   ready.set_value();
   wall_origin_ns_ = monotonic_ns();
   last_slept_ns_ = wall_origin_ns_;
+  last_step_ns_ = wall_origin_ns_;
   origin_steps_ = world_->cell.steps();
   std::int64_t last_cycle = -1;
   for (;;) {
