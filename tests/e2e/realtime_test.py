@@ -91,9 +91,9 @@ def bench():
     check(len(rows) == 2, "an idle and a loaded row at 1 ms (%d)" % len(rows))
     for row in rows:
         cells = [c.strip() for c in row.strip("|").split("|")]
-        check(len(cells) == 11 and cells[3].count("/") == 2 and cells[6].count("/") == 2 and int(cells[4]) > 0
+        check(len(cells) == 13 and cells[3].count("/") == 2 and cells[6].count("/") == 2 and int(cells[4]) > 0
               and int(cells[7]) > 0, "row has daemon and baseline p50/p99/max and counts: %r" % row)
-    loaded = [r for r in rows if r.split("|")[3].strip() == "2"]
+    loaded = [r for r in rows if r.split("|")[3].strip().split()[0] == "2"]  # "2 mixed": clients and load kind
     check(loaded and int(loaded[0].strip("|").split("|")[9]) > 0, "the loaded run served requests")
 
 

@@ -20,11 +20,12 @@ if(ARMMON_PYTHON3)
            COMMAND ${ARMMON_PYTHON3} ${ARMMON_SERVE_TESTS}/bench_server.py ${ARMMON} --quick)
   set_tests_properties(server/benchmark-smoke PROPERTIES LABELS server TIMEOUT 150
                        ENVIRONMENT "GUILE_AUTO_COMPILE=0;PYTHONDONTWRITEBYTECODE=1")
-  # The server tests start many processes and measure timing: never two at once.
+  # The server tests start many processes, and their sandboxes run SCHED_IDLE: beside another test's physics on
+  # two cores they would get next to no CPU. So they run alone.
   set_tests_properties(server/protocol server/hostile server/control server/lifecycle server/scoring
                        server/admission server/budgets server/faults
                        server/starts server/wall server/benchmark-smoke
-                       PROPERTIES RESOURCE_LOCK armmon-server)
+                       PROPERTIES RUN_SERIAL TRUE)
 else()
   message(STATUS "server tests not added: python3 not found")
 endif()

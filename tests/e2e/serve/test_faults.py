@@ -45,8 +45,11 @@ with Server(ARMMON, pace="realtime") as server:
     check("the sandbox's death stops the motion", stopped is not None)
     if stopped:
         lag = stopped["time"] - last["time"]
-        # last was read just before the kill; noticing the closed channel and the poll add a few ms.
-        check("within a cycle of its death (%.3f s of simulated time)" % lag, lag < CYCLE + 0.05, lag)
+        # last was read just before the kill; noticing the closed channel and this test's own polling add a few ms
+        # on an idle machine, and as much as the scheduler delays this process on a loaded one (0.27 s seen with
+        # the suite beside campaigns on 2 cores): the bound here is loose; that the stop follows its detection
+        # within one cycle is checked in simulated time by test_cell_faults.cc.
+        check("soon after its death (%.3f s of simulated time)" % lag, lag < CYCLE + 1.0, lag)
         check("the status gives the cause", str(stopped["protective-stop"]) == "sandbox-lost", stopped)
         held = stopped["joints"]
         time.sleep(0.3)

@@ -88,10 +88,14 @@ with Server(ARMMON) as server:
     # Status, ping and abort answer at once while a motion runs (tagged, so out of order).
     start = alist(c.value("(status)"))["time"]
     c.send("(move-joints #(0 60 -150 0 -30 0))\n")
-    time.sleep(0.1)
-    t0 = time.time()
-    status = c.request("(tag s (status))")
-    waited = time.time() - t0
+    # The motion starts once the sandbox has run the request: SCHED_IDLE, so on a busy machine that may take a while.
+    for _ in range(200):
+        t0 = time.time()
+        status = c.request("(tag s (status))")
+        waited = time.time() - t0
+        if "(in-motion . #t)" in status or not status.startswith("(tag s (ok "):
+            break
+        time.sleep(0.05)
     check("a tagged status answers before the motion ends", status.startswith("(tag s (ok "), status)
     check("status shows the motion", "(in-motion . #t)" in status, status)
     check("status answers at once", waited < 0.5, waited)
