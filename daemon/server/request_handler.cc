@@ -172,7 +172,8 @@ bool RequestHandler::answer(const SexpNode& r, std::string& reply) {
             ") (overruns . " + std::to_string(server_.loop.overruns()) + ") (sandbox-memory . ((budget-mib . " +
             std::to_string(server_.memory.budget() >> 20) + ") (reserved-mib . " +
             std::to_string(server_.memory.reserved() >> 20) + ") (sandboxes . " + std::to_string(server_.memory.live()) +
-            ") (wall . " + protocol::quote_string(server_.memory.wall()) + "))) (emergency-sessions . " +
+            ") (wall . " + protocol::quote_string(server_.memory.wall()) + "))) (sandbox-cpu . " +
+            protocol::quote_string(server_.cpu_group.describe()) + ") (emergency-sessions . " +
             std::to_string(server_.emergency_sessions) + ")))";
   } else {
     return false;

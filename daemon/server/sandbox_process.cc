@@ -308,6 +308,7 @@ void SandboxProcess::spawn() {
   child_->budget = &server_.memory;
   child_->reserved = limits.client_bytes;
   server_.memory.adopt(pid);
+  server_.cpu_group.adopt(pid);
   child_->pid = pid;
   child_->channel.assign(local_stream(), fds[0]);
   child_->has_cpu_clock = clock_getcpuclockid(pid, &child_->cpu_clock) == 0;

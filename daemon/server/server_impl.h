@@ -18,6 +18,7 @@
 
 #include "daemon/server/control_token.h"
 #include "daemon/server/memory_budget.h"
+#include "daemon/server/sandbox_cpu_group.h"
 #include "daemon/server/sandbox_process.h"  // Reaper
 #include "daemon/server/sandbox_starts.h"
 #include "daemon/server/server.h"
@@ -32,7 +33,7 @@ class Session;
 // timers that serve them all (telemetry, housekeeping), and the clean shutdown.
 struct Server::Impl {
   Impl(const ServerOptions& o, ControlLoop& l, TelemetryHub& h)
-      : options(o), loop(l), hub(h), memory(o.sandbox_budget_bytes), acceptor(io), unix_acceptor(io),
+      : options(o), loop(l), hub(h), memory(o.sandbox_budget_bytes), cpu_group(), acceptor(io), unix_acceptor(io),
         signals(io, SIGINT, SIGTERM), telemetry_timer(io), housekeeping_timer(io), shutdown_timer(io),
         starts(o.sandbox_starts), reaper(io) {}
   ~Impl();
@@ -58,6 +59,7 @@ struct Server::Impl {
   ControlLoop& loop;
   TelemetryHub& hub;
   MemoryBudget memory;  // the sandboxes' reservations are released by handlers: it outlives io
+  SandboxCpuGroup cpu_group;  // the sandboxes' processes together weigh one idle task
   std::map<std::string, PeerCpu> peer_cpu;  // CPU of each peer's sandboxes, kept across its connections
   asio::io_context io;  // destroyed after everything below that holds handlers
   tcp::acceptor acceptor;

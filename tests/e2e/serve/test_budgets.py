@@ -59,6 +59,17 @@ with Server(ARMMON, "--client-mib", "128", "--sandbox-budget-mib", "300") as ser
         check("whose memory limit is the budget", limit == 300 << 20, limit)
     else:
         print("note: no writable memory cgroup here (%s): the budget is the daemon's accounting only" % wall)
+    cpu = alist(c.value("(server-stats)"))["sandbox-cpu"]
+    if cpu.startswith("cgroup v1 ") or cpu.startswith("cgroup v2 "):
+        cpu_dir = cpu.split(" ")[2]
+        procs = set(int(x) for x in open(cpu_dir + "/cgroup.procs").read().split())
+        check("the sandboxes run in their CPU group", set(pids) <= procs, (pids, procs))
+        weight = open(cpu_dir + ("/cpu.shares" if cpu.startswith("cgroup v1") else "/cpu.weight")).read().strip()
+        # The least: v1's 2 shares, v2's weight 1; with cpu.idle the kernel shows the idle class's weight, 3.
+        check("whose weight is the least", int(weight) <= 3, weight)
+    else:
+        check("no CPU group: server-stats says why", cpu.startswith("none ("), cpu)
+        cpu_dir = None
     a.close()
     reply = wait_for(lambda: (lambda r: r if r == "(ok 3)" else None)(c.request("(+ 1 2)", timeout=30)))
     check("once a sandbox has gone, the refused client gets one", reply == "(ok 3)", reply)
@@ -69,6 +80,8 @@ with Server(ARMMON, "--client-mib", "128", "--sandbox-budget-mib", "300") as ser
     if wall.startswith("cgroup"):
         import os
         check("the cgroup is removed at exit", not os.path.exists(wall.split(" ")[2].rstrip(";")))
+    if cpu_dir:
+        check("the CPU group is removed at exit", not os.path.exists(cpu_dir))
 
 # A sandbox out of memory is replaced by a fresh one: the session is not stuck on out-of-memory.
 with Server(ARMMON, "--client-mib", "128") as server:
