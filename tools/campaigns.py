@@ -305,6 +305,8 @@ def report(args):
               (f"Every library shape at clearances {', '.join(args.clearances.split(','))}; the smallest campaign has "
                f"{smallest} trials." if not missing else
                "Not run (no campaign JSON in the output directory): " + ", ".join(missing) + "."), ""]
+    period_lines, period_dat = period_section(args)
+    lines += period_lines
     text = "\n".join(lines)
     if args.check:
         return check_page(args.check, text)
@@ -313,6 +315,134 @@ def report(args):
     if dat:
         rates_plot(dat, os.path.join(args.out, "rates.dat"), os.path.join(figures, "insert-rates.png"))
     spread_plot(args, rows, os.path.join(figures, "insert-spread.png"))
+    if period_dat:
+        period_plot(period_dat, os.path.join(args.out, "period.dat"),
+                    os.path.join(figures, "insert-vs-alter-period.png"))
+
+
+def period_campaigns(args):
+    """The ALTER-period sweep's campaigns: every complete per-trial file in --out/period (one timing per file, a
+    profile with `--alter-period` laid over it), as (path, header, trials), in library order, then by period."""
+    found = []
+    for path in glob.glob(os.path.join(args.out, "period", "*.jsonl")):
+        with open(path) as f:
+            lines = [json.loads(line) for line in f if line.strip()]
+        if not lines or lines[0].get("format") != "armmon-campaign" or lines[0].get("shard") is not None:
+            continue
+        header, trials = lines[0], [t for t in lines[1:] if "trial" in t]
+        c = header["campaign"]
+        if len(c["timings"]) != 1 or "alter-period_ms" not in c.get("timing_settings", {}) \
+                or len(trials) != c["trials"]:
+            print(f"skipped {path}: not a complete one-timing campaign with --alter-period", file=sys.stderr)
+            continue
+        found.append((path, header, trials))
+    order = {s: i for i, s in enumerate(LIBRARY)}
+    found.sort(key=lambda f: (order.get(f[1]["campaign"]["peg"], 99), f[1]["campaign"]["peg"],
+                              f[1]["campaign"]["timing_settings"]["alter-period_ms"]))
+    return found
+
+
+def from_approach_s(run):
+    """A run's time from its first contact-seeking stage (the approach's guarded descent) to its end: the sum of
+    its stages' own times, so the moves from home (and between retries) are left out; None without stages."""
+    times = [float(st["time_s"]) for st in run.get("stages") or [] if st.get("time_s") is not None]
+    return sum(times) if times else None
+
+
+def period_section(args):
+    """The section "Insertion time and success against the ALTER period" (issue #14) from --out/period, and the
+    plot's rows (period, inserted, trials, whole-trial and from-approach times: median, min, max; pooled over
+    the shapes); ([], []) when there is no sweep."""
+    found = period_campaigns(args)
+    if not found:
+        return [], []
+    median = lambda v: sorted(v)[len(v) // 2] if len(v) % 2 else 0.5 * sum(sorted(v)[len(v) // 2 - 1:len(v) // 2 + 1])
+    spread = lambda v: f"{median(v):.2f} ({min(v):.2f}-{max(v):.2f})" if v else "-"
+    profiles = sorted({h["campaign"]["timings"][0] for _, h, _ in found})
+    commits = sorted({h.get("commit", "unknown") for _, h, _ in found})
+    shapes = []
+    for _, h, _ in found:
+        if h["campaign"]["peg"] not in shapes:
+            shapes.append(h["campaign"]["peg"])
+    out = ["## Insertion time and success against the ALTER period", "",
+           "The same world as above (`--perturb nominal`, Gaussian vision error at the paper's bound, home start, "
+           "drawn block), one timing per trial: the " + " and ".join(f"`{p}`" for p in profiles) + " profile "
+           "(docs/timing.md) with `--alter-period P` laid over it, so the wrist sensor stays at 1 kHz with its 1 ms "
+           "transport and only the ALTER period changes. The strategy derives its gains and speeds from the loop "
+           "delay (strategy.md), so a slower loop moves slower by design. A trial counts as inserted when the "
+           "strategy judged itself inserted and the ground truth agrees. Times are simulated seconds, median "
+           "(min-max) over the inserted trials: the whole trial (from the first move at home) and from the first "
+           "contact-seeking stage (the approach's guarded descent) to seated, the sum of the stages' own times. "
+           "Shapes: " + ", ".join(shapes) + " (the other library shapes' curved meshes cost 10-20 times more "
+           "CPU per trial and were not run in this sweep).", "",
+           "Made by the build at commit " + ", ".join(f"`{c}`" for c in commits) + "; every campaign, its seed "
+           "and the command that re-runs it:", ""]
+    for path, h, _ in found:
+        out.append(f"- `period/{os.path.basename(path)}`: seed {h['campaign']['seed']}, "
+                   f"`{rerun_command(args.armmon, path)}`")
+    out += ["", "| shape | ALTER period (ms) | trials | inserted | false successes | median whole trial (s) | "
+            "median from approach (s) | median peak (N) | failures (stage) |",
+            "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |"]
+    pooled = {}
+    for path, h, trials in found:
+        period = h["campaign"]["timing_settings"]["alter-period_ms"]
+        runs = [(t, x) for t in trials for x in t["runs"]]
+        ok = [x for t, x in runs if t["inserted"] and x.get("time_s") is not None]
+        whole = [float(x["time_s"]) for x in ok]
+        seek = [v for x in ok if (v := from_approach_s(x)) is not None]
+        peaks = [float(x["peak_force_N"]) for x in ok if x.get("peak_force_N") is not None]
+        fs = sum(bool(x.get("false_success")) for _, x in runs)
+        fails = {}
+        for t, x in runs:
+            if not t["inserted"]:
+                key = x.get("failed_stage") or x.get("error") or "not seated"
+                fails[key] = fails.get(key, 0) + 1
+        k = sum(bool(t["inserted"]) for t in trials)
+        out.append(f"| {h['campaign']['peg']} | {period:g} | {len(trials)} | {k} | {fs} | {spread(whole)} | "
+                   f"{spread(seek)} | {f'{median(peaks):.1f}' if peaks else '-'} | "
+                   + (", ".join(f"{v} x {s}" for s, v in sorted(fails.items())) or "-") + " |")
+        p = pooled.setdefault(period, {"k": 0, "n": 0, "fs": 0, "whole": [], "seek": []})
+        p["k"] += k
+        p["n"] += len(trials)
+        p["fs"] += fs
+        p["whole"] += whole
+        p["seek"] += seek
+    dat = []
+    for period in sorted(pooled):
+        p = pooled[period]
+        lo, hi = wilson(p["k"], p["n"])
+        out.append(f"| **all** | {period:g} | {p['n']} | {p['k']} ({100 * lo:.0f}-{100 * hi:.0f}%) | {p['fs']} | "
+                   f"{spread(p['whole'])} | {spread(p['seek'])} | | |")
+        if p["whole"] and p["seek"]:
+            dat.append((period, p["k"], p["n"], median(p["whole"]), min(p["whole"]), max(p["whole"]),
+                        median(p["seek"]), min(p["seek"]), max(p["seek"])))
+    out += ["", "(The **all** rows pool every shape's trials at that period; the interval is the success rate's "
+            "Wilson 95 % interval.) What the curve shows is discussed in [timing.md](timing.md), \"Insertion time "
+            "against the ALTER period\".", "",
+            "![Insertion time and success against the ALTER period](figures/insert-vs-alter-period.png)", ""]
+    return out, dat
+
+
+def period_plot(dat, datfile, png):
+    """Median time (min-max bars), whole trial and from the approach, against the ALTER period; success rate on
+    the second axis."""
+    with open(datfile, "w") as f:
+        f.write("# period_ms inserted trials rate_% whole_median whole_min whole_max seek_median seek_min seek_max\n")
+        for period, k, n, wm, wl, wh, sm, sl, sh in dat:
+            f.write(f"{period:g} {k} {n} {100.0 * k / n:.1f} {wm:.3f} {wl:.3f} {wh:.3f} {sm:.3f} {sl:.3f} {sh:.3f}\n")
+    top = max(d[5] for d in dat)
+    script = (f"set terminal pngcairo size 900,580 font 'DejaVu Sans,11'; set output '{png}'; "
+              "set title 'Oriented insertions against the ALTER period (modern profile, sensor 1 kHz)'; "
+              "set xlabel 'ALTER period (ms)'; set xrange [-1:30]; set xtics (1, 4, 8, 16, 28); "
+              f"set ylabel 'simulated time (s): median, min-max'; set yrange [0:{1.1 * top:.1f}]; set grid; "
+              "set y2label 'inserted (%)'; set y2range [0:110]; set y2tics 0,20,100; set ytics nomirror; "
+              "set key outside below horizontal; "
+              f"plot '{datfile}' using ($1-0.3):5:6:7 with yerrorlines pt 7 lw 1.5 lc rgb '#1f77b4' "
+              "title 'whole trial (from home)', "
+              "'' using ($1+0.3):8:9:10 with yerrorlines pt 5 lw 1.5 lc rgb '#d62728' "
+              "title 'from the approach (first contact-seeking stage)', "
+              "'' using 1:4 axes x1y2 with linespoints pt 9 ps 1.3 dt 2 lc rgb '#2ca02c' title 'inserted (%)'")
+    subprocess.run(["gnuplot", "-e", script])
 
 
 def rerun_command(armmon, path):
