@@ -9,6 +9,8 @@ Runs `armmon insert` once per (shape, clearance), keeps each campaign's per-tria
 and its JSON summary in --out, and regenerates docs/results.md (the table) and docs/figures/insert-rates.png (the
 plot, with gnuplot) from every campaign file found there, so a partial run still gives an honest table. For each
 shape that fell short it plots the trace of its first failing trial (re-run with --only when none was kept).
+With --out/period/*.jsonl (the ALTER-period sweep, one timing per file with --alter-period, docs/campaigns.md)
+it adds the section on time and success against the ALTER period and docs/figures/insert-vs-alter-period.png.
 
     tools/campaigns.py sweep FILE [--engine local|parallel|slurm] [--out DIR] ...   (tools/campaigns.py sweep --help)
     tools/campaigns.py merge DIR [--armmon build/armmon]
