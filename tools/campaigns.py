@@ -360,6 +360,7 @@ def period_section(args):
         return [], []
     median = lambda v: sorted(v)[len(v) // 2] if len(v) % 2 else 0.5 * sum(sorted(v)[len(v) // 2 - 1:len(v) // 2 + 1])
     spread = lambda v: f"{median(v):.2f} ({min(v):.2f}-{max(v):.2f})" if v else "-"
+    missing = [s for s in LIBRARY if s not in {h["campaign"]["peg"] for _, h, _ in found}]
     profiles = sorted({h["campaign"]["timings"][0] for _, h, _ in found})
     commits = sorted({h.get("commit", "unknown") for _, h, _ in found})
     shapes = []
@@ -375,8 +376,9 @@ def period_section(args):
            "strategy judged itself inserted and the ground truth agrees. Times are simulated seconds, median "
            "(min-max) over the inserted trials: the whole trial (from the first move at home) and from the first "
            "contact-seeking stage (the approach's guarded descent) to seated, the sum of the stages' own times. "
-           "Shapes: " + ", ".join(shapes) + " (the other library shapes' curved meshes cost 10-20 times more "
-           "CPU per trial and were not run in this sweep).", "",
+           "Shapes: " + ", ".join(shapes) + "." + (
+               " Not in this sweep: " + ", ".join(missing) + " (a curved peg's trial costs 10-20 times the CPU "
+               "of a polygon's)." if missing else ""), "",
            "Made by the build at commit " + ", ".join(f"`{c}`" for c in commits) + "; every campaign, its seed "
            "and the command that re-runs it:", ""]
     for path, h, _ in found:
