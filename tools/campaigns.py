@@ -377,8 +377,7 @@ def period_section(args):
            "(min-max) over the inserted trials: the whole trial (from the first move at home) and from the first "
            "contact-seeking stage (the approach's guarded descent) to seated, the sum of the stages' own times. "
            "Shapes: " + ", ".join(shapes) + "." + (
-               " Not in this sweep: " + ", ".join(missing) + " (a curved peg's trial costs 10-20 times the CPU "
-               "of a polygon's)." if missing else ""), "",
+               " Not in this sweep: " + ", ".join(missing) + "." if missing else ""), "",
            "Made by the build at commit " + ", ".join(f"`{c}`" for c in commits) + "; every campaign, its seed "
            "and the command that re-runs it:", ""]
     for path, h, _ in found:
