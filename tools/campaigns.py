@@ -386,6 +386,11 @@ def period_section(args):
     out += ["", "| shape | ALTER period (ms) | trials | inserted | false successes | median whole trial (s) | "
             "median from approach (s) | median peak (N) | failures (stage) |",
             "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |"]
+    periods = sorted({h["campaign"]["timing_settings"]["alter-period_ms"] for _, h, _ in found})
+    ran = {}
+    for _, h, _ in found:
+        ran.setdefault(h["campaign"]["peg"], set()).add(h["campaign"]["timing_settings"]["alter-period_ms"])
+    complete = [s for s in shapes if ran[s] == set(periods)]  # the pooled rows compare like with like
     pooled = {}
     for path, h, trials in found:
         period = h["campaign"]["timing_settings"]["alter-period_ms"]
@@ -404,6 +409,8 @@ def period_section(args):
         out.append(f"| {h['campaign']['peg']} | {period:g} | {len(trials)} | {k} | {fs} | {spread(whole)} | "
                    f"{spread(seek)} | {f'{median(peaks):.1f}' if peaks else '-'} | "
                    + (", ".join(f"{v} x {s}" for s, v in sorted(fails.items())) or "-") + " |")
+        if h["campaign"]["peg"] not in complete:
+            continue
         p = pooled.setdefault(period, {"k": 0, "n": 0, "fs": 0, "whole": [], "seek": []})
         p["k"] += k
         p["n"] += len(trials)
@@ -419,8 +426,8 @@ def period_section(args):
         if p["whole"] and p["seek"]:
             dat.append((period, p["k"], p["n"], median(p["whole"]), min(p["whole"]), max(p["whole"]),
                         median(p["seek"]), min(p["seek"]), max(p["seek"])))
-    out += ["", "(The **all** rows pool every shape's trials at that period; the interval is the success rate's "
-            "Wilson 95 % interval.) What the curve shows is discussed in [timing.md](timing.md), \"Insertion time "
+    out += ["", f"(The **all** rows and the plot pool the trials of the {len(complete)} shapes run at every "
+            f"period ({', '.join(complete)}); the interval is the success rate's Wilson 95 % interval.) What the curve shows is discussed in [timing.md](timing.md), \"Insertion time "
             "against the ALTER period\".", "",
             "![Insertion time and success against the ALTER period](figures/insert-vs-alter-period.png)", ""]
     return out, dat
