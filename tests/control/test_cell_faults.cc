@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <thread>
+#include <tuple>
 
 #include "daemon/control/arm_monitor.h"
 #include "daemon/control/control_loop.h"
@@ -125,12 +126,26 @@ TEST_CASE("fault: an outside stop (the server's sandbox-lost) ends the motion at
   RobotSettings s;
   s.cell.start_height = 0.060;
   ControlLoop loop(s);
-  auto done = loop.start_motion([](World&) { return sideways(); });
-  loop.protective_stop_through(loop.last_motion_id(), ProtectiveCause::sandbox_lost);
+  auto done = loop.start_motion([](World&) -> std::unique_ptr<Motion> {
+    MComplyParameters p;
+    p.bias << 0.005, 0, 0, 0, 0, 0;
+    p.timeout = 60;  // sideways(), but outlasting a descheduled test thread
+    return std::make_unique<MComplyMotion>(p, Pose::Identity());
+  });
+  // Asked between two steps on the control thread, so its simulated time is known (a test thread may be
+  // descheduled for many fast-paced cycles between any two of its own calls).
+  const MotionId id = loop.last_motion_id();
+  const auto [asked, period, step] = loop.post([&loop, id](World& w) {
+                                           loop.protective_stop_through(id, ProtectiveCause::sandbox_lost);
+                                           return std::make_tuple(w.cell.time(), w.controller.period(),
+                                                                  w.cell.physics_step());
+                                         }).get();
   const Completion c = done.get();
   CHECK(c.outcome == Outcome::protective_stop);
   CHECK(c.cause == ProtectiveCause::sandbox_lost);
-  CHECK(c.cycles <= 1);
+  CHECK(c.end_time >= asked);
+  const double jitter = s.timing.controller_clock.jitter_stddev > 0 ? 1e-3 : 0;  // as check_stop's
+  CHECK(c.end_time - asked <= period + step + jitter + 1e-9);
   // The next motion is not touched (once the stop is cleared).
   loop.post([](World& w) { return w.controller.clear_protective_stop(); }).get();
   auto next = loop.start_motion([](World&) { return sideways(); });
