@@ -286,6 +286,30 @@ failures = []
 passes = []
 
 
+def wait_for(predicate, timeout=20, poll=0.01):
+    """predicate()'s first true value, asked every POLL seconds for up to TIMEOUT; None if it never was."""
+    deadline = time.time() + timeout
+    while time.time() < deadline:
+        value = predicate()
+        if value:
+            return value
+        time.sleep(poll)
+    return None
+
+
+def lines_until_close(client, timeout=30):
+    """The lines the server sent until it closed the connection; None if it did not close within TIMEOUT."""
+    lines = []
+    try:
+        while True:
+            line = client.line(timeout=timeout)
+            if line is None:
+                return lines
+            lines.append(line)
+    except (TimeoutError, OSError):
+        return None
+
+
 def check(name, condition, detail=""):
     status = "ok  " if condition else "FAIL"
     print("%s %s%s" % (status, name, (": " + str(detail)) if detail and not condition else ""), flush=True)

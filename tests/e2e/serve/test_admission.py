@@ -13,34 +13,11 @@ import tempfile
 import threading
 import time
 
-from armmon_server import Server, alist, check, error_key, finish, parse
+from armmon_server import Server, alist, check, error_key, finish, parse, wait_for, lines_until_close
 
 ARMMON = sys.argv[1]
 LONG_MOVE = "(move-joints #(0 60 -150 0 -30 0))"  # seconds of motion at 30 deg/s
 HOME = "(move-joints #(0.0052 49.2457 -188.223 0 -41.0227 -179.9948))"
-
-
-def wait_for(predicate, timeout=20):
-    deadline = time.time() + timeout
-    while time.time() < deadline:
-        value = predicate()
-        if value:
-            return value
-        time.sleep(0.01)
-    return None
-
-
-def closed_after(client, timeout=30):
-    """The lines the server sent until it closed the connection (None: it did not close)."""
-    lines = []
-    try:
-        while True:
-            line = client.line(timeout=timeout)
-            if line is None:
-                return lines
-            lines.append(line)
-    except (TimeoutError, OSError):
-        return None
 
 
 # 1. The stop gets through: 64 slots taken by clients that pinged once and went quiet, slowloris clients
@@ -133,10 +110,10 @@ with Server(ARMMON, "--request-deadline", "1", "--idle-timeout", "1.5") as serve
 
     t = threading.Thread(target=trickle)
     t.start()
-    lines = closed_after(loris)
+    lines = lines_until_close(loris)
     check("a request not complete within the deadline is refused and the connection closed",
           lines is not None and any(error_key(l) == "request-deadline" for l in lines), lines)
-    lines = closed_after(spacer)
+    lines = lines_until_close(spacer)
     check("a byte at a time does not reset the idle timer", lines is not None
           and any(l.startswith("(event closing idle-timeout") for l in lines), lines)
     stop.set()
@@ -180,7 +157,7 @@ with Server(ARMMON, "--max-per-peer", "3", "--max-clients", "4", "--request-dead
     newcomer = server.client(source="127.0.0.6")
     reply = newcomer.request("(+ 2 2)", timeout=30)
     check("a full server evicts a connection that never sent a request", reply == "(ok 4)", (reply, newcomer.events))
-    lines = closed_after(quiet)
+    lines = lines_until_close(quiet)
     check("the evicted one is told why", lines is not None and any("(event closing evicted" in l for l in lines), lines)
     for c in busy + [other, newcomer]:
         c.close()
@@ -198,7 +175,7 @@ with Server(ARMMON, "--token-file", token_path, "--max-clients", "1") as server:
     stranger = server.client()
     stranger.line(timeout=10)  # the emergency slot's event
     first = stranger.request("(abort)")
-    rest = closed_after(stranger)
+    rest = lines_until_close(stranger)
     check("an emergency slot without the token: auth-required, closed", error_key(first) == "auth-required"
           and rest is not None, (first, rest))
     friend = server.client()

@@ -9,29 +9,10 @@ import sys
 import threading
 import time
 
-from armmon_server import Server, alist, check, error_key, finish, parse
+from armmon_server import Server, alist, check, error_key, finish, parse, wait_for, lines_until_close
 
 ARMMON = sys.argv[1]
 LONG_MOVE = "(move-joints #(0 60 -150 0 -30 0))"
-
-
-def wait_for(predicate, timeout=20):
-    deadline = time.time() + timeout
-    while time.time() < deadline:
-        value = predicate()
-        if value:
-            return value
-        time.sleep(0.05)
-    return None
-
-
-def lines_until_close(client, timeout=30):
-    lines = []
-    while True:
-        line = client.line(timeout=timeout)
-        if line is None:
-            return lines
-        lines.append(line)
 
 
 # The sandboxes' memory budget: 2 x 128 MiB fit in 300, a third does not until one leaves.

@@ -7,7 +7,7 @@ import sys
 import threading
 import time
 
-from armmon_server import Server, alist, check, error_key, finish, parse
+from armmon_server import Server, alist, check, error_key, finish, parse, wait_for
 
 ARMMON = sys.argv[1]
 CYCLE = 0.028  # s, the paper's ALTER period (the default timing)
@@ -17,16 +17,6 @@ HOME = "(move-joints #(0.0052 49.2457 -188.223 0 -41.0227 -179.9948))"
 
 def status(client):
     return alist(client.value("(status)"))
-
-
-def wait_for(predicate, timeout=10):
-    deadline = time.time() + timeout
-    while time.time() < deadline:
-        value = predicate()
-        if value:
-            return value
-        time.sleep(0.005)
-    return None
 
 
 with Server(ARMMON, pace="realtime") as server:
@@ -89,7 +79,7 @@ with Server(ARMMON, pace="realtime") as server:
     last = status(watcher)
     mover.close()
     t0 = time.time()
-    stopped = wait_for(lambda: (lambda s: s if not s["in-motion"] else None)(status(watcher)))
+    stopped = wait_for(lambda: (lambda s: s if not s["in-motion"] else None)(status(watcher)), poll=0.005)
     check("the controller's disconnect stops the motion", stopped is not None)
     if stopped:
         lag = stopped["time"] - last["time"]

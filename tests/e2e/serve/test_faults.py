@@ -9,7 +9,7 @@ import signal
 import sys
 import time
 
-from armmon_server import Server, alist, check, error_key, finish, parse
+from armmon_server import Server, alist, check, error_key, finish, parse, wait_for
 
 ARMMON = sys.argv[1]
 CYCLE = 0.028  # s, the paper's ALTER period (the default timing)
@@ -18,16 +18,6 @@ SIDEWAYS = "(mcomply #(0 0 0 0 0 0) #(2 0 0 0 0 0) #(0 0 0 0 0 0) #(0 0 0 0 0 0)
 
 def status(client):
     return alist(client.value("(status)"))
-
-
-def wait_for(predicate, timeout=15):
-    deadline = time.time() + timeout
-    while time.time() < deadline:
-        value = predicate()
-        if value:
-            return value
-        time.sleep(0.01)
-    return None
 
 
 with Server(ARMMON, pace="realtime") as server:
