@@ -385,10 +385,18 @@ struct Load {
   std::vector<std::unique_ptr<Connection>> connections;
 };
 
-void load_client(Load* load, Connection* c) {
+// A client that sends its requests round and round, the next as soon as the reply comes. The mixed load's are the
+// server's own, a robot call and a sandbox evaluation. The busy load's spins the sandbox's CPU for ~10 ms (5000
+// turns of a Scheme loop through the sandbox's checked arithmetic), so the sandbox is always runnable; short, so
+// that even a sandbox starved by a loaded machine stays inside the daemon's wall-clock backstop (18 s: a build
+// before its run-queue correction killed longer requests there).
+const std::vector<const char*> kMixedRequests = {"(status)", "(tool-pose)", "(+ 1 2)"};
+const std::vector<const char*> kBusyRequests = {"(let spin ((i 0)) (if (< i 5000) (spin (+ i 1)) i))"};
+
+void load_client(Load* load, Connection* c, const std::vector<const char*>* requests) {
   bool counted = false;
   while (!load->stop.load(std::memory_order_relaxed)) {
-    for (const char* request : {"(status)", "(tool-pose)", "(+ 1 2)"}) {
+    for (const char* request : *requests) {
       const std::string reply = c->request(request);
       if (reply.rfind("(ok", 0) != 0) {
         if (!load->stop.load()) load->errors.fetch_add(1);
@@ -396,26 +404,6 @@ void load_client(Load* load, Connection* c) {
       }
       load->requests.fetch_add(1, std::memory_order_relaxed);
     }
-    if (!counted) {
-      counted = true;  // its sandbox has started
-      load->ready.fetch_add(1);
-    }
-  }
-}
-
-// Each request spins the sandbox's CPU for ~10 ms (5000 turns of a Scheme loop through the sandbox's checked
-// arithmetic) and the client sends the next as soon as the reply comes, so the sandbox is always runnable. Short,
-// so that even a sandbox starved by a loaded machine stays inside the daemon's wall-clock backstop (18 s: a
-// build before its run-queue correction killed longer requests there).
-void busy_client(Load* load, Connection* c) {
-  bool counted = false;
-  while (!load->stop.load(std::memory_order_relaxed)) {
-    const std::string reply = c->request("(let spin ((i 0)) (if (< i 5000) (spin (+ i 1)) i))");
-    if (reply.rfind("(ok", 0) != 0) {
-      if (!load->stop.load()) load->errors.fetch_add(1);
-      return;
-    }
-    load->requests.fetch_add(1, std::memory_order_relaxed);
     if (!counted) {
       counted = true;  // its sandbox has started
       load->ready.fetch_add(1);
@@ -495,7 +483,8 @@ Row measure(const Options& o, const std::string& timing, int clients) {
     for (int k = 0; k <= held; ++k) load.connections.push_back(std::make_unique<Connection>(daemon.port()));
     load.threads.emplace_back(mover, &load, load.connections[0].get());
     for (int k = 1; k <= held; ++k) {
-      load.threads.emplace_back(o.load_kind == "busy" ? busy_client : load_client, &load, load.connections[k].get());
+      load.threads.emplace_back(load_client, &load, load.connections[k].get(),
+                                o.load_kind == "busy" ? &kBusyRequests : &kMixedRequests);
     }
     if (starts) load.ready.store(clients);  // nothing to wait for: the storm begins with the window
     const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(120);
