@@ -13,6 +13,7 @@
 #include "daemon/cli/campaign_command.h"
 #include "daemon/cli/client.h"
 #include "daemon/cli/command_line.h"
+#include "daemon/cli/fidelity_command.h"
 #include "daemon/cli/insert_command.h"
 #include "daemon/cli/plot.h"
 #include "daemon/cli/serve.h"
@@ -73,6 +74,7 @@ const char* kUsage =
     "  run FILE.scm [ARG...]     run a task script; (command-line) gives its arguments\n"
     "  eval 'EXPR'               evaluate EXPR, print its value with write, exit 0 (1 on an error)\n"
     "  bench                     real-time factor of the simulation on this machine\n"
+    "  fidelity --sweep NAME     Whitney's peg-in-hole conditions against the contact model (docs/fidelity.md)\n"
     "  plot TRACE.csv -o FILE.png  force and position against time from a trace\n"
     "  view TRACE.csv            the cell in 3-D in a browser, replaying a trace (docs/view.md)\n"
     "  insert --peg SHAPE        campaigns of oriented insertions (armmon insert --help)\n"
@@ -274,6 +276,13 @@ int main(int argc, char** argv) {
       }
       return run_view(args);
     }
+    if (command == "fidelity") {
+      if (wants_help(args)) {
+        std::puts(kFidelityUsage);
+        return 0;
+      }
+      return run_fidelity(args);
+    }
     if (command == "insert") return run_insert(args);  // oriented-insertion campaigns (armmon insert --help)
     if (command == "campaign") return run_campaign(args);  // per-trial campaign files (armmon campaign --help)
     if (command == "plot") {
@@ -407,7 +416,7 @@ int main(int argc, char** argv) {
       return run_eval(options, rest[0]);
     }
     std::fprintf(stderr, "armmon: unknown command '%s'%s (armmon --help)\n", command.c_str(),
-                 did_you_mean(command, {"repl", "run", "eval", "bench", "plot", "insert", "campaign", "serve", "client", "view"}).c_str());
+                 did_you_mean(command, {"repl", "run", "eval", "bench", "fidelity", "plot", "insert", "campaign", "serve", "client", "view"}).c_str());
     return 2;
   } catch (const UsageError& e) {
     if (e.exit_status == 2) return usage_error(command, e.message);
