@@ -60,3 +60,17 @@ if(EXISTS ${CMAKE_SOURCE_DIR}/docs/data)
   set_tests_properties(results/regenerates-from-docs-data PROPERTIES LABELS quick PASS_REGULAR_EXPRESSION "(^|\n)ok: "
                        ENVIRONMENT GUILE_AUTO_COMPILE=0)
 endif()
+
+# docs/fidelity.md's tables are made from the fidelity sweeps' records in docs/data/fidelity (tools/fidelity.py); the
+# generator, run on them, must give the committed page back; and the quick points, run afresh, must give the
+# committed records back (the simulation is deterministic). The full sweeps run from the command only.
+if(EXISTS ${CMAKE_SOURCE_DIR}/docs/data/fidelity)
+  add_test(NAME fidelity/regenerates-from-docs-data
+           COMMAND python3 ${CMAKE_SOURCE_DIR}/tools/fidelity.py --report-only --data ${CMAKE_SOURCE_DIR}/docs/data/fidelity
+                   --check ${CMAKE_SOURCE_DIR}/docs/fidelity.md)
+  add_test(NAME fidelity/quick-points-reproduce
+           COMMAND python3 ${CMAKE_SOURCE_DIR}/tools/fidelity.py --rerun-quick --armmon $<TARGET_FILE:armmon>
+                   --data ${CMAKE_SOURCE_DIR}/docs/data/fidelity)
+  set_tests_properties(fidelity/regenerates-from-docs-data fidelity/quick-points-reproduce PROPERTIES LABELS quick
+                       PASS_REGULAR_EXPRESSION "(^|\n)ok: ")
+endif()

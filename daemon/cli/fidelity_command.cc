@@ -14,7 +14,7 @@
 namespace armmon::daemon {
 
 const char* kFidelityUsage =
-    "usage: armmon fidelity --sweep NAME [--contact NAME] [--quick] [--out FILE.jsonl]\n"
+    "usage: armmon fidelity --sweep NAME [--contact NAME] [--quick] [--split-impulse on|off] [--out FILE.jsonl]\n"
     "  Whitney's quasi-static peg-in-hole conditions against the contact model (docs/fidelity.md): descents of a\n"
     "  round peg on a compliant support in a bare Bullet world, one JSON record per point, each with the theory's\n"
     "  prediction beside what the simulation did. Deterministic: the same command writes the same records.\n"
@@ -22,6 +22,8 @@ const char* kFidelityUsage =
     "                  begins, against the tilt) or wedge (wedging against the tilt, clearance and friction)\n"
     "  --contact NAME  the block's collision model: hull, exact or both                  [both]\n"
     "  --quick         the quick subset only (the tests' points, far from the boundary)\n"
+    "  --split-impulse on|off  Bullet's split impulse (the cell's: on); off, penetration feeds back into velocity,\n"
+    "                  so a contact stores an elastic force (a squeeze can hold a wedge)          [on]\n"
     "  --out FILE      where the records go                                              [standard output]\n"
     "  A line per point on standard error: the prediction, what happened, and whether they agree.";
 
@@ -29,6 +31,9 @@ namespace {
 
 using sim::fidelity::RigResult;
 using sim::fidelity::SweepPoint;
+
+// The theory's value (m) at the tilt measured when two-point contact began, in mm; 0 without two-point contact.
+double at_tilt(const RigResult& r, double value) { return r.two_point ? value * 1e3 : 0; }
 
 std::string record(const SweepPoint& p, sim::ContactBackend backend, const RigResult& r) {
   const double d = p.rig.peg_diameter, D = d + 2 * p.rig.clearance;
@@ -40,17 +45,20 @@ std::string record(const SweepPoint& p, sim::ContactBackend backend, const RigRe
       "\"clearance_ratio\": %.6g, \"hole_chamfer_mm\": %.6g, \"peg_chamfer_mm\": %.6g, \"friction\": %.6g, "
       "\"compliance_centre_mm\": %.6g, \"lateral_mm\": %.6g, \"tilt_rad\": %.6g, \"ratio\": %.6g, \"bound\": %.6g, "
       "\"separation_mm\": %.6g, \"predicted\": %s, \"observed\": %s, \"agrees\": %s, \"quick\": %s, "
-      "\"outcome\": \"%s\", \"final_depth_mm\": %.6g, \"max_depth_mm\": %.6g, \"final_tilt_rad\": %.6g, "
-      "\"final_force_N\": %.6g, \"two_point\": %s, \"two_point_depth_mm\": %.6g, \"two_point_tilt_rad\": %.6g, "
-      "\"two_point_separation_mm\": %.6g, \"two_point_force_N\": %.6g, \"deepest_um\": %.6g, \"sim_s\": %.6g}",
+      "\"split_impulse\": %s, \"outcome\": \"%s\", \"final_depth_mm\": %.6g, \"max_depth_mm\": %.6g, \"final_tilt_rad\": %.6g, "
+      "\"final_force_N\": %.6g, \"peak_force_N\": %.6g, \"two_point\": %s, \"two_point_depth_mm\": %.6g, \"two_point_tilt_rad\": %.6g, "
+      "\"two_point_separation_mm\": %.6g, \"two_point_force_N\": %.6g, \"theory_separation_at_tilt_mm\": %.6g, "
+      "\"theory_depth_at_tilt_mm\": %.6g, \"deepest_um\": %.6g, \"sim_s\": %.6g}",
       to_string(p.sweep), p.series.c_str(), sim::to_string(backend), d * 1e3, D * 1e3,
       sim::fidelity::clearance_ratio(d, D), p.rig.hole_chamfer * 1e3, p.rig.peg_tip_chamfer * 1e3, p.rig.friction,
       p.rig.compliance_centre * 1e3, p.start.lateral * 1e3, p.start.tilt, p.ratio,
       p.sweep == sim::fidelity::Sweep::wedge ? p.bound : p.bound * 1e3, p.separation * 1e3,
       p.predicted ? "true" : "false", seen ? "true" : "false", seen == p.predicted ? "true" : "false",
-      p.quick ? "true" : "false", to_string(r.outcome), r.final_depth * 1e3, r.max_depth * 1e3, r.final_tilt,
-      r.final_force, r.two_point ? "true" : "false", r.two_point_depth * 1e3, r.two_point_tilt,
-      r.two_point_separation * 1e3, r.two_point_force, r.deepest_penetration * 1e6, r.time);
+      p.quick ? "true" : "false", p.rig.split_impulse ? "true" : "false", to_string(r.outcome), r.final_depth * 1e3, r.max_depth * 1e3, r.final_tilt,
+      r.final_force, r.peak_force, r.two_point ? "true" : "false", r.two_point_depth * 1e3, r.two_point_tilt,
+      r.two_point_separation * 1e3, r.two_point_force, at_tilt(r, sim::fidelity::two_point_separation(d, D, r.two_point_tilt)),
+      at_tilt(r, sim::fidelity::two_point_tip_depth(d, D, p.rig.hole_chamfer, p.rig.peg_tip_chamfer, r.two_point_tilt)),
+      r.deepest_penetration * 1e6, r.time);
   return text;
 }
 
@@ -58,7 +66,7 @@ std::string record(const SweepPoint& p, sim::ContactBackend backend, const RigRe
 
 int run_fidelity(const std::vector<std::string>& args) {
   std::string sweep_name, out_path;
-  bool quick = false;
+  bool quick = false, split_impulse = true;
   std::vector<sim::ContactBackend> backends = {sim::ContactBackend::hull, sim::ContactBackend::exact};
   try {
     for (std::size_t i = 0; i < args.size(); ++i) {
@@ -78,13 +86,17 @@ int run_fidelity(const std::vector<std::string>& args) {
         } else {
           throw std::invalid_argument("--contact: expected hull, exact or both, got '" + name + "'");
         }
+      } else if (args[i] == "--split-impulse") {
+        const std::string v = value();
+        if (v != "on" && v != "off") throw std::invalid_argument("--split-impulse: expected on or off, got '" + v + "'");
+        split_impulse = v == "on";
       } else if (args[i] == "--quick") {
         quick = true;
       } else if (args[i] == "--out") {
         out_path = value();
       } else {
         throw std::invalid_argument("unknown argument " + args[i] +
-                                    did_you_mean(args[i], {"--sweep", "--contact", "--quick", "--out"}));
+                                    did_you_mean(args[i], {"--sweep", "--contact", "--quick", "--split-impulse", "--out"}));
       }
     }
     sim::fidelity::Sweep probe;
@@ -109,6 +121,7 @@ int run_fidelity(const std::vector<std::string>& args) {
   for (const sim::ContactBackend backend : backends) {
     for (SweepPoint p : sim::fidelity::sweep_points(sweep, quick)) {
       p.rig.contact = backend;
+      p.rig.split_impulse = split_impulse;
       const RigResult r = sim::fidelity::run_descent(p.rig, p.start);
       const bool seen = sim::fidelity::observed(p, r);
       disagreements += seen != p.predicted;

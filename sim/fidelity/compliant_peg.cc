@@ -77,7 +77,7 @@ RigResult run_descent(const RigSettings& s, const RigStart& start) {
   btDiscreteDynamicsWorld world(&dispatcher, &broadphase, &solver, &configuration);
   world.setGravity(btVector3(0, 0, 0));
   world.getSolverInfo().m_numIterations = 30;
-  world.getSolverInfo().m_splitImpulse = true;
+  world.getSolverInfo().m_splitImpulse = s.split_impulse;
   if (s.contact == ContactBackend::exact) contact::configure_solver(world.getSolverInfo(), dt);  // as the cell does
 
   // The peg: B at its centroid; P at the tip face's centre, +z out of the tip (collision_geometry.h).
@@ -208,6 +208,7 @@ RigResult run_descent(const RigSettings& s, const RigStart& start) {
     r.final_depth = depth;
     r.final_tilt = tilt;
     r.final_force = push;
+    r.peak_force = std::max(r.peak_force, push);
     r.time = static_cast<double>(step + 1) * dt;
     if (depth >= stop_depth) {
       r.outcome = RigOutcome::inserted;

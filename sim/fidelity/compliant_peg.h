@@ -34,6 +34,9 @@ struct RigSettings {
   double speed = 0.010;              ///< m/s: the support moves down the hole's axis
   double max_force = 30;             ///< N: the run ends once the support pushes this hard along the axis ...
   double max_time = 6;               ///< s: ... or after this long
+  /// Bullet's split impulse (the cell's setting): penetration corrected in position, so no contact stores an
+  /// elastic force. Off, the Baumgarte term turns penetration into velocity: the contact acts as a stiff spring.
+  bool split_impulse = true;
   /// m: the run ends as inserted once the tip is this deep; 0: within 0.5 mm of the bottom.
   double stop_depth = 0;
 };
@@ -47,7 +50,7 @@ struct RigStart {
 };
 
 enum class RigOutcome {
-  inserted,  ///< the tip came within 0.5 mm of the bottom
+  inserted,  ///< the tip reached stop_depth (by default within 0.5 mm of the bottom)
   stuck,     ///< the support reached max_force first
   timeout,   ///< neither within max_time
 };
@@ -60,6 +63,7 @@ struct RigResult {
   double max_depth = 0;
   double final_tilt = 0;         ///< rad, the peg's axis against the hole's
   double final_force = 0;        ///< N, the support's push along the axis at the end
+  double peak_force = 0;         ///< N, its largest
   double deepest_penetration = 0;
   double time = 0;               ///< s simulated
   std::int64_t steps = 0;
