@@ -166,7 +166,8 @@ set title 'Chamfer crossing against the lateral error (filled: crossed, open: bl
 set xlabel 'lateral error e / e*   (e* = clearance + hole chamfer + peg chamfer)'
 set ytics ({ytics})
 set yrange [-0.7:{len(labels) - 0.3}]
-set xrange [-0.05:3.1]
+set xrange [-0.05:3.2]
+set key outside top center horizontal
 set grid x
 set lmargin 24
 set arrow from 1, graph 0 to 1, graph 1 nohead dt 2 lw 2 lc rgb '#d62728'

@@ -2,6 +2,7 @@
 #include "daemon/cli/fidelity_command.h"
 
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <stdexcept>
@@ -14,7 +15,7 @@
 namespace armmon::daemon {
 
 const char* kFidelityUsage =
-    "usage: armmon fidelity --sweep NAME [--contact NAME] [--quick] [--split-impulse on|off] [--out FILE.jsonl]\n"
+    "usage: armmon fidelity --sweep NAME [--contact NAME] [--quick] [--step MS] [--split-impulse on|off] [--out FILE]\n"
     "  Whitney's quasi-static peg-in-hole conditions against the contact model (docs/fidelity.md): descents of a\n"
     "  round peg on a compliant support in a bare Bullet world, one JSON record per point, each with the theory's\n"
     "  prediction beside what the simulation did. Deterministic: the same command writes the same records.\n"
@@ -22,6 +23,7 @@ const char* kFidelityUsage =
     "                  begins, against the tilt) or wedge (wedging against the tilt, clearance and friction)\n"
     "  --contact NAME  the block's collision model: hull, exact or both                  [both]\n"
     "  --quick         the quick subset only (the tests' points, far from the boundary)\n"
+    "  --step MS       the physics step in ms, at most 2                                 [0.25]\n"
     "  --split-impulse on|off  Bullet's split impulse (the cell's: on); off, penetration feeds back into velocity,\n"
     "                  so a contact stores an elastic force (a squeeze can hold a wedge)          [on]\n"
     "  --out FILE      where the records go                                              [standard output]\n"
@@ -45,7 +47,7 @@ std::string record(const SweepPoint& p, sim::ContactBackend backend, const RigRe
       "\"clearance_ratio\": %.6g, \"hole_chamfer_mm\": %.6g, \"peg_chamfer_mm\": %.6g, \"friction\": %.6g, "
       "\"compliance_centre_mm\": %.6g, \"lateral_mm\": %.6g, \"tilt_rad\": %.6g, \"ratio\": %.6g, \"bound\": %.6g, "
       "\"separation_mm\": %.6g, \"predicted\": %s, \"observed\": %s, \"agrees\": %s, \"quick\": %s, "
-      "\"split_impulse\": %s, \"outcome\": \"%s\", \"final_depth_mm\": %.6g, \"max_depth_mm\": %.6g, \"final_tilt_rad\": %.6g, "
+      "\"step_ms\": %.6g, \"split_impulse\": %s, \"outcome\": \"%s\", \"final_depth_mm\": %.6g, \"max_depth_mm\": %.6g, \"final_tilt_rad\": %.6g, "
       "\"final_force_N\": %.6g, \"peak_force_N\": %.6g, \"two_point\": %s, \"two_point_depth_mm\": %.6g, \"two_point_tilt_rad\": %.6g, "
       "\"two_point_separation_mm\": %.6g, \"two_point_force_N\": %.6g, \"theory_separation_at_tilt_mm\": %.6g, "
       "\"theory_depth_at_tilt_mm\": %.6g, \"deepest_um\": %.6g, \"sim_s\": %.6g}",
@@ -54,7 +56,7 @@ std::string record(const SweepPoint& p, sim::ContactBackend backend, const RigRe
       p.rig.compliance_centre * 1e3, p.start.lateral * 1e3, p.start.tilt, p.ratio,
       p.sweep == sim::fidelity::Sweep::wedge ? p.bound : p.bound * 1e3, p.separation * 1e3,
       p.predicted ? "true" : "false", seen ? "true" : "false", seen == p.predicted ? "true" : "false",
-      p.quick ? "true" : "false", p.rig.split_impulse ? "true" : "false", to_string(r.outcome), r.final_depth * 1e3, r.max_depth * 1e3, r.final_tilt,
+      p.quick ? "true" : "false", p.rig.physics_step * 1e3, p.rig.split_impulse ? "true" : "false", to_string(r.outcome), r.final_depth * 1e3, r.max_depth * 1e3, r.final_tilt,
       r.final_force, r.peak_force, r.two_point ? "true" : "false", r.two_point_depth * 1e3, r.two_point_tilt,
       r.two_point_separation * 1e3, r.two_point_force, at_tilt(r, sim::fidelity::two_point_separation(d, D, r.two_point_tilt)),
       at_tilt(r, sim::fidelity::two_point_tip_depth(d, D, p.rig.hole_chamfer, p.rig.peg_tip_chamfer, r.two_point_tilt)),
@@ -67,6 +69,7 @@ std::string record(const SweepPoint& p, sim::ContactBackend backend, const RigRe
 int run_fidelity(const std::vector<std::string>& args) {
   std::string sweep_name, out_path;
   bool quick = false, split_impulse = true;
+  double step_ms = sim::fidelity::RigSettings{}.physics_step * 1e3;
   std::vector<sim::ContactBackend> backends = {sim::ContactBackend::hull, sim::ContactBackend::exact};
   try {
     for (std::size_t i = 0; i < args.size(); ++i) {
@@ -86,6 +89,12 @@ int run_fidelity(const std::vector<std::string>& args) {
         } else {
           throw std::invalid_argument("--contact: expected hull, exact or both, got '" + name + "'");
         }
+      } else if (args[i] == "--step") {
+        const std::string v = value();
+        char* end = nullptr;
+        step_ms = std::strtod(v.c_str(), &end);
+        if (end == v.c_str() || *end != '\0' || !(step_ms > 0 && step_ms <= 2))
+          throw std::invalid_argument("--step: expected a number of ms in (0, 2], got '" + v + "'");
       } else if (args[i] == "--split-impulse") {
         const std::string v = value();
         if (v != "on" && v != "off") throw std::invalid_argument("--split-impulse: expected on or off, got '" + v + "'");
@@ -96,7 +105,7 @@ int run_fidelity(const std::vector<std::string>& args) {
         out_path = value();
       } else {
         throw std::invalid_argument("unknown argument " + args[i] +
-                                    did_you_mean(args[i], {"--sweep", "--contact", "--quick", "--split-impulse", "--out"}));
+                                    did_you_mean(args[i], {"--sweep", "--contact", "--quick", "--step", "--split-impulse", "--out"}));
       }
     }
     sim::fidelity::Sweep probe;
@@ -122,6 +131,7 @@ int run_fidelity(const std::vector<std::string>& args) {
     for (SweepPoint p : sim::fidelity::sweep_points(sweep, quick)) {
       p.rig.contact = backend;
       p.rig.split_impulse = split_impulse;
+      p.rig.physics_step = step_ms * 1e-3;
       const RigResult r = sim::fidelity::run_descent(p.rig, p.start);
       const bool seen = sim::fidelity::observed(p, r);
       disagreements += seen != p.predicted;

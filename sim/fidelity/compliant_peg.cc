@@ -210,7 +210,8 @@ RigResult run_descent(const RigSettings& s, const RigStart& start) {
     r.final_force = push;
     r.peak_force = std::max(r.peak_force, push);
     r.time = static_cast<double>(step + 1) * dt;
-    if (depth >= stop_depth) {
+    if (depth >= stop_depth ||
+        (s.stop_past_two_point > 0 && r.two_point && depth >= r.two_point_depth + s.stop_past_two_point)) {
       r.outcome = RigOutcome::inserted;
       break;
     }

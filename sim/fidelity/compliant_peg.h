@@ -39,6 +39,8 @@ struct RigSettings {
   bool split_impulse = true;
   /// m: the run ends as inserted once the tip is this deep; 0: within 0.5 mm of the bottom.
   double stop_depth = 0;
+  /// m: ... or once the tip is this far past where two-point contact began; 0: not.
+  double stop_past_two_point = 0;
 };
 
 /// Where the support holds the peg at the start: the tip face's centre at (lateral, 0, height) in K, the peg's axis
@@ -50,7 +52,7 @@ struct RigStart {
 };
 
 enum class RigOutcome {
-  inserted,  ///< the tip reached stop_depth (by default within 0.5 mm of the bottom)
+  inserted,  ///< the tip reached stop_depth (by default within 0.5 mm of the bottom) or went stop_past_two_point on
   stuck,     ///< the support reached max_force first
   timeout,   ///< neither within max_time
 };

@@ -65,9 +65,9 @@ SweepPoint tilted(Sweep sweep, double clearance, double friction, double tilt) {
   p.separation = two_point_separation(d, D, tilt);
   const double depth = two_point_tip_depth(d, D, p.rig.hole_chamfer, p.rig.peg_tip_chamfer, tilt);
   const bool before_bottom = depth < p.rig.hole_depth - 0.5e-3;
-  // A run ends a few millimetres past the predicted transition (two-point: 3 mm; wedge: 5 mm, far past where a
-  // wedge would hold it), or at the bottom.
-  p.rig.stop_depth = std::min(p.rig.hole_depth - 0.5e-3, depth + (sweep == Sweep::two_point ? 3e-3 : 5e-3));
+  // A run ends a few millimetres past the transition it saw (two-point: 2 mm; wedge: 5 mm, far past where a wedge
+  // would hold it), or at the bottom.
+  p.rig.stop_past_two_point = sweep == Sweep::two_point ? 2e-3 : 5e-3;
   if (sweep == Sweep::two_point) {
     p.bound = depth;
     p.predicted = before_bottom;
