@@ -44,6 +44,15 @@ def load(data):
     return out
 
 
+def step_files(data):
+    """The chamfer sweep with the exact backend at other physics steps (chamfer-exact-stepMS.jsonl), by step."""
+    out = []
+    for name in sorted(os.listdir(data)):
+        if name.startswith("chamfer-exact-step") and name.endswith(".jsonl"):
+            out.append(read(os.path.join(data, name)))
+    return sorted(out, key=lambda rows: rows[0]["step_ms"])
+
+
 def run(args):
     for sweep in SWEEPS:
         procs = []
@@ -86,6 +95,27 @@ def chamfer_section(runs):
     return out + [""]
 
 
+def step_section(runs, data):
+    """The exact backend's crossing boundary against the physics step (the committed sweep is at 0.25 ms)."""
+    by_step = step_files(data) + [runs.get(("chamfer", "exact"), [])]
+    by_step = sorted((rows for rows in by_step if rows), key=lambda rows: rows[0]["step_ms"])
+    if len(by_step) < 2:
+        return []
+    out = ["The exact backend's chamfer sweep at other physics steps (`armmon fidelity --sweep chamfer --contact exact "
+           "--step MS`; `chamfer-exact-stepMS.jsonl`): crossed up to / blocked from, as ε / ε*.", "",
+           "| series | " + " | ".join(f"{rows[0]['step_ms']:g} ms" for rows in by_step) + " |",
+           "|---|" + "---|" * len(by_step)]
+    for series in series_of(by_step[0]):
+        cells = []
+        for rows in by_step:
+            mine = [r for r in rows if r["series"] == series]
+            crossed = max((r["ratio"] for r in mine if r["observed"]), default=0)
+            blocked = min((r["ratio"] for r in mine if not r["observed"]), default=float("inf"))
+            cells.append(f"{crossed:.2f} / {blocked:.2f}")
+        out.append(f"| {series} | " + " | ".join(cells) + " |")
+    return out + [""]
+
+
 def two_point_section(runs):
     out = ["### One-point / two-point transition", "",
            "A tilted peg on a compliance centre at its tip, its tip's chamfer foot held on one wall. Theory: two-point "
@@ -103,10 +133,12 @@ def two_point_section(runs):
             out.append(f"| {r['series']} | {f(r['tilt_rad'], 4)} | {backend} | {f(r['two_point_tilt_rad'], 4)} | "
                        f"{f(r['theory_separation_at_tilt_mm'])} | {f(r['two_point_separation_mm'])} | "
                        f"{f(r['theory_depth_at_tilt_mm'])} | {f(r['two_point_depth_mm'])} | {err:.0f} |")
-    errs = [abs(r["two_point_depth_mm"] - r["theory_depth_at_tilt_mm"]) * 1e3
-            for b in BACKENDS for r in runs.get(("two-point", b), []) if r["two_point"]]
-    if errs:
-        out += ["", f"Largest depth error: {max(errs):.0f} µm over {len(errs)} transitions."]
+    out.append("")
+    for b in BACKENDS:
+        errs = [abs(r["two_point_depth_mm"] - r["theory_depth_at_tilt_mm"]) * 1e3
+                for r in runs.get(("two-point", b), []) if r["two_point"]]
+        if errs:
+            out.append(f"Largest depth error, {b}: {max(errs):.0f} µm over {len(errs)} transitions.")
     return out + [""]
 
 
@@ -115,7 +147,7 @@ def wedge_section(runs):
            "The two-point set-up at higher friction, the start's tilt θ0 across the wedging bound θ_w (where "
            "l(θ) = μ d). Theory: with l <= μ d the peg may wedge (held by a squeeze along the line between the "
            "contacts, whatever the push); the sweep counts a point wedged when the support's push reached 30 N "
-           "in two-point contact before the tip reached the bottom.", "",
+           "in two-point contact before the tip went 5 mm past where that contact began.", "",
            "| series | c | θ_w (rad) | backend | points | wedging possible (theory, at the measured l) | wedged (simulation) "
            "| peak push, wedging-possible points (N) |", "|---|---|---|---|---|---|---|---|"]
     for backend in BACKENDS:
@@ -129,10 +161,10 @@ def wedge_section(runs):
     return out + [""]
 
 
-def generated(runs):
+def generated(runs, data):
     lines = [BEGIN, "", "Made by `tools/fidelity.py` from `docs/data/fidelity/*.jsonl` (`armmon fidelity`); do not edit "
              "by hand.", ""]
-    lines += chamfer_section(runs) + two_point_section(runs) + wedge_section(runs)
+    lines += chamfer_section(runs) + step_section(runs, data) + two_point_section(runs) + wedge_section(runs)
     return "\n".join(lines + [END])
 
 
@@ -279,7 +311,7 @@ def main():
         os.makedirs(args.data, exist_ok=True)
         run(args)
     runs = load(args.data)
-    part = generated(runs)
+    part = generated(runs, args.data)
     page_path = args.check or os.path.join(args.docs, "fidelity.md")
     with open(page_path) as fh:
         page = fh.read()
