@@ -71,7 +71,7 @@ TEST_CASE("fidelity: two-point contact begins at the theory's depth for the tilt
 // elasticity. A rigid contact model (either backend: contacts only push as hard as the motion needs) never builds
 // one, so a peg in the wedging region slides in at a few newtons. The test pins both halves: the theory's
 // no-wedge point inserts, and the wedging-possible point goes in too (docs/fidelity.md, where they differ).
-TEST_CASE("fidelity: no wedging below the bound; a rigid contact never wedges above it, both backends", "[quick]") {
+TEST_CASE("fidelity: no wedging below the bound, and a rigid contact never wedges above it, both backends", "[quick]") {
   for (const ContactBackend backend : {ContactBackend::hull, ContactBackend::exact}) {
     for (SweepPoint p : sweep_points(Sweep::wedge, true)) {
       p.rig.contact = backend;
