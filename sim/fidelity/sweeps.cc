@@ -21,7 +21,7 @@ std::string series_name(double clearance, double chamfer, double friction) {
 }
 
 // The chamfer sweep: an upright peg, its support's lateral rest at ε along +x; soft laterally (500 N/m) so that
-// sliding down the 45° chamfer across ε* needs only a few N; stiff in rotation (50 N·m/rad), as Whitney's crossing
+// sliding down the 45° chamfer across ε* needs only a few N; stiff in rotation (500 N·m/rad), as Whitney's crossing
 // condition assumes the peg upright (on 0.5 N·m/rad a tip face resting on the rim past ε* tipped the peg over the
 // rim into the hole: a moment of 0.3 N·m about the tip); a crossing counts once the tip is 1 mm past the chamfer.
 void chamfer_series(double clearance, double chamfer, double friction, std::vector<SweepPoint>* out) {
