@@ -22,7 +22,7 @@ import subprocess
 import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-SWEEPS = ["chamfer", "two-point", "wedge"]
+SWEEPS = ["chamfer", "two-point", "wedge", "jam"]
 BACKENDS = ["hull", "exact"]
 BEGIN = "<!-- generated: tools/fidelity.py -->"
 END = "<!-- end generated -->"
@@ -161,10 +161,33 @@ def wedge_section(runs):
     return out + [""]
 
 
+def jam_section(runs):
+    out = ["### Jamming", "",
+           "The peg placed in two-point contact (θ = 0.05 rad, Δ = 0.25 mm, μ = 0.3: l = 10.63 mm > μ d = 7.5 mm), then a "
+           "constant wrench for 50 ms: F_z = 5 N, F_x / F_z = x, M / (r F_z) = m at the axis point level with the tip's "
+           "chamfer foot. Theory: it jams (a static balance exists) iff m lies below the jamming boundary at x. "
+           "Simulation: slid in (0.5 mm deeper), jammed (still in two-point contact; `moved` is its creep in 50 ms) or "
+           "left (turned out of two-point contact).", "",
+           "| x | m | boundary m | backend | theory | simulation | moved (mm) |", "|---|---|---|---|---|---|---|"]
+    for backend in BACKENDS:
+        for r in runs.get(("jam", backend), []):
+            sim = {"stuck": "jammed", "inserted": "slid in", "left": "left two-point"}.get(r["outcome"], r["outcome"])
+            out.append(f"| {r['fx_over_fz']:g} | {r['m_over_rfz']:g} | {f(r['bound'], 2)} | {backend} | "
+                       f"{'jams' if r['predicted'] else 'moves'} | {sim}{'' if r['agrees'] else ' (differs)'} | "
+                       f"{f(r['moved_mm'])} |")
+    for backend in BACKENDS:
+        rows = runs.get(("jam", backend), [])
+        if rows:
+            out.append("")
+            out.append(f"{backend}: {sum(r['agrees'] for r in rows)}/{len(rows)} agree; largest creep of a jammed peg "
+                       f"{max((r['moved_mm'] for r in rows if r['outcome'] == 'stuck'), default=0):.3f} mm in 50 ms.")
+    return out + [""]
+
+
 def generated(runs, data):
     lines = [BEGIN, "", "Made by `tools/fidelity.py` from `docs/data/fidelity/*.jsonl` (`armmon fidelity`); do not edit "
              "by hand.", ""]
-    lines += chamfer_section(runs) + step_section(runs, data) + two_point_section(runs) + wedge_section(runs)
+    lines += chamfer_section(runs) + step_section(runs, data) + two_point_section(runs) + wedge_section(runs) + jam_section(runs)
     return "\n".join(lines + [END])
 
 
@@ -263,6 +286,44 @@ plot '{dat}' index 0 using 1:2 with points pt 6 ps 1.6 lc rgb '#1f77b4' title 'h
 """)
 
 
+def jam_plot(runs, data, png):
+    dat = os.path.join(data, "jam.dat")
+    rows = runs.get(("jam", "exact"), []) or runs.get(("jam", "hull"), [])
+    if not rows:
+        return
+    mu, lr = rows[0]["friction"], rows[0]["separation_mm"] / (rows[0]["d_mm"] / 2)
+    x1, m1, x3, m3 = 1 / mu, 1, -1 / mu, -1 - lr / mu
+    with open(dat, "w") as out:
+        out.write("# the jamming boundary\n")
+        for x, m in [(-6, m3 + lr * (-6 - x3)), (x3, m3), (x1, m1), (6, m1)]:
+            out.write(f"{x:.4f} {m:.4f}\n")
+        out.write("\n\n")
+        for backend in BACKENDS:
+            out.write(f"# {backend}: x m outcome (0 slid in, 1 jammed, 2 left)\n")
+            for r in runs.get(("jam", backend), []):
+                code = {"inserted": 0, "stuck": 1}.get(r["outcome"], 2)
+                dx = -0.08 if backend == "hull" else 0.08
+                out.write(f"{r['fx_over_fz'] + dx:.4f} {r['m_over_rfz']:.4f} {code}\n")
+            out.write("\n\n")
+    gnuplot(f"""set terminal pngcairo size 900,600 font 'DejaVu Sans,10'
+set output '{png}'
+set title 'Jamming in two-point contact (theta = 0.05, l = {rows[0]["separation_mm"]:.2f} mm, mu = {mu:g}): theory jams below the line'
+set xlabel 'F_x / F_z'
+set ylabel 'M / (r F_z)'
+set grid
+set key outside right
+set xrange [-2:5]
+set yrange [-4:2.5]
+plot '{dat}' index 0 using 1:2 with lines lw 2 lc rgb '#d62728' title 'jamming boundary', \\
+     '' index 1 using 1:($3 == 1 ? $2 : 1/0) with points pt 7 ps 1.4 lc rgb '#1f77b4' title 'hull: jammed', \\
+     '' index 1 using 1:($3 == 0 ? $2 : 1/0) with points pt 6 ps 1.4 lc rgb '#1f77b4' title 'hull: slid in', \\
+     '' index 1 using 1:($3 == 2 ? $2 : 1/0) with points pt 3 ps 1.4 lc rgb '#1f77b4' title 'hull: left two-point', \\
+     '' index 2 using 1:($3 == 1 ? $2 : 1/0) with points pt 5 ps 1.2 lc rgb '#2ca02c' title 'exact: jammed', \\
+     '' index 2 using 1:($3 == 0 ? $2 : 1/0) with points pt 4 ps 1.2 lc rgb '#2ca02c' title 'exact: slid in', \\
+     '' index 2 using 1:($3 == 2 ? $2 : 1/0) with points pt 2 ps 1.2 lc rgb '#2ca02c' title 'exact: left two-point'
+""")
+
+
 def rerun_quick(args):
     """Runs each sweep's quick subset afresh; its records must be the committed ones (deterministic)."""
     committed = load(args.data)
@@ -330,6 +391,7 @@ def main():
     chamfer_plot(runs, args.data, os.path.join(figures, "fidelity-chamfer.png"))
     two_point_plot(runs, args.data, os.path.join(figures, "fidelity-two-point.png"))
     wedge_plot(runs, args.data, os.path.join(figures, "fidelity-wedge.png"))
+    jam_plot(runs, args.data, os.path.join(figures, "fidelity-jam.png"))
     print(f"report: {page_path}; figures: {figures}/fidelity-*.png", flush=True)
     return 0
 

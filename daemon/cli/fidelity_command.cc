@@ -20,7 +20,8 @@ const char* kFidelityUsage =
     "  round peg on a compliant support in a bare Bullet world, one JSON record per point, each with the theory's\n"
     "  prediction beside what the simulation did. Deterministic: the same command writes the same records.\n"
     "  --sweep NAME    chamfer (crossing against the lateral error), two-point (the depth where two-point contact\n"
-    "                  begins, against the tilt) or wedge (wedging against the tilt, clearance and friction)\n"
+    "                  begins, against the tilt), wedge (wedging against the tilt, clearance and friction) or jam\n"
+    "                  (a constant wrench on a peg in two-point contact against the jamming boundary)\n"
     "  --contact NAME  the block's collision model: hull, exact or both                  [both]\n"
     "  --quick         the quick subset only (the tests' points, far from the boundary)\n"
     "  --step MS       the physics step in ms, at most 2                                 [0.25]\n"
@@ -54,14 +55,22 @@ std::string record(const SweepPoint& p, sim::ContactBackend backend, const RigRe
       to_string(p.sweep), p.series.c_str(), sim::to_string(backend), d * 1e3, D * 1e3,
       sim::fidelity::clearance_ratio(d, D), p.rig.hole_chamfer * 1e3, p.rig.peg_tip_chamfer * 1e3, p.rig.friction,
       p.rig.compliance_centre * 1e3, p.start.lateral * 1e3, p.start.tilt, p.ratio,
-      p.sweep == sim::fidelity::Sweep::wedge ? p.bound : p.bound * 1e3, p.separation * 1e3,
+      p.sweep == sim::fidelity::Sweep::wedge || p.sweep == sim::fidelity::Sweep::jam ? p.bound : p.bound * 1e3, p.separation * 1e3,
       p.predicted ? "true" : "false", seen ? "true" : "false", seen == p.predicted ? "true" : "false",
       p.quick ? "true" : "false", p.rig.physics_step * 1e3, p.rig.split_impulse ? "true" : "false", to_string(r.outcome), r.final_depth * 1e3, r.max_depth * 1e3, r.final_tilt,
       r.final_force, r.peak_force, r.two_point ? "true" : "false", r.two_point_depth * 1e3, r.two_point_tilt,
       r.two_point_separation * 1e3, r.two_point_force, at_tilt(r, sim::fidelity::two_point_separation(d, D, r.two_point_tilt)),
       at_tilt(r, sim::fidelity::two_point_tip_depth(d, D, p.rig.hole_chamfer, p.rig.peg_tip_chamfer, r.two_point_tilt)),
       r.deepest_penetration * 1e6, r.time);
-  return text;
+  std::string out = text;
+  if (p.sweep == sim::fidelity::Sweep::jam) {  // the applied wrench, normalised, and the boundary at its F_x / F_z
+    char more[256];
+    std::snprintf(more, sizeof more, ", \"fx_over_fz\": %.6g, \"m_over_rfz\": %.6g, \"moved_mm\": %.6g}", p.fx_over_fz,
+                  p.m_over_rfz, (r.final_depth - r.start_depth) * 1e3);
+    out.pop_back();
+    out += more;
+  }
+  return out;
 }
 
 }  // namespace
@@ -109,9 +118,9 @@ int run_fidelity(const std::vector<std::string>& args) {
       }
     }
     sim::fidelity::Sweep probe;
-    if (sweep_name.empty()) throw std::invalid_argument("--sweep is required: chamfer, two-point or wedge");
+    if (sweep_name.empty()) throw std::invalid_argument("--sweep is required: chamfer, two-point, wedge or jam");
     if (!sim::fidelity::parse_sweep(sweep_name, &probe))
-      throw std::invalid_argument("--sweep: expected chamfer, two-point or wedge, got '" + sweep_name + "'");
+      throw std::invalid_argument("--sweep: expected chamfer, two-point, wedge or jam, got '" + sweep_name + "'");
   } catch (const std::invalid_argument& e) {
     return usage_error("fidelity", e.what());
   }

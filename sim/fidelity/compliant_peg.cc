@@ -52,6 +52,7 @@ const char* to_string(RigOutcome outcome) {
     case RigOutcome::inserted: return "inserted";
     case RigOutcome::stuck: return "stuck";
     case RigOutcome::timeout: return "timeout";
+    case RigOutcome::left: return "left";
   }
   return "?";
 }
@@ -154,8 +155,17 @@ RigResult run_descent(const RigSettings& s, const RigStart& start) {
     const Eigen::Vector3d m_S = s.stiffness.tail<3>().cwiseProduct(r_S) + damping.tail<3>().cwiseProduct(dr_S);
     const Eigen::Vector3d f_K = R_KS * f_S;
     push = s.stiffness[2] * e_S.z();  // along the axis, into the hole (P's +z); the spring's, without its damping
-    peg_body.applyCentralForce(to_bt(f_K));
-    peg_body.applyTorque(to_bt(R_KS * m_S + (X_KC.translation() - X_KB.translation()).cross(f_K)));
+    if (s.wrench_mode) {
+      const Eigen::Vector3d f(s.wrench_fx, 0, -s.wrench_fz);
+      // At the axis point level with the tip's chamfer foot (where the wall contact is): docs/fidelity.md.
+      const Eigen::Vector3d at_K = X_KB * X_BP * Eigen::Vector3d(0, 0, -s.peg_tip_chamfer);
+      peg_body.applyCentralForce(to_bt(f));
+      peg_body.applyTorque(to_bt(Eigen::Vector3d(0, s.wrench_m, 0) + (at_K - X_KB.translation()).cross(f)));
+      push = s.wrench_fz;
+    } else {
+      peg_body.applyCentralForce(to_bt(f_K));
+      peg_body.applyTorque(to_bt(R_KS * m_S + (X_KC.translation() - X_KB.translation()).cross(f_K)));
+    }
 
     world.stepSimulation(dt, 0, dt);
     ++r.steps;
@@ -205,11 +215,24 @@ RigResult run_descent(const RigSettings& s, const RigStart& start) {
     } else {
       two_point_steps = 0;
     }
+    if (step == 0) r.start_depth = depth;
     r.final_depth = depth;
     r.final_tilt = tilt;
     r.final_force = push;
     r.peak_force = std::max(r.peak_force, push);
     r.time = static_cast<double>(step + 1) * dt;
+    if (s.wrench_mode) {
+      const double moved = depth - r.start_depth;
+      if (moved >= 0.5e-3) {
+        r.outcome = RigOutcome::inserted;
+        break;
+      }
+      if (r.time >= s.wrench_time - 0.5 * dt) {
+        r.outcome = plus && minus ? RigOutcome::stuck : RigOutcome::left;
+        break;
+      }
+      continue;
+    }
     if (depth >= stop_depth ||
         (s.stop_past_two_point > 0 && r.two_point && depth >= r.two_point_depth + s.stop_past_two_point)) {
       r.outcome = RigOutcome::inserted;

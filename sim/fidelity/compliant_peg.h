@@ -41,6 +41,16 @@ struct RigSettings {
   double stop_depth = 0;
   /// m: ... or once the tip is this far past where two-point contact began; 0: not.
   double stop_past_two_point = 0;
+  /// Force control instead of the support (the jamming sweep): a constant wrench at the axis point level with the
+  /// tip's chamfer foot, in K's
+  /// x-z plane, for wrench_time; the run then ends as inserted (the tip went 0.5 mm deeper: it slid in), stuck
+  /// (jammed: less, both sides still touching; RigResult's depths show any creep) or left (it turned or backed out of
+  /// two-point contact).
+  bool wrench_mode = false;
+  double wrench_fx = 0;  ///< N along K's x
+  double wrench_fz = 0;  ///< N into the hole (down K's z)
+  double wrench_m = 0;   ///< N·m about K's y at the tip: positive turns the tip-leading-to-+x peg upright
+  double wrench_time = 0.05;  ///< s
 };
 
 /// Where the support holds the peg at the start: the tip face's centre at (lateral, 0, height) in K, the peg's axis
@@ -55,6 +65,7 @@ enum class RigOutcome {
   inserted,  ///< the tip reached stop_depth (by default within 0.5 mm of the bottom) or went stop_past_two_point on
   stuck,     ///< the support reached max_force first
   timeout,   ///< neither within max_time
+  left,      ///< force control: it left two-point contact without sliding in
 };
 const char* to_string(RigOutcome outcome);
 
@@ -68,6 +79,7 @@ struct RigResult {
   double peak_force = 0;         ///< N, its largest
   double deepest_penetration = 0;
   double time = 0;               ///< s simulated
+  double start_depth = 0;        ///< of the tip, after the first step
   std::int64_t steps = 0;
   // The one-point / two-point transition: the first step, held for 20 steps, with lateral contacts (normal within
   // 60° of horizontal) on both sides of the hole's axis (x > 0 and x < 0 in K).

@@ -79,6 +79,38 @@ SweepPoint tilted(Sweep sweep, double clearance, double friction, double tilt) {
   return p;
 }
 
+// The jamming sweep: the peg placed in two-point contact at tilt θ (the tip's chamfer foot on the +x wall, its -x
+// side on the lower chamfer rim), then pushed with F_z = 5 N and a grid of F_x / F_z and M / (r F_z) for 50 ms.
+void jam_points(std::vector<SweepPoint>* out) {
+  const double clearance = 0.25e-3, friction = 0.3, tilt = 0.05, push = 5;
+  for (const double x : {-1.0, 0.0, 1.0, 2.5, 4.0}) {
+    for (const double m : {-3.0, -2.0, -1.0, 0.0, 1.5}) {
+      SweepPoint p;
+      p.sweep = Sweep::jam;
+      p.rig.clearance = clearance;
+      p.rig.friction = friction;
+      p.rig.margin = std::min(1e-5, clearance / 10);
+      p.rig.wrench_mode = true;
+      p.series = series_name(clearance, p.rig.hole_chamfer, friction);
+      const double d = p.rig.peg_diameter, D = d + 2 * clearance, r = d / 2;
+      p.start.tilt = tilt;
+      p.start.lateral = D / 2 - r * std::cos(tilt) + p.rig.peg_tip_chamfer * std::sin(tilt);
+      p.start.height = -two_point_tip_depth(d, D, p.rig.hole_chamfer, p.rig.peg_tip_chamfer, tilt);
+      p.rig.wrench_fz = push;
+      p.rig.wrench_fx = x * push;
+      p.rig.wrench_m = m * r * push;
+      p.fx_over_fz = x;
+      p.m_over_rfz = m;
+      p.separation = two_point_separation(d, D, tilt);
+      p.bound = jam_boundary(x, p.separation, d, friction);
+      p.ratio = m - p.bound;  // below zero: jams
+      p.predicted = m < p.bound;
+      p.quick = (x == 0 && (m == -3 || m == 0));
+      out->push_back(p);
+    }
+  }
+}
+
 }  // namespace
 
 const char* to_string(Sweep sweep) {
@@ -86,12 +118,13 @@ const char* to_string(Sweep sweep) {
     case Sweep::chamfer: return "chamfer";
     case Sweep::two_point: return "two-point";
     case Sweep::wedge: return "wedge";
+    case Sweep::jam: return "jam";
   }
   return "?";
 }
 
 bool parse_sweep(const std::string& name, Sweep* sweep) {
-  for (const Sweep s : {Sweep::chamfer, Sweep::two_point, Sweep::wedge}) {
+  for (const Sweep s : {Sweep::chamfer, Sweep::two_point, Sweep::wedge, Sweep::jam}) {
     if (name == to_string(s)) {
       *sweep = s;
       return true;
@@ -114,6 +147,8 @@ std::vector<SweepPoint> sweep_points(Sweep sweep, bool quick_only) {
       points.back().quick = tilt == 0.05;
     }
     for (const double tilt : {0.012, 0.016, 0.02, 0.03, 0.045, 0.07}) points.push_back(tilted(sweep, 0.10e-3, 0.1, tilt));
+  } else if (sweep == Sweep::jam) {
+    jam_points(&points);
   } else {
     // Two clearance ratios, two frictions each, the tilt across the wedging bound θ_w (kept below acos(d / D),
     // where the two-point separation is least).
@@ -138,6 +173,7 @@ bool observed(const SweepPoint& point, const RigResult& result) {
     case Sweep::chamfer: return result.outcome == RigOutcome::inserted;
     case Sweep::two_point: return result.two_point;
     case Sweep::wedge: return result.outcome == RigOutcome::stuck && result.two_point;
+    case Sweep::jam: return result.outcome == RigOutcome::stuck;
   }
   return false;
 }

@@ -16,6 +16,7 @@ enum class Sweep {
   chamfer,    ///< an upright peg against its lateral error: crosses the chamfer iff |ε| < Δ + w + w_p
   two_point,  ///< a tilted peg on a compliance centre at its tip: the depth where two-point contact begins
   wedge,      ///< the same at higher friction: wedges iff the two-point separation l <= μ d
+  jam,        ///< a constant wrench on a peg placed in two-point contact: jams iff it lies below the jamming boundary
 };
 const char* to_string(Sweep sweep);
 /// "chamfer", "two-point" or "wedge"; false for anything else.
@@ -32,6 +33,7 @@ struct SweepPoint {
   double separation = 0; ///< two-point, wedge: l at the start's tilt (m)
   bool predicted = false;  ///< chamfer: crosses; wedge: may wedge (l <= μ d, two-point before the bottom)
   bool quick = false;      ///< in the quick subset (CI): far from the boundary
+  double fx_over_fz = 0, m_over_rfz = 0;  ///< jam: the applied wrench, normalised (whitney.h, jam_boundary)
 };
 
 /// The sweep's points, in order; with quick_only the quick subset alone.

@@ -47,4 +47,18 @@ inline double wedging_tilt(double d, double D, double friction) {
   return 0.5 * (lo + hi);
 }
 
+/// Jamming in two-point contact (small angles; docs/fidelity.md): with the applied wrench at the axis point level with
+/// the tip's chamfer foot, normalised as x = F_x / F_z and m = M / (r F_z) (M positive turning the peg upright), a
+/// static balance exists (the peg jams) iff m < jam_boundary(x): the boundary runs from (−1/μ, −1 − l/(μ r)) to
+/// (1/μ, 1), horizontally on to the right of it, and with slope l / r to the left. With l <= μ d every wrench can be
+/// held (wedging): +infinity.
+inline double jam_boundary(double x, double separation, double d, double friction) {
+  if (separation <= friction * d) return HUGE_VAL;
+  const double r = d / 2, lr = separation / r;
+  const double x1 = 1 / friction, m1 = 1, x3 = -1 / friction, m3 = -1 - lr / friction;
+  if (x >= x1) return m1;
+  if (x <= x3) return m3 + lr * (x - x3);
+  return m3 + (m1 - m3) * (x - x3) / (x1 - x3);
+}
+
 }  // namespace armmon::sim::fidelity

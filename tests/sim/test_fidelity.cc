@@ -88,3 +88,17 @@ TEST_CASE("fidelity: no wedging below the bound, and a rigid contact never wedge
     }
   }
 }
+
+TEST_CASE("fidelity: in two-point contact a wrench below the jamming boundary jams, one above slides in, both backends",
+          "[quick]") {
+  for (const ContactBackend backend : {ContactBackend::hull, ContactBackend::exact}) {
+    for (SweepPoint p : sweep_points(Sweep::jam, true)) {
+      p.rig.contact = backend;
+      const RigResult r = run_descent(p.rig, p.start);
+      INFO(to_string(backend) << " F_x/F_z " << p.fx_over_fz << ", M/(r F_z) " << p.m_over_rfz << " against the boundary "
+                              << p.bound << ": " << to_string(r.outcome) << ", moved "
+                              << (r.final_depth - r.start_depth) * 1e3 << " mm");
+      CHECK(r.outcome == (p.predicted ? RigOutcome::stuck : RigOutcome::inserted));
+    }
+  }
+}
