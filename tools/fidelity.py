@@ -337,8 +337,8 @@ def rerun_quick(args):
             raise SystemExit(f"FAIL: armmon fidelity --sweep {sweep} --quick exited {proc.returncode}")
         for fresh in (json.loads(l) for l in proc.stdout.splitlines() if l.strip()):
             key = (fresh["sweep"], fresh["contact"])
-            same = [r for r in committed.get(key, []) if r["series"] == fresh["series"]
-                    and r["lateral_mm"] == fresh["lateral_mm"] and r["tilt_rad"] == fresh["tilt_rad"]]
+            inputs = ("series", "lateral_mm", "tilt_rad", "fx_over_fz", "m_over_rfz")  # what sets a point up
+            same = [r for r in committed.get(key, []) if all(r.get(k) == fresh.get(k) for k in inputs)]
             if len(same) != 1:
                 print(f"FAIL: {key} {fresh['series']}: no committed record for the quick point")
                 problems += 1
