@@ -380,6 +380,19 @@ void Cell::update_contact() {
         contact_.deepest_penetration = penetration;
         contact_.deepest_normal_W = normal_on_peg;
       }
+      // Keep the deepest kMaxPoints: append while there is room, else replace the shallowest if this is deeper.
+      auto& kept = contact_.points;
+      std::size_t slot = static_cast<std::size_t>(contact_.stored);
+      if (slot < kept.size()) {
+        ++contact_.stored;
+      } else {
+        slot = 0;
+        for (std::size_t k = 1; k < kept.size(); ++k) {
+          if (kept[k].penetration < kept[slot].penetration) slot = k;
+        }
+        if (kept[slot].penetration >= penetration) slot = kept.size();
+      }
+      if (slot < kept.size()) kept[slot] = ContactPoint{at, normal_on_peg, penetration};
     }
   }
   const Eigen::Matrix3d R_TW = X_WT.rotation().transpose();

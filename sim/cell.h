@@ -4,6 +4,8 @@
 // no globals: cells may live side by side (process-wide Bullet settings are fixed once, see cell.cc).
 #pragma once
 
+#include <array>
+
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -103,8 +105,19 @@ struct WorldDraw {
   double sensor_rate_error = 0;  ///< the sensor clock's (dimensionless)
 };
 
+/// One contact point between the peg and the block (ground truth).
+struct ContactPoint {
+  Eigen::Vector3d p_W = Eigen::Vector3d::Zero();       ///< m: the point on the peg, in W
+  Eigen::Vector3d normal_W = Eigen::Vector3d::Zero();  ///< unit, pushing the peg out of the block
+  double penetration = 0;                              ///< m, >= 0
+};
+
 struct ContactSummary {
+  /// The points kept (for the view): the deepest kMaxPoints of the step's, in the manifolds' order.
+  static constexpr int kMaxPoints = 16;
   int count = 0;                                       ///< contact points with penetration or touching
+  int stored = 0;                                      ///< of them in `points`: min(count, kMaxPoints)
+  std::array<ContactPoint, kMaxPoints> points{};
   double deepest_penetration = 0;                      ///< m, >= 0
   Eigen::Vector3d deepest_normal_W = Eigen::Vector3d::Zero();  ///< unit, pushing the peg out of the block
   Vector6 wrench_T = Vector6::Zero();  ///< N, N·m: the block's contact wrench on the peg, at T, in T

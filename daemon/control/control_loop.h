@@ -17,6 +17,7 @@
 #include "daemon/control/realtime.h"
 #include "daemon/control/robot_settings.h"
 #include "daemon/control/step_observer.h"
+#include "daemon/control/strategy_stage.h"
 #include "daemon/control/timing.h"
 #include "daemon/control/trace.h"
 #include "daemon/control/val_controller.h"
@@ -34,6 +35,7 @@ struct World {
   sim::Cell cell;
   ValController controller;
   std::unique_ptr<TraceWriter> trace;  ///< set while a trace is being written
+  StrategyStage stage;                 ///< what the strategy says it is doing (set-stage!)
 };
 
 class ControlLoop {

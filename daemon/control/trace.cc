@@ -137,6 +137,12 @@ void TraceWriter::end_command(const Completion& completion) {
   std::fprintf(file_, "# end %.6f %s axis=%d\n", completion.end_time, to_string(completion.outcome), completion.axis);
 }
 
+void TraceWriter::stage(double time, std::string_view name) {
+  flush();
+  std::fprintf(file_, "# stage t=%.6f %.*s\n", time, name.empty() ? 1 : static_cast<int>(name.size()),
+               name.empty() ? "-" : name.data());
+}
+
 void TraceWriter::flush() {
   for (const TraceRecord& r : buffer_) {
     const Vector6 f = to_paper_wrench(r.sample_C), m = to_paper_offset(r.moved_C), x = to_paper_offset(r.tool_W),

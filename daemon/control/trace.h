@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "daemon/control/completion.h"
@@ -42,6 +43,8 @@ class TraceWriter {
   void start_command(const sim::Cell& cell, const Motion& motion);
   /// Marks a command's end as a comment line, so plots can show it.
   void end_command(const Completion& completion);
+  /// Marks a strategy's stage as a `# stage t=T NAME` comment line (`-`: none), so replays can show it.
+  void stage(double time, std::string_view name);
   void flush();
   const std::string& path() const { return path_; }
 

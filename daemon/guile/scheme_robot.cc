@@ -7,6 +7,7 @@
 #include <cmath>
 #include <chrono>
 #include <cstdio>
+#include <string>
 #include <type_traits>
 
 #include "daemon/control/arm_monitor.h"
@@ -287,6 +288,33 @@ ARMMON_DEFINE(scm_armmon_dwell, "dwell", kCell | kControl | kMotion, 1, 0, 0, (S
   const double s = number_arg(seconds, 1, "time in s");
   if (s < 0) throw SchemeError("wrong-type-arg", "argument 1 (time in s): must not be negative");
   return run_motion([s](World&) { return std::make_unique<Dwell>(s); });
+}
+
+ARMMON_DEFINE(scm_armmon_set_stage_x, "set-stage!", kCell | kControl | kSandbox, 1, 0, 0, (SCM stage), "NAME",
+              "says which stage of its strategy the program is in (a symbol or string: approach, orient-1, "
+              "insert, search...; up to 31 letters, digits and - _ . /), or #f for none: the view's status line "
+              "shows it beside the running command, and a trace records it as a `# stage` line. It changes "
+              "nothing in the cell. Returns the previous stage (a symbol), or #f.") {
+  std::string name;
+  if (scm_is_symbol(stage)) {
+    name = string_arg(scm_symbol_to_string(stage), 1, "stage name");
+  } else if (scm_is_string(stage)) {
+    name = string_arg(stage, 1, "stage name");
+  } else if (!scm_is_false(stage)) {
+    throw SchemeError("wrong-type-arg", "argument 1 (stage name): expected a symbol, a string or #f");
+  }
+  if (!name.empty()) {
+    if (const char* why = stage_name_error(name); *why) {
+      throw SchemeError("out-of-range", std::string("argument 1 (stage name): ") + why);
+    }
+  }
+  const std::string previous = on_control_thread([name](World& w) {
+    std::string before(w.stage.view());
+    w.stage.set(name);
+    if (w.trace) w.trace->stage(w.cell.time(), w.stage.view());
+    return before;
+  });
+  return previous.empty() ? SCM_BOOL_F : scm_from_utf8_symbol(previous.c_str());
 }
 
 ARMMON_DEFINE(scm_armmon_set_sensor_frame_x, "set-sensor-frame!", kCell | kControl | kSandbox, 1, 0, 0,

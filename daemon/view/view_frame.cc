@@ -44,6 +44,7 @@ std::string frame_json(const ViewSample& s, const CommandInfo& info, bool truth)
   put(out, "moved", s.moved_C);
   put(out, "command", info.command);
   put(out, "stage", info.stage);
+  put(out, "strategy", info.strategy);
   put(out, "reason", info.reason);
   put(out, "detail", info.detail);
   if (truth) {
@@ -52,6 +53,14 @@ std::string frame_json(const ViewSample& s, const CommandInfo& info, bool truth)
     put(out, "contacts", s.contacts);
     put(out, "normal", s.normal_W);
     put(out, "penetration", s.penetration);
+    // The contact points, each [x y z nx ny nz] (mm in W, unit normal pushing the peg out).
+    out += ",\"points\":[";
+    const auto n = static_cast<std::size_t>(s.points);
+    for (std::size_t k = 0; k < n && 6 * k + 6 <= s.point_W.size(); ++k) {
+      if (k) out += ',';
+      put_numbers(out, s.point_W.data() + 6 * k, 6);
+    }
+    out += ']';
   }
   out += '}';
   return out;

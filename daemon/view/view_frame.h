@@ -14,6 +14,7 @@ namespace armmon::daemon::view {
 struct CommandInfo {
   std::string command;  ///< the running motion's describe() ("mcomply gain=#(...) threshold=#(...) ..."), or ""
   std::string stage;    ///< its name (mcomply, moves, guarded-move, ...) or "idle"
+  std::string strategy; ///< the strategy's stage (set-stage!: approach, orient-1, ...), or ""
   std::string reason;   ///< the last completion's outcome ("force", "reached", "protective-stop", ...), or ""
   std::string detail;   ///< and its sentence, if any
 };

@@ -47,6 +47,15 @@ void sample_world(const World& world, ViewSample& s) noexcept {
   s.contacts = contact.count;
   for (int i = 0; i < 3; ++i) s.normal_W[static_cast<std::size_t>(i)] = contact.deepest_normal_W[i];
   s.penetration = to_mm(contact.deepest_penetration);
+  static_assert(std::tuple_size_v<decltype(s.point_W)> == 6 * sim::ContactSummary::kMaxPoints);
+  s.points = contact.stored;
+  for (std::size_t k = 0; k < static_cast<std::size_t>(contact.stored); ++k) {
+    const sim::ContactPoint& p = contact.points[k];
+    for (std::size_t i = 0; i < 3; ++i) {
+      s.point_W[6 * k + i] = to_mm(p.p_W[static_cast<Eigen::Index>(i)]);
+      s.point_W[6 * k + 3 + i] = p.normal_W[static_cast<Eigen::Index>(i)];
+    }
+  }
 }
 
 void ViewObserver::after_step(const World& world, const std::chrono::steady_clock::time_point* due) noexcept {
@@ -55,9 +64,10 @@ void ViewObserver::after_step(const World& world, const std::chrono::steady_cloc
   sample_world(world, s);
   const void* motion = world.controller.motion();
   const double end = world.controller.last_completion().end_time;
-  if (motion != last_motion_ || end != last_completion_end_) {
+  if (motion != last_motion_ || end != last_completion_end_ || world.stage.changes != last_stage_changes_) {
     last_motion_ = motion;
     last_completion_end_ = end;
+    last_stage_changes_ = world.stage.changes;
     generation_ += 1;
   }
   s.command_generation = generation_;

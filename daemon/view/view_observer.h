@@ -31,8 +31,11 @@ struct ViewSample {
   double contacts = 0;
   std::array<double, 3> normal_W{};    ///< the deepest contact's normal, pushing the peg out
   double penetration = 0;              ///< mm
-  /// Counts changes of the running motion or of the last completion: when it moves, the io side asks the
-  /// control loop (a posted task, off the cycle) for the command's text and the completion's reason.
+  double points = 0;                   ///< contact points kept below (at most sim::ContactSummary::kMaxPoints)
+  /// Per point: its position in W (mm) and its normal (unit, pushing the peg out), the deepest first found.
+  std::array<double, 6 * 16> point_W{};
+  /// Counts changes of the running motion, of the last completion or of the strategy's stage: when it moves, the io side asks the
+  /// control loop (a posted task, off the cycle) for the command's text, the stage and the completion's reason.
   double command_generation = 0;
 };
 
@@ -52,6 +55,7 @@ class ViewObserver final : public StepObserver {
   // Control thread only.
   const void* last_motion_ = nullptr;
   double last_completion_end_ = -1;
+  std::uint64_t last_stage_changes_ = 0;
   double generation_ = 0;
 };
 

@@ -296,6 +296,7 @@ std::shared_ptr<const std::string> ViewServer::Impl::make_frame() {
       } else {
         i.stage = "idle";
       }
+      i.strategy = std::string(w.stage.view());
       const Completion& c = w.controller.last_completion();
       if (c.end_time > 0) {
         i.reason = to_string(c.outcome);

@@ -35,6 +35,11 @@ struct Command {
   std::string text, reason;
 };
 
+struct Stage {  // a `# stage t=T NAME` line: the strategy's stage from T on ("" for `-`: none)
+  double t = 0;
+  std::string name;
+};
+
 class Reader {
  public:
   explicit Reader(const std::string& path) : path_(path) {}
@@ -57,7 +62,7 @@ class Reader {
     return it->second;
   }
 
-  void read(std::vector<double>& rows, std::vector<Command>& commands) {
+  void read(std::vector<double>& rows, std::vector<Command>& commands, std::vector<Stage>& stages) {
     std::ifstream in(path_);
     if (!in) fail(std::string("cannot open it: ") + std::strerror(errno));
     std::string line;
@@ -77,6 +82,13 @@ class Reader {
           c.t = std::strtod(line.c_str() + 12, &end);
           c.text = trim(end);
           commands.push_back(c);
+        } else if (line.rfind("# stage t=", 0) == 0) {
+          Stage st;
+          char* end = nullptr;
+          st.t = std::strtod(line.c_str() + 10, &end);
+          st.name = trim(end);
+          if (st.name == "-") st.name.clear();
+          stages.push_back(st);
         } else if (line.rfind("# end ", 0) == 0) {
           std::istringstream words(line.substr(6));
           double t = 0;
@@ -146,7 +158,8 @@ std::string replay_json(const std::string& path, std::size_t max_rows) {
   Reader reader(path);
   std::vector<double> rows;
   std::vector<Command> commands;
-  reader.read(rows, commands);
+  std::vector<Stage> stages;
+  reader.read(rows, commands, stages);
 
   SceneGeometry g;
   g.mode = "replay";
@@ -246,6 +259,15 @@ std::string replay_json(const std::string& path, std::size_t max_rows) {
     put_string(out, commands[i].text);
     out += ",\"reason\":";
     put_string(out, commands[i].reason);
+    out += '}';
+  }
+  out += "],\"stages\":[";
+  for (std::size_t i = 0; i < stages.size(); ++i) {
+    if (i) out += ',';
+    out += "{\"t\":";
+    put_number(out, stages[i].t);
+    out += ",\"name\":";
+    put_string(out, stages[i].name);
     out += '}';
   }
   out += "]}";

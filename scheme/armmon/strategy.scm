@@ -12,7 +12,9 @@
 ;;;                                                                     -> each stage alone, returning what it saw
 ;;;   strategy-stages                                                   -> the four stages, in order
 ;;; A stage's name is its procedure's: the `stage` of its result, its key in a trial's output line
-;;; (scheme/examples/oriented-insert.scm) and in the campaigns' report (tools/campaigns.py reads the list).
+;;; (scheme/examples/oriented-insert.scm) and in the campaigns' report (tools/campaigns.py reads the list). Each
+;;; stage, the search and the back-off say so with `set-stage!` as they begin (the view's status line, a trace's
+;;; `# stage` lines); oriented-insert sets it back to #f when the trial ends.
 ;;;
 ;;; Frames (docs/frames.md): H is the hole estimate, z into the hole; a tool pose equal to H is vertical over the
 ;;; estimate, and a point (x, y) of the peg's section (tool x, y) sits over the hole point (x, y) in H.
@@ -387,6 +389,7 @@ point is dip + chamfer + 3 mm below the top face."
   "Approach: orient the peg to the hole estimate HOLE, shift it so the target point is surely over the hole,
 tilt it so the target point leads, and come down in a guarded move until contact. Self-check: the target point
 ends below the top face by the chamfer or more (approach-check). Returns what it saw."
+  (set-stage! 'approach)
   (set-speed! 50)
   (let ((moves (transfer plan hole)))
     (move-straight (pose* hole (approach-pose-in-h plan 10)))
@@ -408,6 +411,7 @@ ends below the top face by the chamfer or more (approach-check). Returns what it
 in yaw about the target point so that the contact torques turn the peg into the hole's orientation. Ends when
 the corner pushes back. Self-check: that push-back (a force stop along the travel) with the target point still
 below the chamfer."
+  (set-stage! 'orient-1)
   (let* ((g (plan-ref plan 'gain-lateral)) (gz (plan-ref plan 'gain-z)) (gy (plan-ref plan 'gain-yaw))
          (gp (plan-ref plan 'gain-push)) (press (plan-ref plan 'press))
          (c (mcomply (vector gp g gz 0 0 gy)
@@ -427,6 +431,7 @@ below the chamfer."
   "Orientation, part 2: rotate about the line through the target point perpendicular to the direction of
 travel, back to vertical, keeping a constant force into the corner and into the hole. Self-check: the rotation
 done, the tool upright (within upright-tilt) and its tip down off the top face (orient-depth)."
+  (set-stage! 'orient-2)
   (let* ((g (plan-ref plan 'gain-lateral)) (gz (plan-ref plan 'gain-z)) (gy (plan-ref plan 'gain-yaw))
          (press (plan-ref plan 'press)) (tilt (plan-ref plan 'tilt))
          (c (mcomply (vector g g gz 0 0 gy)
@@ -473,6 +478,7 @@ A stop short of the bottom (the arm's own depth in the estimate) is a jam on a y
 compliant in yaw (`unjam`), and go on down, at most `unjam-tries` times. Self-check: the bottom pushed back (a
 force stop along z), the arm's depth is the hole's nominal depth (within seated-depth) and the tool is upright
 (seated-tilt)."
+  (set-stage! 'insert)
   (let* ((g (plan-ref plan 'gain-lateral)) (gt (plan-ref plan 'gain-tilt)) (gy (plan-ref plan 'gain-yaw))
          (v (plan-ref plan 'v-insert)) (depth (plan-ref plan 'hole-depth))
          (down (lambda ()
@@ -501,6 +507,7 @@ force stop along z), the arm's depth is the hole's nominal depth (within seated-
 (define (back-off plan hole)
   "After a failed self-check: clear a latched protective stop (backing off along the force), then straight up
 along the hole's axis until the tip is 10 mm above the top face. Returns the completions."
+  (set-stage! 'back-off)
   (let* ((cleared (clear-protective-stop! 5))
          (back (assq-ref cleared 'back-off)))
     (set-speed! 20)
@@ -539,6 +546,7 @@ from there and its self-check. Returns an alist: found (#t/#f), completions (eve
 visited), offset (#(x y): where the target point was found, from the spiral's centre, in H). STRICT (after a
 part 1 that found the target point on the chamfer): the landing never counts, and the hole is found only with
 the target point below the chamfer."
+  (set-stage! 'search)
   (let* ((gz (plan-ref plan 'gain-z)) (v (plan-ref plan 'search-speed)) (press (plan-ref plan 'search-press))
          (catch (plan-ref plan 'search-catch)) (drop (plan-ref plan 'search-drop))
          (lift (move-straight (pose* hole (approach-pose-in-h plan 1))))
@@ -636,6 +644,7 @@ time."
     (dwells . ()) ,@extra))
 
 (define (finish outcome failed stages start attempts searches retries)
+  (set-stage! #f)  ; the trial is over: the view's status line and the trace say so
   `((outcome . ,outcome) (failed-stage . ,failed) (time . ,(- (sim-time) start))
     (peak-force . ,(apply max 0 (map (lambda (s) (assq-ref s 'peak-force)) stages)))
     (attempts . ,attempts) (searches . ,(reverse searches)) (retries . ,(reverse retries))

@@ -207,6 +207,18 @@ function buildScene(s) {
     overlay(a);
     root.add(a);
   }
+  // The contact points (truth, live only: a trace keeps only the deepest normal): a dot and a short normal each.
+  world.points = [];
+  const dotMat = material(0x60ff60);
+  for (let k = 0; k < 16; k++) {
+    const dot = new THREE.Mesh(new THREE.SphereBufferGeometry(1.2, 8, 6), dotMat);
+    const arrow = new THREE.ArrowHelper(new THREE.Vector3(0, 0, 1), new THREE.Vector3(), 12, 0x60ff60, 4, 2.5);
+    arrow.add(dot);  // the dot at the arrow's foot, the contact point
+    arrow.visible = false;
+    overlay(arrow);
+    root.add(arrow);
+    world.points.push(arrow);
+  }
   world.threshold = new THREE.Group();
   world.threshold.matrixAutoUpdate = false;
   world.threshold.visible = false;
@@ -245,16 +257,18 @@ function overlay(object) {
   });
 }
 
-// The active MCOMPLY's force threshold, in S: for each monitored force axis a square across it at +-threshold
-// (at the arrow's scale), where the force arrow's tip crossing it stops the motion.
+// The active MCOMPLY's thresholds, in S: for each monitored force axis a square across it at +-threshold (at the
+// force arrow's scale), where the force arrow's tip crossing it stops the motion; for each monitored torque axis
+// the same at the torque arrow's scale, smaller and violet.
 function buildThreshold(thr) {
   const g = world.threshold;
   while (g.children.length) g.remove(g.children[0]);
-  const half = 12;
-  for (let axis = 0; axis < 3; axis++) {
-    if (!(Math.abs(thr[axis]) > 0)) continue;
+  const counts = [0, 0];
+  for (let k = 0; k < 6; k++) {
+    if (!(Math.abs(thr[k]) > 0)) continue;
+    const torque = k >= 3, axis = k % 3, half = torque ? 8 : 12;
     for (const sign of [-1, 1]) {
-      const d = sign * Math.abs(thr[axis]) * FORCE_SCALE;
+      const d = sign * Math.abs(thr[k]) * (torque ? TORQUE_SCALE : FORCE_SCALE);
       const corners = [[-half, -half], [half, -half], [half, half], [-half, half]].map(([u, v]) => {
         const p = [0, 0, 0];
         p[axis] = d;
@@ -262,10 +276,13 @@ function buildThreshold(thr) {
         p[(axis + 2) % 3] = v;
         return new THREE.Vector3(p[0], p[1], p[2]);
       });
-      g.add(lineLoop(corners, 0xff9090, false));
+      g.add(lineLoop(corners, torque ? 0xd8a0ff : 0xff9090, false));
+      counts[torque ? 1 : 0]++;
     }
   }
   overlay(g);
+  data.forceThresholds = String(counts[0]);   // squares drawn, for the tests
+  data.torqueThresholds = String(counts[1]);
 }
 
 function thresholdOf(command) {
@@ -283,7 +300,7 @@ function setArrow(arrow, origin, v, scale) {
   return len;
 }
 
-// f: {t, q, X_WT, X_WS, wrench, moved, command, stage, reason, X_WT_peg?, depth?, contacts?, normal?}
+// f: {t, q, X_WT, X_WS, wrench, moved, command, stage, strategy, reason, X_WT_peg?, depth?, contacts?, normal?}
 function drawFrame(f) {
   const s = state.scene;
   placeArm(f.q);
@@ -305,13 +322,27 @@ function drawFrame(f) {
     world.threshold.visible = true;
   } else {
     world.threshold.visible = false;
+    data.forceThresholds = data.torqueThresholds = "0";
+    world.thresholdKey = null;
   }
   const XT = mat4(f.X_WT);
   const tipT = new THREE.Vector3().setFromMatrixPosition(XT);
   const RT = new THREE.Matrix4().extractRotation(XT);
   const moved = new THREE.Vector3(f.moved[0], f.moved[1], f.moved[2]).applyMatrix4(RT);
   setArrow(world.alter, tipT.clone().sub(moved), moved, 1);
-  if (f.normal && f.contacts > 0) {
+  // Every contact point the daemon sent (live, with truth); else the deepest one's normal at the tip.
+  const points = f.points || [];
+  world.points.forEach((arrow, k) => {
+    const p = points[k];
+    arrow.visible = !!p;
+    if (!p) return;
+    arrow.position.set(p[0], p[1], p[2]);
+    arrow.setDirection(new THREE.Vector3(p[3], p[4], p[5]).normalize());
+  });
+  data.contactPoints = String(points.length);
+  if (points.length) {
+    world.normal.visible = false;
+  } else if (f.normal && f.contacts > 0) {
     setArrow(world.normal, new THREE.Vector3().setFromMatrixPosition(mat4(f.X_WT_peg || f.X_WT)),
              new THREE.Vector3(f.normal[0], f.normal[1], f.normal[2]), 50);
   } else {
@@ -333,7 +364,7 @@ function fmt(v, n) {
 function status(f, depth) {
   const s = state.scene;
   const words = [s.mode === "replay" ? s.title : "live", "t=" + f.t.toFixed(3) + " s", "timing " + s.timing,
-                 "stage " + (f.stage || "-"),
+                 "stage " + (f.strategy ? f.strategy + " \u00b7 " : "") + (f.stage || "-"),
                  "f=(" + [0, 1, 2].map(i => fmt(f.wrench[i])).join(",") + ") N",
                  (f.depth !== undefined ? "depth " : "depth (arm) ") + fmt(depth, 2) + " mm"];
   if (f.reason) words.push("last: " + f.reason + (f.detail ? " (" + f.detail + ")" : ""));
@@ -341,6 +372,7 @@ function status(f, depth) {
   if (!s.truth) words.push("[no ground truth: --scoring yes shows it]");
   document.getElementById("status").textContent = words.join("  |  ");
   data.stage = f.stage || "";
+  data.strategy = f.strategy || "";
   data.reason = f.reason || "";
 }
 
@@ -467,10 +499,12 @@ function replayFrame(i) {
   const X = F.X_WT.slice(12 * i, 12 * i + 12);
   let cmd = null;
   for (const c of state.replay.commands) if (c.t <= F.t[i] + 1e-9) cmd = c;
+  let strategy = "";  // the strategy's stage: the last `# stage` line at or before this row
+  for (const st of state.replay.stages || []) if (st.t <= F.t[i] + 1e-9) strategy = st.name;
   const running = cmd && (cmd.end === null || cmd.end < 0 || F.t[i] < cmd.end - 1e-9);  // its last row shows the stop
   return { t: F.t[i], q: six("q"), X_WT: X, X_WS: X, wrench: six("wrench"), moved: six("moved"),
            depth: F.depth[i], contacts: F.contacts[i], normal: F.normal.slice(3 * i, 3 * i + 3),
-           command: running ? cmd.text : "", stage: running ? cmd.text.split(" ")[0] : "idle",
+           command: running ? cmd.text : "", stage: running ? cmd.text.split(" ")[0] : "idle", strategy: strategy,
            reason: cmd && !running ? cmd.reason : "" };
 }
 

@@ -7,6 +7,7 @@ frames, the others keep theirs), and through it all the daemon keeps serving bot
     test_view_socket.py ARMMON"""
 
 import json
+import math
 import os
 import re
 import socket
@@ -40,6 +41,20 @@ def frames(ws, n):
     return out
 
 
+def messages_until(ws, predicate, limit=3000):
+    """Messages up to the first frame for which predicate holds: (that frame or None, the messages' types)."""
+    types = []
+    for _ in range(limit):
+        m = json.loads(ws.recv())
+        types.append(m["type"])
+        if m["type"] == "frame" and predicate(m):
+            return m, types
+    return None, types
+
+
+PRESS = "(mcomply #(1 1 1 .01 .01 .01) #(0 0 10 0 0 0) #(0 0 60 0 0 0) #(0 0 0 0 0 0) #:timeout %g)"
+
+
 def main(armmon):
     with Server(armmon, "--view", "0", pace="realtime", timeout=60) as server:
         m = re.match(r"view on http://([0-9.]+):(\d+)/", server.process.stdout.readline().decode())
@@ -63,6 +78,27 @@ def main(armmon):
         check("frames carry joints, pose and wrench", len(got[0]["q"]) == 6 and len(got[0]["X_WT"]) == 12
               and len(got[0]["wrench"]) == 6)
         check("without --scoring no frame has the true depth", all("depth" not in f for f in got))
+
+        # A strategy's stage (set-stage!) reaches the frames beside the command's name; the press onto the bottom
+        # makes contacts, which without --scoring never leave the daemon.
+        press = server.client(timeout=120)
+        press.send("(begin (set-stage! 'approach) %s)\n" % (PRESS % 6))
+        staged, types = messages_until(a, lambda f: f["strategy"] == "approach" and f["stage"] == "mcomply")
+        check("frames carry the strategy's stage while its command runs", staged is not None,
+              types[-5:])
+        pressed, types = messages_until(a, lambda f: abs(f["wrench"][2]) > 5)
+        check("the press reaches the bottom", pressed is not None)
+        check("without --scoring no frame has contact points or normals",
+              pressed is not None and not any(k in pressed for k in ("points", "normal", "contacts", "X_WT_peg")),
+              sorted(pressed or {}))
+        check("the scene is sent once per connection (the cell never changes)", "scene" not in types)
+        check("the press ended", "reason" in str(press.reply(timeout=120)))
+        check("(set-stage! #f) answers the previous stage", press.request("(set-stage! #f)") == "(ok approach)")
+        cleared, _ = messages_until(a, lambda f: f["strategy"] == "")
+        check("and the frames' stage is cleared", cleared is not None)
+        check("a bad stage name is one line of error",
+              press.request("(set-stage! \"two words\")").startswith("(error out-of-range"))
+        press.close()
 
         # Clients that vanish mid-message: the handshake, a few bytes of the scene, then a reset.
         for _ in range(5):
@@ -108,6 +144,25 @@ def main(armmon):
         scene = json.loads(ws.recv())
         f = frames(ws, 3)[-1]
         check("with --scoring yes the view shows the truth", scene["truth"] is True and "depth" in f and "X_WT_peg" in f)
+        # Pressing onto the hole's bottom: every contact point (at most 16) with its normal, pushing the peg out
+        # (up, out of the hole), at the peg's tip.
+        press = server.client(timeout=120)
+        press.send("(begin (set-stage! 'insert) %s)\n" % (PRESS % 6))
+        touching, types = messages_until(ws, lambda f: len(f.get("points", [])) >= 3 and abs(f["wrench"][2]) > 5)
+        check("with --scoring yes frames carry the contact points", touching is not None)
+        if touching:
+            pts = touching["points"]
+            tip_z = touching["X_WT_peg"][11]
+            check("at most 16 points of 6 numbers each (%d)" % len(pts),
+                  len(pts) <= 16 and all(len(p) == 6 for p in pts) and touching["contacts"] >= len(pts))
+            check("each normal is a unit vector", all(abs(math.sqrt(sum(c * c for c in p[3:])) - 1) < 1e-3 for p in pts))
+            check("the bottom's normals push the peg up", any(p[5] > 0.9 for p in pts), [p[3:] for p in pts])
+            check("the points are at the peg's tip (%s mm)" % [round(p[2] - tip_z, 2) for p in pts],
+                  all(abs(p[2] - tip_z) < 3 for p in pts))
+            check("and the strategy's stage with them", touching["strategy"] == "insert")
+        check("one scene on this connection too", "scene" not in types)
+        press.reply(timeout=120)
+        press.close()
         ws.close()
     # armmon run --view: a local script's cell, with its truth; the view ends with the script.
     with tempfile.TemporaryDirectory() as tmp:
