@@ -57,9 +57,11 @@ def main(armmon):
                 check("the %s region is drawn (%.0f %% of %d px not background)" % (name, 100 * share, total),
                       total > 100 and share > (0.05 if name == "armBox" else 0.2))
             # Press: down at 10 mm/s, gain 1 (ideal timing: it settles at 10 N on the bottom); no force stop
-            # (threshold 60 N): the timeout ends it.
             client = server.client(timeout=120)
-            client.send("(mcomply #(1 1 1 .01 .01 .01) #(0 0 10 0 0 0) #(0 0 60 0 0 0) #(0 0 0 0 0 0) #:timeout 15)\n")
+            # (threshold 60 N, and 5000 N.mm on the torques: the page draws both): the timeout ends it. The
+            # strategy's stage is said first (set-stage!), as scheme/armmon/strategy.scm does.
+            client.send("(begin (set-stage! 'insert) (mcomply #(1 1 1 .01 .01 .01) #(0 0 10 0 0 0) "
+                        "#(0 0 60 5000 5000 0) #(0 0 0 0 0 0) #:timeout 15))\n")
             browser.wait_for("Number(document.body.dataset.forceArrow || 0) > 15", timeout=90)
             time.sleep(0.5)
             arrow2 = float(browser.data("forceArrow"))
@@ -69,6 +71,15 @@ def main(armmon):
             second = decode_png(second)
             check("the force arrow is longer while pressing (%.1f mm, was %.1f mm)" % (arrow2, arrow1), arrow2 > arrow1 + 8)
             check("the stage shows the command", stage == "mcomply", stage)
+            check("and the strategy's stage", browser.data("strategy") == "insert", browser.data("strategy"))
+            text = browser.evaluate("document.getElementById('status').textContent")
+            check("the status line says 'stage insert \u00b7 mcomply'", "stage insert \u00b7 mcomply" in text, text[:160])
+            check("the force threshold's squares are drawn (%s)" % browser.data("forceThresholds"),
+                  browser.data("forceThresholds") == "2")
+            check("and the torque threshold's, tx and ty (%s)" % browser.data("torqueThresholds"),
+                  browser.data("torqueThresholds") == "4")
+            points = int(browser.data("contactPoints") or 0)
+            check("every contact point is drawn (%d, --scoring yes)" % points, points >= 1)
             differ, total = region_stats(second, box(browser.data("blockBox")), BACKGROUND)
             check("the block is still drawn in the second screenshot", differ > 0.2 * total)
             reply = client.reply(timeout=120)
