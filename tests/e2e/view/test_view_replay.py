@@ -120,6 +120,40 @@ def main(armmon, trace):
         view.terminate()
         view.wait(15)
     check("armmon view stops on SIGTERM", view.returncode == 0, view.returncode)
+
+    # A strategy's stages (set-stage!) go into the trace as `# stage` lines and come back in the replay.
+    script = os.path.join(tmp, "stages.scm")
+    with open(script, "w") as f:
+        f.write("(set-stage! 'approach)\n(mcomply #(0 0 0 0 0 0) #(0 0 5 0 0 0) #(0 0 0 0 0 0) #(0 0 0 0 0 0) #:timeout 0.3)\n"
+                "(set-stage! 'orient-1)\n(mcomply #(0 0 0 0 0 0) #(0 0 5 0 0 0) #(0 0 0 0 0 0) #(0 0 0 0 0 0) #:timeout 0.3)\n"
+                "(set-stage! #f)\n")
+    staged = os.path.join(tmp, "stages.csv")
+    r = subprocess.run([armmon, "run", "--trace", staged, script], capture_output=True, text=True, timeout=120,
+                       env=dict(os.environ, GUILE_AUTO_COMPILE="0"))
+    check("a staged script's trace is written", r.returncode == 0, r.stderr)
+    view = subprocess.Popen([armmon, "view", staged, "--port", "0"], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True)
+    browser = None
+    try:
+        port = re.match(r"view on http://([0-9.]+):(\d+)/", view.stdout.readline()).group(2)
+        replay = json.loads(urllib.request.urlopen("http://127.0.0.1:%s/replay.json" % port, timeout=30).read())
+        names = [st["name"] for st in replay["stages"]]
+        check("the replay has the trace's stages (%s)" % names, names == ["approach", "orient-1", ""])
+        browser = Chromium()
+        browser.navigate("http://127.0.0.1:%s/" % port)
+        browser.wait_for("document.body.dataset.ready === '1'", timeout=90)
+        seen = []
+        for st in replay["stages"][:2]:
+            browser.evaluate("armmonView.seek(%r)" % (st["t"] + 0.1))
+            seen.append((browser.data("strategy"), browser.data("stage")))
+        check("the replay's status shows each stage beside its command (%s)" % seen,
+              seen == [("approach", "mcomply"), ("orient-1", "mcomply")])
+        check("no console errors in the staged replay", not browser.errors, browser.errors)
+    finally:
+        if browser:
+            browser.close()
+        view.terminate()
+        view.wait(15)
     finish()
 
 
