@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "daemon/cli/command_line.h"
+#include "daemon/cli/view_probe.h"
 #include "daemon/control/realtime.h"
 #include "daemon/control/timing.h"
 #include "daemon/control/timing_options.h"
@@ -47,6 +48,7 @@ namespace armmon::daemon {
 const char* const kRealtimeBenchUsage =
     "usage: armmon bench --realtime [--load N] [--load-kind K] [--seconds S] [--timing LIST] [--rt-priority N]\n"
     "                               [--alter-period MS] [--sensor-period MS] [--sensor-delay MS]\n"
+    "                               [--view-clients LIST]\n"
     "  Cycle lateness of the daemon's control thread (how late each controller cycle and each physics step\n"
     "  started against its absolute deadline: p50, p99, max), idle and under load, beside a bare clock_nanosleep\n"
     "  loop at the same priority run alongside (the machine's baseline); prints whether real-time scheduling was\n"
@@ -58,6 +60,8 @@ const char* const kRealtimeBenchUsage =
     "  --timing LIST     profiles measured, comma-separated (modern: 1 ms cycles, paper: 28 ms)  [modern,paper]\n"
     "  --rt-priority N   SCHED_FIFO priority of the daemon's control thread and the baseline; 0: none   [80]\n"
     "  --alter-period MS, --sensor-period MS, --sensor-delay MS   laid over every profile (docs/timing.md)\n"
+    "  --view-clients LIST  each run again per count, comma-separated (0,1,5): the daemon with its view\n"
+    "                    (--view 0) and that many scripted WebSocket clients counting frames (docs/view.md) [no view]\n"
     "  --daemon PATH     the armmon whose `serve` is measured (another build's, to compare)       [this one]";
 
 namespace {
@@ -77,6 +81,7 @@ struct Options {
   std::vector<std::string> timing_settings;  // --alter-period MS etc., passed to every daemon
   std::string daemon;                        // the armmon run as `serve`; empty: this program
   TimingOverrides overrides;
+  std::vector<int> view_clients;             // --view-clients; empty: the daemon runs without its view
 };
 
 [[noreturn]] void fail(const std::string& message) { throw std::invalid_argument(message); }
@@ -135,9 +140,26 @@ Options parse(const std::vector<std::string>& args) {
                              : a == "--sensor-period" ? o.overrides.sensor_period : o.overrides.sensor_delay) =
           parse_timing_ms(a, text);
       o.timing_settings.insert(o.timing_settings.end(), {a, text});
+    } else if (a == "--view-clients") {
+      const std::string list = value();
+      o.view_clients.clear();
+      std::size_t from = 0;
+      while (from <= list.size()) {
+        const std::size_t comma = std::min(list.find(',', from), list.size());
+        const std::string n = list.substr(from, comma - from);
+        char* end = nullptr;
+        const long v = std::strtol(n.c_str(), &end, 10);
+        // The view serves at most 16 clients (docs/view.md).
+        if (n.empty() || *end != '\0' || v < 0 || v > 16) {
+          fail("--view-clients: expected counts from 0 to 16, comma-separated, got '" + list + "'");
+        }
+        o.view_clients.push_back(static_cast<int>(v));
+        from = comma + 1;
+      }
     } else {
       fail("unknown argument " + a + did_you_mean(a, {"--load", "--load-kind", "--daemon", "--seconds", "--timing", "--rt-priority",
-                                                      "--alter-period", "--sensor-period", "--sensor-delay"}));
+                                                      "--alter-period", "--sensor-period", "--sensor-delay",
+                                                      "--view-clients"}));
     }
   }
   for (const std::string& name : o.timings) {
@@ -217,7 +239,7 @@ class Connection {
 class Daemon {
  public:
   Daemon(const std::string& program, const std::string& timing, const std::vector<std::string>& timing_settings,
-         int priority, int max_clients) {
+         int priority, int max_clients, bool view) {
     int out[2];
     if (::pipe(out) != 0) throw std::runtime_error("pipe: " + std::string(std::strerror(errno)));
     const std::string exe = program.empty() ? self_exe() : program;
@@ -229,6 +251,7 @@ class Daemon {
                                                 "--client-mib", "128"};
     std::vector<std::string> all = argv_text;
     all.insert(all.end(), timing_settings.begin(), timing_settings.end());
+    if (view) all.insert(all.end(), {"--view", "0"});
     // The daemon's stderr goes to a file, shown only when it fails to start ("armmon: stopped" would clutter).
     std::FILE* errors = std::tmpfile();
     errors_ = errors;
@@ -255,6 +278,15 @@ class Daemon {
       if (colon) port_ = std::atoi(colon + 1);
       break;
     }
+    // serve prints the view's address after the protocol's: "view on http://127.0.0.1:PORT/"
+    while (view && port_ > 0 && std::fgets(line, sizeof line, out_)) {
+      const char* at = std::strstr(line, "view on http://");
+      if (!at) continue;
+      const char* colon = std::strrchr(at, ':');
+      if (colon) view_port_ = std::atoi(colon + 1);
+      break;
+    }
+    if (view && view_port_ <= 0) port_ = 0;
     if (port_ <= 0) {
       if (pid_ > 0) ::waitpid(pid_, nullptr, 0);  // it printed no port: it has ended, or ends on its own
       pid_ = -1;
@@ -271,6 +303,7 @@ class Daemon {
   }
   ~Daemon() { stop(); }
   int port() const { return port_; }
+  int view_port() const { return view_port_; }
   /// Why it is gone, if it is: its exit status or signal and the last line it wrote on stderr; "" while it runs.
   std::string ended() {
     int status = 0;
@@ -311,6 +344,7 @@ class Daemon {
   FILE* out_ = nullptr;
   FILE* errors_ = nullptr;
   int port_ = 0;
+  int view_port_ = 0;
 };
 
 // (name . ((count . N) (p50 . S) (p99 . S) (max . S))) out of a (server-stats) reply.
@@ -463,9 +497,12 @@ struct Row {
   Stats cycles, steps, baseline;
   std::string daemon_rt, baseline_rt;
   std::uint64_t overruns = 0, requests = 0, moves = 0, errors = 0;
+  int view = -1;               // view clients; -1: the daemon ran without its view
+  std::vector<double> view_fps;  // frames/s each view client received over the window
+  std::string view_error;        // a view client that stopped reading, and why
 };
 
-Row measure(const Options& o, const std::string& timing, int clients) {
+Row measure(const Options& o, const std::string& timing, int clients, int view_clients) {
   Row row;
   row.timing = timing;
   const TimingSettings clocks = with_overrides(*timing_by_name(timing), o.overrides);
@@ -475,8 +512,12 @@ Row measure(const Options& o, const std::string& timing, int clients) {
   row.kind = clients > 0 ? o.load_kind : "idle";
   const bool starts = clients > 0 && o.load_kind == "start";
   // A start client's next connection may arrive before the daemon has seen its last one close.
-  Daemon daemon(o.daemon, timing, o.timing_settings, o.priority, (starts ? 2 * clients : clients) + 8);
+  Daemon daemon(o.daemon, timing, o.timing_settings, o.priority, (starts ? 2 * clients : clients) + 8,
+                view_clients >= 0);
   Connection probe(daemon.port());
+  row.view = view_clients;
+  std::vector<std::unique_ptr<ViewProbe>> viewers;
+  for (int k = 0; k < view_clients; ++k) viewers.push_back(std::make_unique<ViewProbe>(daemon.view_port()));
   Load load;
   if (clients > 0) {
     const int held = starts ? 0 : clients;  // start clients open their own connections, one per turn
@@ -500,6 +541,9 @@ Row measure(const Options& o, const std::string& timing, int clients) {
     std::this_thread::sleep_for(std::chrono::milliseconds(500));  // the daemon settles
   }
   const std::string before = probe.request("(server-stats reset)");
+  std::vector<std::uint64_t> frames_before;
+  for (const auto& v : viewers) frames_before.push_back(v->frames());
+  const auto window_start = std::chrono::steady_clock::now();
   Baseline baseline;
   std::atomic<bool> stop_baseline{false};
   std::thread base(baseline_loop, &baseline, o.priority, o.seconds, &stop_baseline);
@@ -512,6 +556,12 @@ Row measure(const Options& o, const std::string& timing, int clients) {
   });
   base.join();  // the window: the baseline's own o.seconds of 1 ms deadlines
   const std::string stats = probe.request("(server-stats)");
+  const double window = std::chrono::duration<double>(std::chrono::steady_clock::now() - window_start).count();
+  for (std::size_t k = 0; k < viewers.size(); ++k) {
+    row.view_fps.push_back(static_cast<double>(viewers[k]->frames() - frames_before[k]) / window);
+    if (row.view_error.empty() && !viewers[k]->error().empty()) row.view_error = viewers[k]->error();
+  }
+  viewers.clear();
   fresh.join();
   if (stats.rfind("(ok", 0) != 0) {
     load.stop.store(true);
@@ -595,35 +645,53 @@ int run_realtime_bench(const std::vector<std::string>& args) {
   int status = 0;
   for (const std::string& timing : o.timings) {
     for (const int clients : o.load > 0 ? std::vector<int>{0, o.load} : std::vector<int>{0}) {
-      try {
-        rows.push_back(measure(o, timing, clients));
-        const Row& r = rows.back();
-        std::printf("run: timing %s (ALTER %g ms), load %d: daemon %s; baseline %s\n", r.timing.c_str(),
-                    r.alter_period_ms, r.load, r.daemon_rt.c_str(), r.baseline_rt.c_str());
-        if (r.errors) {
-          std::printf("  %llu load client(s) saw an error reply\n", static_cast<unsigned long long>(r.errors));
+      for (const int view : o.view_clients.empty() ? std::vector<int>{-1} : o.view_clients) {
+        try {
+          rows.push_back(measure(o, timing, clients, view));
+          const Row& r = rows.back();
+          std::printf("run: timing %s (ALTER %g ms), load %d%s: daemon %s; baseline %s\n", r.timing.c_str(),
+                      r.alter_period_ms, r.load, view >= 0 ? (", view clients " + std::to_string(view)).c_str() : "",
+                      r.daemon_rt.c_str(), r.baseline_rt.c_str());
+          if (r.errors) {
+            std::printf("  %llu load client(s) saw an error reply\n", static_cast<unsigned long long>(r.errors));
+            status = 1;
+          }
+          if (!r.view_error.empty()) {
+            std::printf("  a view client stopped reading: %s\n", r.view_error.c_str());
+            status = 1;
+          }
+        } catch (const std::exception& e) {
+          std::printf("run: timing %s, load %d failed: %s\n", timing.c_str(), clients, e.what());
           status = 1;
         }
-      } catch (const std::exception& e) {
-        std::printf("run: timing %s, load %d failed: %s\n", timing.c_str(), clients, e.what());
-        status = 1;
+        std::fflush(stdout);
       }
-      std::fflush(stdout);
     }
   }
   std::printf("\n| timing | ALTER period | load | cycle lateness p50 / p99 / max (ms) | cycles | step lateness p50 / p99 / max (ms) "
               "| baseline p50 / p99 / max (ms) | baseline wake-ups | overruns | requests | moves | sandboxes started "
-              "| fresh client (+ 1 2) (s) |\n");
-  std::printf("| --- | ---: | --- | --- | ---: | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: |\n");
+              "| fresh client (+ 1 2) (s) |%s\n", o.view_clients.empty() ? "" : " view clients | view frames/s each |");
+  std::printf("| --- | ---: | --- | --- | ---: | --- | --- | ---: | ---: | ---: | ---: | ---: | ---: |%s\n",
+              o.view_clients.empty() ? "" : " ---: | --- |");
   for (const Row& r : rows) {
     char fresh[32] = "error";
     if (r.fresh >= 0) std::snprintf(fresh, sizeof fresh, "%.2f", r.fresh);
-    std::printf("| %s | %g ms | %d %s | %s | %llu | %s | %s | %llu | %llu | %llu | %llu | %llu | %s |\n", r.timing.c_str(),
+    std::string view;
+    if (r.view >= 0) {
+      view = " " + std::to_string(r.view) + " |";
+      for (std::size_t k = 0; k < r.view_fps.size(); ++k) {
+        char rate[32];
+        std::snprintf(rate, sizeof rate, "%s%.1f", k ? " " : " ", r.view_fps[k]);
+        view += rate;
+      }
+      view += r.view_fps.empty() ? " - |" : " |";
+    }
+    std::printf("| %s | %g ms | %d %s | %s | %llu | %s | %s | %llu | %llu | %llu | %llu | %llu | %s |%s\n", r.timing.c_str(),
                 r.alter_period_ms, r.load, r.kind.c_str(), triple(r.cycles).c_str(),
                 static_cast<unsigned long long>(r.cycles.count), triple(r.steps).c_str(), triple(r.baseline).c_str(),
                 static_cast<unsigned long long>(r.baseline.count), static_cast<unsigned long long>(r.overruns),
                 static_cast<unsigned long long>(r.requests), static_cast<unsigned long long>(r.moves),
-                static_cast<unsigned long long>(r.started), fresh);
+                static_cast<unsigned long long>(r.started), fresh, view.c_str());
   }
   std::printf("real-time scheduling: %s\n", rows.empty() ? "unknown" : (rows.front().daemon_rt + " (daemon); " +
                                                                          rows.front().baseline_rt + " (baseline)").c_str());
@@ -634,6 +702,11 @@ int run_realtime_bench(const std::vector<std::string>& args) {
       "at 1 ms in this process, at the same priority, over the same window. overruns: times the daemon fell 100 ms\n"
       "behind and restarted its schedule. fresh client: from connecting to the reply of a new client's first\n"
       "(+ 1 2), which starts its sandbox, a quarter into the window.\n");
+  if (!o.view_clients.empty()) {
+    std::printf(
+        "View: the daemon ran with --view 0 (frames at up to 60 Hz); view frames/s: what each scripted WebSocket\n"
+        "client received over the window (it reads as fast as it can and draws nothing).\n");
+  }
   return status;
 }
 
