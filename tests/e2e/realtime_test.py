@@ -3,7 +3,7 @@
 warning when SCHED_FIFO is refused (run without the right to it: RLIMIT_RTPRIO 0 and, for root, CAP_SYS_NICE out
 of the bounding set), and `armmon bench --realtime` printing its fields on a tiny configuration.
 
-    realtime_test.py ARMMON [--bench]
+    realtime_test.py ARMMON [--bench] [--bench-view]
 
 Behaviour only: no figure printed by the bench is checked against a wall-clock bound."""
 
@@ -97,9 +97,30 @@ def bench():
     check(loaded and int(loaded[0].strip("|").split("|")[9]) > 0, "the loaded run served requests")
 
 
+def bench_view():
+    """--view-clients: the daemon with its view, and scripted WebSocket clients counting the frames they get."""
+    r = run(["bench", "--realtime", "--view-clients", "17"])
+    check(r.returncode == 2 and len(r.stderr.strip().splitlines()) == 1 and "--view-clients" in r.stderr,
+          "bench --realtime refuses --view-clients 17 in one line (%r)" % r.stderr.strip())
+    r = run(["bench", "--realtime", "--seconds", "1", "--load", "0", "--timing", "modern", "--view-clients", "0,2"],
+            timeout=600)
+    out = r.stdout
+    print(out)
+    check(r.returncode == 0, "bench --realtime --view-clients exit 0 (stderr %r)" % r.stderr[-500:])
+    check("| view clients | view frames/s each |" in out, "view columns")
+    rows = [[c.strip() for c in l.strip("|").split("|")] for l in out.splitlines() if l.startswith("| modern | 1 ms |")]
+    check(len(rows) == 2 and [row[13] for row in rows] == ["0", "2"], "a row with 0 and one with 2 view clients")
+    if len(rows) == 2:
+        check(rows[0][14] == "-", "no rate without view clients (%r)" % rows[0][14])
+        rates = [float(v) for v in rows[1][14].split()]
+        check(len(rates) == 2 and all(v > 0 for v in rates), "each of the 2 view clients got frames (%r)" % rates)
+
+
 bad_settings()
 no_rt_right()
 if "--bench" in sys.argv:
     bench()
+if "--bench-view" in sys.argv:
+    bench_view()
 print("realtime_test: %d failed" % len(failures))
 sys.exit(1 if failures else 0)

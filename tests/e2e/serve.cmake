@@ -50,6 +50,11 @@ if(ARMMON_PYTHON3)
   add_test(NAME view/socket COMMAND ${ARMMON_PYTHON3} ${ARMMON_VIEW_TESTS}/test_view_socket.py ${ARMMON})
   set_tests_properties(view/socket PROPERTIES LABELS "server;view" TIMEOUT 180 FAIL_REGULAR_EXPRESSION "FAIL"
                        ENVIRONMENT "GUILE_AUTO_COMPILE=0;PYTHONDONTWRITEBYTECODE=1" RESOURCE_LOCK armmon-server)
+  # armmon bench --realtime --view-clients: its view columns, and frames counted by its own WebSocket clients.
+  add_test(NAME view/bench-realtime COMMAND ${ARMMON_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/realtime_test.py ${ARMMON}
+                                            --bench-view)
+  set_tests_properties(view/bench-realtime PROPERTIES LABELS "server;view" TIMEOUT 600 PASS_REGULAR_EXPRESSION " 0 failed"
+                       ENVIRONMENT "GUILE_AUTO_COMPILE=0;PYTHONDONTWRITEBYTECODE=1" RUN_SERIAL TRUE)
   if(ARMMON_CHROMIUM)
     add_test(NAME view/live-browser COMMAND ${ARMMON_PYTHON3} ${ARMMON_VIEW_TESTS}/test_view_live.py ${ARMMON})
     add_test(NAME view/replay-browser COMMAND ${ARMMON_PYTHON3} ${ARMMON_VIEW_TESTS}/test_view_replay.py ${ARMMON}
