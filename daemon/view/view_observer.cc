@@ -60,16 +60,20 @@ void sample_world(const World& world, ViewSample& s) noexcept {
 
 void ViewObserver::after_step(const World& world, const std::chrono::steady_clock::time_point* due) noexcept {
   if (next_) next_->after_step(world, due);  // the telemetry hub first: its lateness figures are the benchmark's
-  ViewSample s;
-  sample_world(world, s);
   const void* motion = world.controller.motion();
   const double end = world.controller.last_completion().end_time;
-  if (motion != last_motion_ || end != last_completion_end_ || world.stage.changes != last_stage_changes_) {
+  const bool changed =
+      motion != last_motion_ || end != last_completion_end_ || world.stage.changes != last_stage_changes_;
+  if (changed) {
     last_motion_ = motion;
     last_completion_end_ = end;
     last_stage_changes_ = world.stage.changes;
     generation_ += 1;
   }
+  if (!changed && !wanted_.load(std::memory_order_relaxed)) return;  // no one asked: skip the copy
+  wanted_.store(false, std::memory_order_relaxed);
+  ViewSample s;
+  sample_world(world, s);
   s.command_generation = generation_;
   double fields[kFields];
   std::memcpy(fields, &s, sizeof s);

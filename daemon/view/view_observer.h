@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 // What the browser's view reads of the cell without waiting on the control thread: a snapshot of poses, the
-// sensed wrench, the ALTER offset and (for --scoring yes) the ground truth, rewritten after every physics step
-// (a seqlock, as daemon/server's TelemetryHub: the writer never waits, a reader retries). It passes every step
+// sensed wrench, the ALTER offset and (for --scoring yes) the ground truth (a seqlock, as daemon/server's
+// TelemetryHub: the writer never waits, a reader retries). It is rewritten at the frame rate, not every physics
+// step: after the step that follows the reader's request_sample() (the io thread asks once a frame, after reading),
+// and after a step where the command or the stage changed (so the last pose of a motion is always there). It passes every step
 // on to the next observer (the server's telemetry hub), so the control loop keeps its one observer slot.
 // after_step() does no allocation, no lock and no I/O.
 #pragma once
@@ -46,11 +48,14 @@ class ViewObserver final : public StepObserver {
   void after_step(const World& world, const std::chrono::steady_clock::time_point* due) noexcept override;
   /// The latest snapshot (false: no step has been observed yet). Any thread.
   bool snapshot(ViewSample& out) const noexcept;
+  /// Asks for a fresh snapshot after the next physics step. Any thread.
+  void request_sample() noexcept { wanted_.store(true, std::memory_order_relaxed); }
 
  private:
   static constexpr std::size_t kFields = sizeof(ViewSample) / sizeof(double);
   StepObserver* next_;
   std::atomic<std::uint64_t> seq_{0};
+  std::atomic<bool> wanted_{true};
   std::array<std::atomic<double>, kFields> fields_{};
   // Control thread only.
   const void* last_motion_ = nullptr;

@@ -62,7 +62,7 @@ struct ViewServer::Impl : std::enable_shared_from_this<ViewServer::Impl> {
 
   // Live.
   ControlLoop* loop = nullptr;
-  const ViewObserver* observer = nullptr;
+  ViewObserver* observer = nullptr;
   std::shared_ptr<const std::string> scene;
   bool truth = false;
   CommandInfo info;
@@ -275,7 +275,9 @@ void ViewServer::Impl::start_accept() {
 
 std::shared_ptr<const std::string> ViewServer::Impl::make_frame() {
   ViewSample s;
-  if (!observer->snapshot(s)) return nullptr;
+  const bool have = observer->snapshot(s);
+  observer->request_sample();  // the next frame's: sampled at the frame rate, not at every physics step
+  if (!have) return nullptr;
   // The command's words come from the control loop, asked off its cycle when they change; never waited on.
   if (pending_info && pending_info->wait_for(std::chrono::seconds(0)) == std::future_status::ready) {
     try {
@@ -332,7 +334,7 @@ std::string ViewServer::Impl::stats_json() const {
          ",\"frames_dropped\":" + std::to_string(frames_dropped.load()) + "}";
 }
 
-ViewServer::ViewServer(const ViewOptions& options, ControlLoop& loop, const ViewObserver& observer,
+ViewServer::ViewServer(const ViewOptions& options, ControlLoop& loop, ViewObserver& observer,
                        std::string scene_json, bool truth)
     : impl_(std::make_shared<Impl>(options)) {
   impl_->loop = &loop;

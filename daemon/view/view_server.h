@@ -37,7 +37,7 @@ class ViewServer {
  public:
   /// A live view of loop: scene_json once per connection, then frames from observer. truth: the frames carry
   /// the ground truth. Binds and listens; throws std::runtime_error with the reason (a port in use).
-  ViewServer(const ViewOptions& options, ControlLoop& loop, const ViewObserver& observer, std::string scene_json,
+  ViewServer(const ViewOptions& options, ControlLoop& loop, ViewObserver& observer, std::string scene_json,
              bool truth);
   /// A replay: the page and replay_json (view_trace.h). Binds and listens; throws as above.
   ViewServer(const ViewOptions& options, std::string replay_json);

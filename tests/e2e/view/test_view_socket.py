@@ -41,10 +41,12 @@ def frames(ws, n):
     return out
 
 
-def messages_until(ws, predicate, limit=3000):
-    """Messages up to the first frame for which predicate holds: (that frame or None, the messages' types)."""
+def messages_until(ws, predicate, timeout=150):
+    """Messages up to the first frame for which predicate holds: (that frame or None, the messages' types). The
+    wait is long: a sandbox (SCHED_IDLE) beside other work on two cores may take tens of seconds to start."""
     types = []
-    for _ in range(limit):
+    deadline = time.time() + timeout
+    while time.time() < deadline:
         m = json.loads(ws.recv())
         types.append(m["type"])
         if m["type"] == "frame" and predicate(m):
