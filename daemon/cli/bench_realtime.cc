@@ -21,6 +21,7 @@
 #include <cstring>
 #include <fstream>
 #include <memory>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -417,6 +418,15 @@ struct Load {
   std::atomic<std::uint64_t> requests{0}, moves{0}, errors{0};
   std::vector<std::thread> threads;
   std::vector<std::unique_ptr<Connection>> connections;
+  std::mutex mutex;
+  std::string first_error;  // the first error reply, to say what went wrong
+
+  void error(const std::string& reply) {
+    if (stop.load()) return;  // the window is over: the connections are being shut
+    errors.fetch_add(1);
+    const std::lock_guard<std::mutex> lock(mutex);
+    if (first_error.empty()) first_error = reply.empty() ? "(the connection ended)" : reply.substr(0, 200);
+  }
 };
 
 // A client that sends its requests round and round, the next as soon as the reply comes. The mixed load's are the
@@ -433,7 +443,7 @@ void load_client(Load* load, Connection* c, const std::vector<const char*>* requ
     for (const char* request : *requests) {
       const std::string reply = c->request(request);
       if (reply.rfind("(ok", 0) != 0) {
-        if (!load->stop.load()) load->errors.fetch_add(1);
+        load->error(reply);
         return;
       }
       load->requests.fetch_add(1, std::memory_order_relaxed);
@@ -452,12 +462,12 @@ void start_client(Load* load, int port) {
       Connection c(port);
       const std::string reply = c.request("(+ 1 2)");
       if (reply != "(ok 3)") {
-        if (!load->stop.load()) load->errors.fetch_add(1);
+        load->error(reply);
         return;
       }
       load->requests.fetch_add(1, std::memory_order_relaxed);
-    } catch (const std::exception&) {
-      if (!load->stop.load()) load->errors.fetch_add(1);
+    } catch (const std::exception& e) {
+      load->error(e.what());
       return;
     }
   }
@@ -480,7 +490,7 @@ void mover(Load* load, Connection* c) {
   for (std::uint64_t i = 0; !load->stop.load(std::memory_order_relaxed); ++i) {
     const std::string reply = c->request(moves[i % 2]);
     if (reply.rfind("(ok", 0) != 0) {
-      if (!load->stop.load()) load->errors.fetch_add(1);
+      load->error(reply);
       return;
     }
     load->moves.fetch_add(1, std::memory_order_relaxed);
@@ -497,6 +507,7 @@ struct Row {
   Stats cycles, steps, baseline;
   std::string daemon_rt, baseline_rt;
   std::uint64_t overruns = 0, requests = 0, moves = 0, errors = 0;
+  std::string first_error;
   int view = -1;               // view clients; -1: the daemon ran without its view
   std::vector<double> view_fps;  // frames/s each view client received over the window
   std::string view_error;        // a view client that stopped reading, and why
@@ -577,6 +588,7 @@ Row measure(const Options& o, const std::string& timing, int clients, int view_c
   for (auto& c : load.connections) c->shutdown();
   for (auto& t : load.threads) t.join();
   row.errors = load.errors.load();
+  row.first_error = load.first_error;
   row.cycles = lateness_from(stats, "cycle-lateness");
   row.steps = lateness_from(stats, "step-lateness");
   row.daemon_rt = string_field(stats, "realtime");
@@ -653,7 +665,8 @@ int run_realtime_bench(const std::vector<std::string>& args) {
                       r.alter_period_ms, r.load, view >= 0 ? (", view clients " + std::to_string(view)).c_str() : "",
                       r.daemon_rt.c_str(), r.baseline_rt.c_str());
           if (r.errors) {
-            std::printf("  %llu load client(s) saw an error reply\n", static_cast<unsigned long long>(r.errors));
+            std::printf("  %llu load client(s) saw an error reply, the first: %s\n",
+                        static_cast<unsigned long long>(r.errors), r.first_error.c_str());
             status = 1;
           }
           if (!r.view_error.empty()) {

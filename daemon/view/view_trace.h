@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
-// A recorded trace (daemon/control/trace.h: the header's settings, one row per controller cycle, the `# command`
-// and `# end` lines) as the view replays it: the scene from the header, and per row the joints (solved from the
+// A recorded trace (daemon/control/trace.h: the header's settings, one row per controller cycle, the `# command`,
+// `# end` and `# stage` lines) as the view replays it: the scene from the header, and per row the joints (solved from the
 // tool pose by the arm's own closed-form IK, near the row before), the tool pose, the wrench in C, the ALTER
 // offset, and the trace's own truth columns (depth, contacts, normal). One JSON document the page plays.
 #pragma once

@@ -89,6 +89,13 @@
              "6x6")
 (check-error "mcomply wrong arity" 'wrong-number-of-args (lambda () (mcomply #(1 1 1 .01 .01 .01))))
 (check-error "guarded-move bad thresholds" 'wrong-type-arg (lambda () (guarded-move (tool-pose) #(1 2))) "thresholds")
+(check-error "set-stage! a number" 'wrong-type-arg (lambda () (set-stage! 3)) "symbol, a string or #f")
+(check-error "set-stage! two words" 'out-of-range (lambda () (set-stage! "two words")) "letters, digits")
+(check-error "set-stage! too long" 'out-of-range (lambda () (set-stage! (make-string 32 #\a))) "1 to 31")
+(check-equal "set-stage! answers the previous stage (none)" #f (set-stage! 'approach))
+(check-equal "set-stage! takes a string" 'approach (set-stage! "orient-1"))
+(check-equal "set-stage! #f clears it" 'orient-1 (set-stage! #f))
+(check-equal "and then there is none" #f (set-stage! #f))
 (check-equal "nothing moved after the bad calls" q-before (joint-angles))
 (check-close "no simulated time passed either" 0 (sim-time) 1e-9)
 
@@ -97,7 +104,7 @@
             (check-true (format #f "~a has a docstring" name)
                         (procedure-documentation (module-ref (resolve-interface '(armmon core)) name))))
           '(mcomply guarded-move puma-fk puma-ik make-pose pose* move-joints move-to move-straight move-relative
-            set-speed! read-force zero-sensor! set-sensor-frame! locate-hole sim-time tool-pose
+            set-speed! set-stage! read-force zero-sensor! set-sensor-frame! locate-hole sim-time tool-pose
             joint-angles with-trace))
 (check-true "peg-in-hole (in (armmon truth)) has a docstring"
             (procedure-documentation (module-ref (resolve-interface '(armmon truth)) 'peg-in-hole)))

@@ -183,6 +183,35 @@ def main(armmon):
         out, err = run.communicate(timeout=60)
         ws.close()
         check("the script runs to its end", run.returncode == 0 and out == "done\n", (run.returncode, out, err))
+        # The oriented strategy's own stages: its approach, then its first orienting MCOMPLY, as the frames see them
+        # (at real-time pace, so the view's 60 Hz sees every stage however late it connects).
+        script = os.path.join(tmp, "stages.scm")
+        with open(script, "w") as f:
+            f.write("(use-modules (armmon strategy))\n"
+                    "(define plan (strategy-plan (assq-ref (cell-info) 'peg)))\n"
+                    "(define hole (locate-hole))\n"
+                    "(approach plan hole)\n(orient-1 plan hole)\n(display \"done\\n\")\n")
+        run = subprocess.Popen([armmon, "run", "--view", "0", "--pace", "realtime", "--peg", "triangle", script], stdout=subprocess.PIPE,
+                               stderr=subprocess.PIPE, text=True)
+        m = re.match(r"armmon: view on http://[0-9.]+:(\d+)/", run.stderr.readline())
+        ws = WebSocket("127.0.0.1", int(m.group(1)), "/ws")
+        seen = []
+        try:
+            while True:
+                f = json.loads(ws.recv())
+                key = (f.get("strategy"), f.get("stage"))
+                if f["type"] == "frame" and (not seen or seen[-1] != key):
+                    seen.append(key)
+        except (ConnectionError, OSError):
+            pass  # the script ended: its view with it
+        out, err = run.communicate(timeout=300)
+        ws.close()
+        check("the strategy's script ran", run.returncode == 0 and out == "done\n", (run.returncode, out, err[-300:]))
+        strategies = [k[0] for k in seen]
+        check("frames carry the strategy's stages as it runs (%s)" % seen,
+              "approach" in strategies and "orient-1" in strategies
+              and strategies.index("approach") < strategies.index("orient-1")
+              and ("orient-1", "mcomply") in seen)
     finish()
 
 
