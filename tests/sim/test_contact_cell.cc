@@ -4,6 +4,7 @@
 // bare world, test_contact_rest.cc: in the cell a lateral spring load legitimately shifts the bottom's pressure.)
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <functional>
 
 #include "daemon/control/arm_monitor.h"
@@ -128,6 +129,22 @@ TEST_CASE("exact contact: a static press on the top face is read by the sensor w
   CHECK(std::abs(sensed[2] - truth[2]) <= 0.05);
   CHECK(std::abs(sensed[0] - truth[0]) <= 0.05);
   CHECK(std::abs(sensed[1] - truth[1]) <= 0.05);
+  // The points the view draws (ContactSummary::points): as many as there are, up to the cap, each on the top
+  // face with a unit normal pushing the peg up, the deepest among them the summary's deepest.
+  const sim::ContactSummary& c = world.cell.contact();
+  REQUIRE(c.count > 0);
+  CHECK(c.stored == std::min(c.count, sim::ContactSummary::kMaxPoints));
+  const double top_z = world.cell.X_WH().translation().z();
+  double deepest = 0;
+  for (std::size_t k = 0; k < static_cast<std::size_t>(c.stored); ++k) {
+    const sim::ContactPoint& p = c.points[k];
+    INFO("point " << k << " at " << p.p_W.transpose() << " normal " << p.normal_W.transpose());
+    CHECK(std::abs(p.normal_W.norm() - 1) < 1e-9);
+    CHECK(p.normal_W.z() > 0.99);
+    CHECK(std::abs(p.p_W.z() - top_z) < 0.5e-3);
+    deepest = std::max(deepest, p.penetration);
+  }
+  CHECK(deepest == c.deepest_penetration);
 }
 
 TEST_CASE("exact contact: the paper's command inserts the round and the triangular peg", "[sim][contact]") {
