@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 // What the browser's view reads of the cell without waiting on the control thread: a snapshot of poses, the
-// sensed wrench, the ALTER offset and (for --scoring yes) the ground truth, rewritten after every physics step
-// (a seqlock, as daemon/server's TelemetryHub: the writer never waits, a reader retries). It passes every step
+// sensed wrench, the ALTER offset and (for --scoring yes) the ground truth (a seqlock, as daemon/server's
+// TelemetryHub: the writer never waits, a reader retries). It is rewritten at the frame rate, not every physics
+// step: after the step that follows the reader's request_sample() (the io thread asks once a frame, after reading),
+// and after a step where the command or the stage changed (so the last pose of a motion is always there). It passes every step
 // on to the next observer (the server's telemetry hub), so the control loop keeps its one observer slot.
 // after_step() does no allocation, no lock and no I/O.
 #pragma once
@@ -31,8 +33,11 @@ struct ViewSample {
   double contacts = 0;
   std::array<double, 3> normal_W{};    ///< the deepest contact's normal, pushing the peg out
   double penetration = 0;              ///< mm
-  /// Counts changes of the running motion or of the last completion: when it moves, the io side asks the
-  /// control loop (a posted task, off the cycle) for the command's text and the completion's reason.
+  double points = 0;                   ///< contact points kept below (at most sim::ContactSummary::kMaxPoints)
+  /// Per point: its position in W (mm) and its normal (unit, pushing the peg out), the deepest first found.
+  std::array<double, 6 * 16> point_W{};
+  /// Counts changes of the running motion, of the last completion or of the strategy's stage: when it moves, the io side asks the
+  /// control loop (a posted task, off the cycle) for the command's text, the stage and the completion's reason.
   double command_generation = 0;
 };
 
@@ -43,15 +48,19 @@ class ViewObserver final : public StepObserver {
   void after_step(const World& world, const std::chrono::steady_clock::time_point* due) noexcept override;
   /// The latest snapshot (false: no step has been observed yet). Any thread.
   bool snapshot(ViewSample& out) const noexcept;
+  /// Asks for a fresh snapshot after the next physics step. Any thread.
+  void request_sample() noexcept { wanted_.store(true, std::memory_order_relaxed); }
 
  private:
   static constexpr std::size_t kFields = sizeof(ViewSample) / sizeof(double);
   StepObserver* next_;
   std::atomic<std::uint64_t> seq_{0};
+  std::atomic<bool> wanted_{true};
   std::array<std::atomic<double>, kFields> fields_{};
   // Control thread only.
   const void* last_motion_ = nullptr;
   double last_completion_end_ = -1;
+  std::uint64_t last_stage_changes_ = 0;
   double generation_ = 0;
 };
 
