@@ -488,17 +488,20 @@ ARMMON_DEFINE(scm_armmon_cell_info, "cell-info", kCell | kSandbox, 0, 0, 0, (), 
               "the cell's settings as an alist: seed, timing, pace, peg (the peg's section as shape text in mm, "
               "as shape-info and the strategies read it, e.g. \"(regular 6 50)\"), clearance, depth, hole-chamfer, "
               "peg-tip-chamfer, peg-length and gripper-length (mm; chamfers as their horizontal width at 45 degrees), "
-              "alter-period, sensor-period and sensor-delay (s), and stiffness: the nominal wrist spring at the flange "
-              "#(x y z rx ry rz) in N/mm and N·mm/deg (z along the tool), and contact (the block's collision model: "
-              "hull or exact).") {
+              "alter-period, sensor-period and sensor-delay (s), alter-step-limit: the ALTER port's step guard as a "
+              "speed #(x y z rx ry rz) in mm/s and deg/s (the most an ALTER offset may move per cycle, over the "
+              "period), stiffness: the nominal wrist spring at the flange #(x y z rx ry rz) in N/mm and N·mm/deg "
+              "(z along the tool), and contact (the block's collision model: hull or exact).") {
   struct Info {
     sim::CellSettings cell;
     std::string timing, pace;
     double alter_period, sensor_period;
+    Vector6 alter_step_speed;  // m/s and rad/s
   };
   const Info info = on_control_thread([](World& w) {
     return Info{w.cell.settings(), w.settings.timing.name, std::string(to_string(w.settings.pace)),
-                w.controller.period(), w.cell.sensor().settings().period};
+                w.controller.period(), w.cell.sensor().settings().period,
+                w.controller.alter_step_limit() / w.controller.period()};
   });
   return alist({{"seed", scm_from_uint64(info.cell.seed)},
                 {"timing", symbol(info.timing.c_str())},
@@ -513,6 +516,7 @@ ARMMON_DEFINE(scm_armmon_cell_info, "cell-info", kCell | kSandbox, 0, 0, 0, (), 
                 {"alter-period", scm_from_double(info.alter_period)},
                 {"sensor-period", scm_from_double(info.sensor_period)},
                 {"sensor-delay", scm_from_double(info.cell.sensor.transport_delay)},
+                {"alter-step-limit", vector6_to_scm(to_paper_offset(info.alter_step_speed))},
                 {"stiffness", vector6_to_scm(to_paper_stiffness(info.cell.compliance.stiffness))},
                 {"contact", symbol(sim::to_string(info.cell.contact))}});
 }

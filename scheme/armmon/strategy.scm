@@ -44,13 +44,25 @@
 (define seat-margin 4)              ; times the wrist's deflection under the insert force: the seated check's margin
 (define attempts 3)                 ; tries of the whole trial (approach onwards) after a failed self-check
 
-;; The forces the strategy works with (N).
-(define press 5.0)                  ; the constant force into the hole and the corner
-(define contact-force 8.0)          ; what counts as contact
-(define overshoot 15.0)             ; the most an unforeseen contact may build
+;; The forces the strategy works with (N): physical choices for these parts, not the loop's; each is hundreds of
+;; times the sensor's noise (0.05-0.1 N per sample, docs/cell.md) and well under the 40 N stop and 120 N range.
+(define press 5.0)                  ; the constant force into the hole and the corner: the paper's bias/gain scale
+(define contact-force 8.0)          ; what counts as contact: above press + friction, so a press is not a contact
+(define overshoot 15.0)             ; the most an unforeseen contact may build: under half the 40 N stop
 (define corner-force (* 1.6 press)) ; the corner is reached (above press + friction)
 (define rotate-force 20.0)          ; half the 40 N stop on the press axis
 (define insert-force 15.0)          ; the bottom (the paper used 30 N at 10 mm/s)
+(define stop-force 40.0)            ; the protective limit on the press axis: a third of the sensor's 120 N range
+
+;; The share of the ALTER port's step guard (cell-info's alter-step-limit, a speed) a bias may take: the other half
+;; is left to the compliant terms (gain x force), which add to the bias in the same offset, before the guard
+;; refuses a cycle. The guard is the only bound on speed that is not a force bound (speeds, below).
+(define step-guard-share 0.5)
+
+;; A command's time limit is a watchdog, not a pace: three times its nominal duration, plus 10 s for the slow
+;; starts of the dashpot loop (its time constant is 2 delays, 0.1 s under paper timing). Only a stuck command
+;; (one that cannot reach its end condition) meets it.
+(define (watchdog seconds) (+ 10 (* 3 seconds)))
 
 (define (plan-ref plan key)
   (let ((e (assq key plan)))
@@ -98,6 +110,7 @@ period. Raises `bad-shape` for a non-convex or degenerate shape or one with no u
         (v-approach . ,v-approach) (v-corner . ,v-corner) (v-rotate . ,v-rotate) (v-insert . ,v-insert)
         (insert-force . ,insert-force) (hole-depth . ,(cell-ref 'depth))
         (press-unjam . ,press-unjam) (dwell-time . ,dwell-time) (unjam-tries . ,unjam-tries)
+        ;; Past the shift and the target error, and the 3 mm of a peg tip's chamfer and more: no corner there.
         (corner-travel . ,(+ shift e-target 3.0))
         ;; The tip's depth at which the peg's full section is between the hole's walls: past both chamfers, and 0.5 mm.
         (hole-chamfer . ,chamfer)
@@ -123,15 +136,16 @@ period. Raises `bad-shape` for a non-convex or degenerate shape or one with no u
 
 ;;; --- the plan, group by group -----------------------------------------------------------------------------
 
-;; The transport delay the strategy allows for (s): the paper cell's 2 ms, under every timing. Not cell-info's
-;; `sensor-delay`, which is 0 under ideal timing: the ideal plan was tuned and measured (docs/results.md) with
-;; 4 ms of delay, and 2 ms would double its gains.
+;; The least transport delay the strategy allows for (s): the paper cell's 2 ms. Cell-info's `sensor-delay` is
+;; 1 ms under modern timing and 0 under ideal, but the loop also holds the servo's lag (a first-order 5 ms,
+;; docs/cell.md), which cell-info does not give: with less than 2 ms here the gains K x delay = 0.5 leave too
+;; little margin for it (the ideal and modern plans were measured with this floor, docs/results.md).
 (define transport-allowance 0.002)
 
 (define (loop-delay)
-  "The loop's delay (s): one ALTER period plus the age of the newest sample (one sensor period and the transport
-delay allowed for)."
-  (+ (cell-ref 'alter-period) (cell-ref 'sensor-period) transport-allowance))
+  "The loop's delay (s): one ALTER period plus the age of the newest sample (one sensor period and the sensor's
+transport delay from cell-info, at least transport-allowance)."
+  (+ (cell-ref 'alter-period) (cell-ref 'sensor-period) (max (cell-ref 'sensor-delay) transport-allowance)))
 
 (define (tip-stiffness)
   "The cell's nominal wrist spring as the peg's tip sees it, which is all the compliance there is (docs/cell.md):
@@ -181,11 +195,16 @@ r-target away."
   "The speeds, as four values: v-approach, v-corner and v-insert in mm/s, v-rotate in deg/s. At an unforeseen
 contact the loop reacts one delay late; keep the force that overshoot builds (speed * delay * K) below the
 contact force aimed for. Part 2 turns the far side of the tip down, on a LEVER up to r-target + circumradius;
-where it lands on the top face the press holds it at press + speed/gain-z, so that speed is kept to rotate-force."
-  (values (min 20.0 (/ overshoot (* k-axial delay)))
-          (min 10.0 (/ (* 2 contact-force) (* k-lateral delay)))
-          (min 5.0 (rad->deg (/ (min (/ overshoot (* k-axial delay)) (* g-z (- rotate-force press))) lever)))
-          (min 10.0 (/ (* 1.5 insert-force) (* k-axial delay)))))
+where it lands on the top face the press holds it at press + speed/gain-z, so that speed is kept to rotate-force.
+Each is at most step-guard-share of the ALTER port's step guard (cell-info's alter-step-limit): the only bound
+that is not a force's, and the one a fast loop meets first (v-corner under modern timing)."
+  (let* ((guard (cell-ref 'alter-step-limit))
+         (v-max (* step-guard-share (min (vx guard) (vy guard) (vz guard))))
+         (w-max (* step-guard-share (min (vector-ref guard 3) (vector-ref guard 4) (vector-ref guard 5)))))
+    (values (min v-max (/ overshoot (* k-axial delay)))
+            (min v-max (/ (* 2 contact-force) (* k-lateral delay)))
+            (min w-max (rad->deg (/ (min (/ overshoot (* k-axial delay)) (* g-z (- rotate-force press))) lever)))
+            (min v-max (/ (* 1.5 insert-force) (* k-axial delay))))))
 
 (define (push-gain g-lat v-corner)
   "The gain along the push to the corner: its stall force bias/gain must exceed the corner threshold (twice it),
@@ -195,7 +214,8 @@ so it is the smaller of the stability bound G-LAT and V-CORNER / (2 corner-force
 (define (unjamming e-yaw min-width g-yaw)
   "Unjamming, as three values: the press (N), the dwell's time (s) and the tries. The press on the chamfer turns
 the peg at about gain-yaw x press x (min-width / 2); dwell long enough for that to undo the estimate's yaw error
-E-YAW, at most 3 times."
+E-YAW, at most 3 times (a count, not a pace: a jam that three dwells of the whole error do not free is not a yaw
+error)."
   (let ((press-unjam insert-force))
     (values press-unjam (/ e-yaw (* g-yaw press-unjam (/ min-width 2))) 3)))
 
@@ -370,14 +390,16 @@ point is dip + chamfer + 3 mm below the top face."
          (here (tool-pose))
          (goal (pose* hole (make-pose 0 0 down 0 0 0) (pose-inverse hole) here))
          (f (plan-ref plan 'contact-force))
-         (c (guarded-move goal (vector f f f 0 0 0) #:timeout 60)))
+         (c (guarded-move goal (vector f f f 0 0 0) #:timeout (watchdog (/ (abs down) (plan-ref plan 'v-approach))))))
     (set-speed! 50)
     ;; Hold still while the wrist's spring settles from the stop (as zero-sensor! does), so that the wrench the
     ;; approach's check reads is the resting contact's, not the impact's ringing.
     (when (eq? (completion-reason c) 'force) (hold settle-time))
     c))
 
-(define settle-time 0.25)  ; s, zero-sensor!'s settling time
+;; s, zero-sensor!'s settling time: a physical choice, the wrist's spring-damper (0.3 of critical, 40-60 Hz with
+;; the payload, docs/cell.md) rings down to the sensor's noise in well under it, whatever the loop's timing.
+(define settle-time 0.25)
 
 (define (hold seconds)
   "Hold the arm still for SECONDS (an MCOMPLY with no gain, bias or limit, ended by its timeout)."
@@ -412,9 +434,10 @@ below the chamfer."
          (gp (plan-ref plan 'gain-push)) (press (plan-ref plan 'press))
          (c (mcomply (vector gp g gz 0 0 gy)
                      (vector (plan-ref plan 'v-corner) 0 (* gz press) 0 0 0)
-                     (vector (plan-ref plan 'corner-force) 0 40 0 0 0)
+                     (vector (plan-ref plan 'corner-force) 0 stop-force 0 0 0)
                      (vector (plan-ref plan 'corner-travel) 0 0 0 0 0)
-                     #:frame (corner-frame plan) #:timeout 30))
+                     #:frame (corner-frame plan)
+                     #:timeout (watchdog (/ (plan-ref plan 'corner-travel) (plan-ref plan 'v-corner)))))
          (r (estimate-readings plan hole)))
     (stage-result 'orient-1 (and (eq? (completion-reason c) 'force) (eqv? (completion-ref c 'axis) 0)
                                  (>= (reading r 'target-depth) (plan-ref plan 'approach-depth)))
@@ -431,9 +454,9 @@ done, the tool upright (within upright-tilt) and its tip down off the top face (
          (press (plan-ref plan 'press)) (tilt (plan-ref plan 'tilt))
          (c (mcomply (vector g g gz 0 0 gy)
                      (vector (* g press) 0 (* gz press) 0 (plan-ref plan 'v-rotate) 0)
-                     (vector 0 0 40 0 0 0)
+                     (vector 0 0 stop-force 0 0 0)
                      (vector 0 0 0 0 tilt 0)
-                     #:frame (corner-frame plan) #:timeout (+ 10 (* 3 (/ tilt (plan-ref plan 'v-rotate))))))
+                     #:frame (corner-frame plan) #:timeout (watchdog (/ tilt (plan-ref plan 'v-rotate)))))
          (in-line (plan-ref plan 'in-line-depth)))
     ;; Upright but still on the chamfers (the walls not yet reached): the yaw may not be corrected yet, so dwell
     ;; pressing down, compliant in yaw, until the section is between the walls, as the insertion does on a jam.
@@ -463,7 +486,7 @@ SINK mm (it is in line) or after `dwell-time`."
          (gz (plan-ref plan 'gain-z)) (f (plan-ref plan 'press-unjam)))
     (mcomply (vector g g gz gt gt gy)
              (vector 0 0 (* gz f) 0 0 0)
-             (vector 0 0 40 0 0 0)
+             (vector 0 0 stop-force 0 0 0)
              (vector 0 0 sink 0 0 0)
              #:timeout (plan-ref plan 'dwell-time))))
 
@@ -479,8 +502,9 @@ force stop along z), the arm's depth is the hole's nominal depth (within seated-
                  (mcomply (vector g g 0 gt gt gy)
                           (vector 0 0 v 0 0 0)
                           (vector 0 0 (plan-ref plan 'insert-force) 0 0 0)
+                          ;; A backstop 10 mm past the nominal bottom: the bottom's force ends the descent.
                           (vector 0 0 (+ depth 10) 0 0 0)
-                          #:timeout (+ 10 (* 2 (/ (+ depth 10) v)))))))
+                          #:timeout (watchdog (/ (+ depth 10) v))))))
     (let loop ((c (down)) (tries 0) (descents '()) (dwells '()))
       (if (and (eq? (completion-reason c) 'force) (< tries (plan-ref plan 'unjam-tries))
                (< (depth-in-estimate hole) (- depth 1)) (not (and (pair? dwells) (stopped? (car dwells)))))
@@ -565,9 +589,9 @@ the target point below the chamfer."
                   (if (< length 0.05)
                       (loop (cdr points) cs (+ n 1))
                       (let* ((c (mcomply (vector 0 0 gz 0 0 0) (vector v 0 (* gz press) 0 0 0)
-                                         (vector catch catch 40 0 0 0) (vector length 0 drop 0 0 0)
+                                         (vector catch catch stop-force 0 0 0) (vector length 0 drop 0 0 0)
                                          #:frame (search-frame plan hole (rad->deg (atan dy dx)))
-                                         #:timeout (+ 5 (* 3 (/ length v)))))
+                                         #:timeout (watchdog (/ length v))))
                              (why (completion-reason c)) (axis (completion-ref c 'axis))
                              (signal (or (and (eq? why 'constraint) (eqv? axis 2))
                                          (and (eq? why 'force) (memv axis '(0 1)) #t))))
