@@ -97,7 +97,9 @@ period. Raises `bad-shape` for a non-convex or degenerate shape or one with no u
                   ((chamfer) (cell-ref 'hole-chamfer))
                   ((tilt) (approach-tilt r-target chamfer))
                   ((g-z g-lat g-yaw g-tilt) (gains delay r-target k-axial k-lateral k-torsion k-tilt))
-                  ((v-approach v-corner v-rotate v-insert) (speeds delay (+ r-target circumradius) k-axial k-lateral g-z))
+                  ((v-approach v-corner v-rotate v-insert v-rotate-clear)
+                   (speeds delay (+ r-target circumradius) k-axial k-lateral g-z))
+                  ((far-point far-reach) (far-side (assq-ref info 'outline) p d))
                   ((g-push) (push-gain g-lat v-corner))
                   ((press-unjam dwell-time unjam-tries) (unjamming e-yaw min-width g-yaw)))
       `((shape . ,shape) (clearance . ,clearance) (vision-error . ,vision-error)
@@ -108,6 +110,10 @@ period. Raises `bad-shape` for a non-convex or degenerate shape or one with no u
         (gain-z . ,g-z) (gain-lateral . ,g-lat) (gain-push . ,g-push) (gain-yaw . ,g-yaw) (gain-tilt . ,g-tilt)
         (press . ,press) (contact-force . ,contact-force) (corner-force . ,corner-force)
         (v-approach . ,v-approach) (v-corner . ,v-corner) (v-rotate . ,v-rotate) (v-insert . ,v-insert)
+        ;; Part 2 turns at v-rotate-clear while its far side cannot yet land on the top face: until that side is
+        ;; clear-margin above it, the distance it covers in three delays at that speed (3 x overshoot / K-axial).
+        (v-rotate-clear . ,v-rotate-clear) (far-point . ,far-point) (far-reach . ,far-reach)
+        (clear-margin . ,(/ (* 3 overshoot) k-axial))
         (insert-force . ,insert-force) (hole-depth . ,(cell-ref 'depth))
         (press-unjam . ,press-unjam) (dwell-time . ,dwell-time) (unjam-tries . ,unjam-tries)
         ;; Past the shift and the target error, and the 3 mm of a peg tip's chamfer and more: no corner there.
@@ -192,11 +198,11 @@ r-target away."
             (/ (* 0.5 (/ 180 pi)) (* k-tilt delay)))))
 
 (define (speeds delay lever k-axial k-lateral g-z)
-  "The speeds, as four values: v-approach, v-corner and v-insert in mm/s, v-rotate in deg/s. At an unforeseen
+  "The speeds, as five values: v-approach, v-corner and v-insert in mm/s, v-rotate and v-rotate-clear in deg/s. At an unforeseen
 contact the loop reacts one delay late; keep the force that overshoot builds (speed * delay * K) below the
 contact force aimed for. Part 2 turns the far side of the tip down, on a LEVER up to r-target + circumradius;
-where it lands on the top face the press holds it at press + speed/gain-z, so that speed is kept to rotate-force.
-Each is at most step-guard-share of the ALTER port's step guard (cell-info's alter-step-limit): the only bound
+where it lands on the top face the press holds it at press + speed/gain-z, so that speed is kept to rotate-force;
+while it cannot land (v-rotate-clear) only the overshoot bound holds. Each is at most step-guard-share of the ALTER port's step guard (cell-info's alter-step-limit): the only bound
 that is not a force's, and the one a fast loop meets first (v-corner under modern timing)."
   (let* ((guard (cell-ref 'alter-step-limit))
          (v-max (* step-guard-share (min (vx guard) (vy guard) (vz guard))))
@@ -204,7 +210,19 @@ that is not a force's, and the one a fast loop meets first (v-corner under moder
     (values (min v-max (/ overshoot (* k-axial delay)))
             (min v-max (/ (* 2 contact-force) (* k-lateral delay)))
             (min w-max (rad->deg (/ (min (/ overshoot (* k-axial delay)) (* g-z (- rotate-force press))) lever)))
-            (min v-max (/ (* 1.5 insert-force) (* k-axial delay))))))
+            (min v-max (/ (* 1.5 insert-force) (* k-axial delay)))
+            (min w-max (rad->deg (/ (/ overshoot (* k-axial delay)) lever))))))
+
+(define (far-side outline p d)
+  "The outline's point farthest behind the target point P along its direction D (the first to come down in part 2)
+and that distance (mm), as two values."
+  (let loop ((pts outline) (best #f) (reach -1.0))
+    (if (null? pts)
+        (values best reach)
+        (let ((behind (+ (* (- (vx p) (vx (car pts))) (vx d)) (* (- (vy p) (vy (car pts))) (vy d)))))
+          (if (> behind reach)
+              (loop (cdr pts) (car pts) behind)
+              (loop (cdr pts) best reach))))))
 
 (define (push-gain g-lat v-corner)
   "The gain along the push to the corner: its stall force bias/gain must exceed the corner threshold (twice it),
@@ -452,11 +470,20 @@ travel, back to vertical, keeping a constant force into the corner and into the 
 done, the tool upright (within upright-tilt) and its tip down off the top face (orient-depth)."
   (let* ((g (plan-ref plan 'gain-lateral)) (gz (plan-ref plan 'gain-z)) (gy (plan-ref plan 'gain-yaw))
          (press (plan-ref plan 'press)) (tilt (plan-ref plan 'tilt))
-         (c (mcomply (vector g g gz 0 0 gy)
-                     (vector (* g press) 0 (* gz press) 0 (plan-ref plan 'v-rotate) 0)
-                     (vector 0 0 stop-force 0 0 0)
-                     (vector 0 0 0 0 tilt 0)
-                     #:frame (corner-frame plan) #:timeout (watchdog (/ tilt (plan-ref plan 'v-rotate)))))
+         (turn (lambda (speed angle)
+                 (mcomply (vector g g gz 0 0 gy)
+                          (vector (* g press) 0 (* gz press) 0 speed 0)
+                          (vector 0 0 stop-force 0 0 0)
+                          (vector 0 0 0 0 angle 0)
+                          #:frame (corner-frame plan) #:timeout (watchdog (/ angle speed)))))
+         ;; First, while the far side is clear of the top face, at v-rotate-clear; the rest at v-rotate.
+         (clear (clear-turn plan hole))
+         (first (and (> clear 0.01) (turn (plan-ref plan 'v-rotate-clear) clear)))
+         (left (if first (- tilt (abs (vector-ref (completion-ref first 'moved) 4))) tilt))
+         (c (if (and first (not (eq? (completion-reason first) 'constraint)))
+                first
+                (turn (plan-ref plan 'v-rotate) (max left 0.01))))
+         (earlier (if (and first (not (eq? c first))) (list first) '()))
          (in-line (plan-ref plan 'in-line-depth)))
     ;; Upright but still on the chamfers (the walls not yet reached): the yaw may not be corrected yet, so dwell
     ;; pressing down, compliant in yaw, until the section is between the walls, as the insertion does on a jam.
@@ -469,9 +496,24 @@ done, the tool upright (within upright-tilt) and its tip down off the top face (
               (stage-result/dwells 'orient-2 (and (eq? (completion-reason c) 'constraint)
                                                   (< (reading r 'tilt) (plan-ref plan 'upright-tilt))
                                                   (>= (reading r 'tip-depth) (plan-ref plan 'orient-depth)))
-                                   c '() (reverse dwells)
+                                   c earlier (reverse dwells)
                                    (cons 'allowed-yaw (plan-ref plan 'allowed-yaw))
                                    (cons 'tip-depth (reading r 'tip-depth)) (cons 'arm-tilt (reading r 'tilt)))))))))
+
+(define (clear-turn plan hole)
+  "How far (degrees) part 2 may turn before the far side (far-point, far-reach behind the target point) comes
+within clear-margin of the top face, from the arm's pose: it is h above the face at the tilt theta now, and
+turning to theta' lowers it by far-reach (sin theta - sin theta'). At most the plan's tilt; 0 when already near."
+  (let* ((X (pose* (pose-inverse hole) (tool-pose)))
+         (q (plan-ref plan 'far-point))
+         (h (- (vz (transform-point X (vector (vx q) (vy q) 0)))))
+         (theta (deg->rad (reading (estimate-readings plan hole) 'tilt)))
+         (reach (plan-ref plan 'far-reach))
+         (room (- h (plan-ref plan 'clear-margin))))
+    (if (<= room 0)
+        0
+        (let ((s (- (sin theta) (/ room reach))))
+          (min (plan-ref plan 'tilt) (if (<= s 0) (plan-ref plan 'tilt) (rad->deg (- theta (asin s)))))))))
 
 (define (depth-in-estimate hole)
   "The tip's depth below the estimate's top face (mm), from the arm's own pose: the vision error is in-plane, so
