@@ -491,7 +491,8 @@ ARMMON_DEFINE(scm_armmon_cell_info, "cell-info", kCell | kSandbox, 0, 0, 0, (), 
               "alter-period, sensor-period and sensor-delay (s), alter-step-limit: the ALTER port's step guard as a "
               "speed #(x y z rx ry rz) in mm/s and deg/s (the most an ALTER offset may move per cycle, over the "
               "period), stiffness: the nominal wrist spring at the flange #(x y z rx ry rz) in N/mm and N·mm/deg "
-              "(z along the tool), and contact (the block's collision model: hull or exact).") {
+              "(z along the tool), payload-mass (kg: the gripper and peg on that spring, as the payload compensation "
+              "takes it), and contact (the block's collision model: hull or exact).") {
   struct Info {
     sim::CellSettings cell;
     std::string timing, pace;
@@ -518,6 +519,7 @@ ARMMON_DEFINE(scm_armmon_cell_info, "cell-info", kCell | kSandbox, 0, 0, 0, (), 
                 {"sensor-delay", scm_from_double(info.cell.sensor.transport_delay)},
                 {"alter-step-limit", vector6_to_scm(to_paper_offset(info.alter_step_speed))},
                 {"stiffness", vector6_to_scm(to_paper_stiffness(info.cell.compliance.stiffness))},
+                {"payload-mass", scm_from_double(info.cell.payload_mass)},
                 {"contact", symbol(sim::to_string(info.cell.contact))}});
 }
 

@@ -59,6 +59,15 @@
 ;; refuses a cycle. The guard is the only bound on speed that is not a force bound (speeds, below).
 (define step-guard-share 0.5)
 
+;; MCOMPLY starts its bias at once: a step to speed v rings the payload (mass m on the wrist's spring K) by up to
+;; v sqrt(K m) (0.8 of it at the wrist's 0.3 damping). A command's speed keeps that ring to ring-share of the force
+;; that would end it; the rest is left for friction and the sensor's noise.
+(define ring-share 0.5)
+
+(define (start-speed force k)
+  "The speed (mm/s) whose start rings the payload on the spring K (N/mm) by ring-share of FORCE (N)."
+  (* 1000 (/ (* ring-share force) (sqrt (* k 1000 (cell-ref 'payload-mass))))))
+
 ;; A command's time limit is a watchdog, not a pace: three times its nominal duration, plus 10 s for the slow
 ;; starts of the dashpot loop (its time constant is 2 delays, 0.1 s under paper timing). Only a stuck command
 ;; (one that cannot reach its end condition) meets it.
@@ -202,16 +211,22 @@ r-target away."
 contact the loop reacts one delay late; keep the force that overshoot builds (speed * delay * K) below the
 contact force aimed for. Part 2 turns the far side of the tip down, on a LEVER up to r-target + circumradius;
 where it lands on the top face the press holds it at press + speed/gain-z, so that speed is kept to rotate-force;
-while it cannot land (v-rotate-clear) only the overshoot bound holds. Each is at most step-guard-share of the ALTER port's step guard (cell-info's alter-step-limit): the only bound
-that is not a force's, and the one a fast loop meets first (v-corner under modern timing)."
+while it cannot land (v-rotate-clear) only the overshoot bound holds. Each MCOMPLY speed also keeps the ring of its start (start-speed) within its stop's force, and each is at most
+step-guard-share of the ALTER port's step guard (cell-info's alter-step-limit): the bounds a fast loop meets
+first, as the loop's bounds fall with its delay. The approach's guarded move is VAL II's accelerated straight
+move: no step, so no start bound."
   (let* ((guard (cell-ref 'alter-step-limit))
          (v-max (* step-guard-share (min (vx guard) (vy guard) (vz guard))))
-         (w-max (* step-guard-share (min (vector-ref guard 3) (vector-ref guard 4) (vector-ref guard 5)))))
+         (w-max (* step-guard-share (min (vector-ref guard 3) (vector-ref guard 4) (vector-ref guard 5))))
+         ;; A turn about the tip moves the flange, gripper-length + peg-length above it, across the tip's spring.
+         (w-start (rad->deg (/ (start-speed contact-force k-lateral)
+                               (+ (cell-ref 'gripper-length) (cell-ref 'peg-length))))))
     (values (min v-max (/ overshoot (* k-axial delay)))
-            (min v-max (/ (* 2 contact-force) (* k-lateral delay)))
-            (min w-max (rad->deg (/ (min (/ overshoot (* k-axial delay)) (* g-z (- rotate-force press))) lever)))
-            (min v-max (/ (* 1.5 insert-force) (* k-axial delay)))
-            (min w-max (rad->deg (/ (/ overshoot (* k-axial delay)) lever))))))
+            (min v-max (/ (* 2 contact-force) (* k-lateral delay)) (start-speed corner-force k-lateral))
+            (min w-max w-start
+                 (rad->deg (/ (min (/ overshoot (* k-axial delay)) (* g-z (- rotate-force press))) lever)))
+            (min v-max (/ (* 1.5 insert-force) (* k-axial delay)) (start-speed insert-force k-axial))
+            (min w-max w-start (rad->deg (/ (/ overshoot (* k-axial delay)) lever))))))
 
 (define (far-side outline p d)
   "The outline's point farthest behind the target point P along its direction D (the first to come down in part 2)
