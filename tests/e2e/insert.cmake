@@ -4,8 +4,9 @@
 # regression shows. Labels: `sim` (seconds to a minute each), `quick` for the usage errors.
 
 # Each stage alone, checked against ground truth, then the strategy's errors: sharp, right and blunt corners and a
-# smooth end under paper timing, two more under ideal timing.
-foreach(case square:paper triangle:paper hexagon:paper ellipse:paper pentagon:ideal d:ideal)
+# smooth end under paper timing, two more under ideal timing, and the square under modern timing (where the speeds
+# are the payload's and the step guard's, not the loop's).
+foreach(case square:paper triangle:paper hexagon:paper ellipse:paper pentagon:ideal d:ideal square:modern)
   string(REPLACE ":" ";" parts ${case})
   list(GET parts 0 peg)
   list(GET parts 1 timing)

@@ -21,6 +21,24 @@
   (check-true "plan: stable gains (gain*K*delay <= 0.5 along the pressed axis)"
               (<= (* (plan-ref plan 'gain-z) (vector-ref (assq-ref (cell-info) 'stiffness) 2) (plan-ref plan 'delay)) 0.5001)))
 
+;; The speeds a fast loop allows are bounded by what the cell's parts allow (docs/strategy.md): each within half
+;; the ALTER port's step guard, and the insertion's start rings the payload (mass m on the axial spring K) by
+;; v sqrt(K m) at most half the bottom's force, so a start never reads as the bottom.
+(let* ((info (cell-info))
+       (guard (assq-ref info 'alter-step-limit))
+       (k-axial (* 1000 (vector-ref (assq-ref info 'stiffness) 2)))     ; N/m
+       (ring (lambda (v) (* (/ v 1000) (sqrt (* k-axial (assq-ref info 'payload-mass)))))))
+  (check-true "plan: every speed within half the ALTER step guard"
+              (and (<= (plan-ref plan 'v-approach) (* 0.5001 (vector-ref guard 2)))
+                   (<= (plan-ref plan 'v-insert) (* 0.5001 (vector-ref guard 2)))
+                   (<= (plan-ref plan 'v-corner) (* 0.5001 (vector-ref guard 0)))
+                   (<= (max (plan-ref plan 'v-rotate) (plan-ref plan 'v-rotate-clear)) (* 0.5001 (vector-ref guard 4)))))
+  (check-true (format #f "plan: the insertion's start rings ~,1f N, at most half its ~a N stop"
+                      (ring (plan-ref plan 'v-insert)) (plan-ref plan 'insert-force))
+              (<= (ring (plan-ref plan 'v-insert)) (* 0.5001 (plan-ref plan 'insert-force))))
+  (check-true "plan: part 2 turns no slower while its far side is clear"
+              (>= (plan-ref plan 'v-rotate-clear) (plan-ref plan 'v-rotate))))
+
 ;; The yaw the clearance allows, from the outline: a square turns until its corners (half a side along each edge
 ;; from the centroid's foot) meet the walls, a hexagon's corners are half an edge along, an ellipse's lever is a - b.
 (let ((allowed (lambda (s c) (plan-ref (strategy-plan s #:clearance c) 'allowed-yaw)))
