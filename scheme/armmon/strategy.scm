@@ -138,6 +138,7 @@ period. Raises `bad-shape` for a non-convex or degenerate shape or one with no u
         ;; resting on a rim nearer than the plan's tilt expects): approach-check.
         (approach-depth . ,chamfer) (contact-band . ,(+ chamfer (cell-ref 'peg-tip-chamfer)))
         ;; After part 2 the peg is upright and its tip has left the top face (half the chamfer down).
+        ;; Upright within the scorer's 1 degree (the seated check's bound before its spring margin).
         (upright-tilt . 1.0) (orient-depth . ,(/ chamfer 2))
         ;; Seated: the arm's depth within the scorer's 1 mm of the nominal bottom, and its tilt within the scorer's
         ;; 1 degree, each less seat-margin times what the wrist's spring gives under the insert force (axially;
@@ -207,14 +208,14 @@ r-target away."
             (/ (* 0.5 (/ 180 pi)) (* k-tilt delay)))))
 
 (define (speeds delay lever k-axial k-lateral g-z)
-  "The speeds, as five values: v-approach, v-corner and v-insert in mm/s, v-rotate and v-rotate-clear in deg/s. At an unforeseen
-contact the loop reacts one delay late; keep the force that overshoot builds (speed * delay * K) below the
-contact force aimed for. Part 2 turns the far side of the tip down, on a LEVER up to r-target + circumradius;
-where it lands on the top face the press holds it at press + speed/gain-z, so that speed is kept to rotate-force;
-while it cannot land (v-rotate-clear) only the overshoot bound holds. Each MCOMPLY speed also keeps the ring of its start (start-speed) within its stop's force, and each is at most
-step-guard-share of the ALTER port's step guard (cell-info's alter-step-limit): the bounds a fast loop meets
-first, as the loop's bounds fall with its delay. The approach's guarded move is VAL II's accelerated straight
-move: no step, so no start bound."
+  "The speeds, as five values: v-approach, v-corner and v-insert in mm/s, v-rotate and v-rotate-clear in deg/s.
+At an unforeseen contact the loop reacts one delay late; keep the force that overshoot builds (speed * delay * K)
+below the contact force aimed for. Part 2 turns the far side of the tip down, on a LEVER up to r-target +
+circumradius; where it lands on the top face the press holds it at press + speed/gain-z, so that speed is kept to
+rotate-force; while it cannot land (v-rotate-clear) only the overshoot bound holds. Each MCOMPLY speed also keeps
+the ring of its start (start-speed) within its stop's force, and each is at most step-guard-share of the ALTER
+port's step guard (cell-info's alter-step-limit): the bounds a fast loop meets first, as the loop's bounds fall
+with its delay. The approach's guarded move is VAL II's accelerated straight move: no step, so no start bound."
   (let* ((guard (cell-ref 'alter-step-limit))
          (v-max (* step-guard-share (min (vx guard) (vy guard) (vz guard))))
          (w-max (* step-guard-share (min (vector-ref guard 3) (vector-ref guard 4) (vector-ref guard 5))))
@@ -419,6 +420,7 @@ the tip rests on a rim behind it). A target point that landed on the top face is
 point is dip + chamfer + 3 mm below the top face."
   (set-speed! (plan-ref plan 'v-approach))
   (let* ((r (estimate-readings plan hole))
+         ;; The goal: 3 mm past the planned dip, a backstop (the contact, or the slide down the chamfer, ends it).
          (down (- (+ dip-depth (plan-ref plan 'hole-chamfer) 3) (reading r 'target-depth)))
          (here (tool-pose))
          (goal (pose* hole (make-pose 0 0 down 0 0 0) (pose-inverse hole) here))
@@ -442,6 +444,9 @@ point is dip + chamfer + 3 mm below the top face."
   "Approach: orient the peg to the hole estimate HOLE, shift it so the target point is surely over the hole,
 tilt it so the target point leads, and come down in a guarded move until contact. Self-check: the target point
 ends below the top face by the chamfer or more (approach-check). Returns what it saw."
+  ;; Free-air moves at 50 mm/s (VAL II's SPEED; their time is the trial's, not the insertion's: docs/results.md),
+  ;; down to 10 mm over the face, then to 1 mm: clear of the face by ten times the wrist's 0.07 mm sag, so that the
+  ;; tare is taken in free air and the guarded descent starts before any contact can.
   (set-speed! 50)
   (let ((moves (transfer plan hole)))
     (move-straight (pose* hole (approach-pose-in-h plan 10)))
@@ -582,6 +587,8 @@ force stop along z), the arm's depth is the hole's nominal depth (within seated-
 (define (back-off plan hole)
   "After a failed self-check: clear a latched protective stop (backing off along the force), then straight up
 along the hole's axis until the tip is 10 mm above the top face. Returns the completions."
+  ;; Back off along the force at most 5 mm (past any wrist deflection under the 120 N range), then up at 20 mm/s
+  ;; (a slow free move out of the hole, the peg still between the walls) to 10 mm over the face, clear of it.
   (let* ((cleared (clear-protective-stop! 5))
          (back (assq-ref cleared 'back-off)))
     (set-speed! 20)
