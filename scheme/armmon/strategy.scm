@@ -219,8 +219,10 @@ with its delay. The approach's guarded move is VAL II's accelerated straight mov
   (let* ((guard (cell-ref 'alter-step-limit))
          (v-max (* step-guard-share (min (vx guard) (vy guard) (vz guard))))
          (w-max (* step-guard-share (min (vector-ref guard 3) (vector-ref guard 4) (vector-ref guard 5))))
-         ;; A turn about the tip moves the flange, gripper-length + peg-length above it, across the tip's spring.
-         (w-start (rad->deg (/ (start-speed contact-force k-lateral)
+         ;; A turn about the tip sweeps the flange, gripper-length + peg-length above it, across the flange's own
+         ;; lateral spring (cell-info's stiffness: 100 N/mm, stiffer than the tip's 37, so the ring is larger).
+         (k-flange (let ((k (cell-ref 'stiffness))) (min (vx k) (vy k))))
+         (w-start (rad->deg (/ (start-speed contact-force k-flange)
                                (+ (cell-ref 'gripper-length) (cell-ref 'peg-length))))))
     (values (min v-max (/ overshoot (* k-axial delay)))
             (min v-max (/ (* 2 contact-force) (* k-lateral delay)) (start-speed corner-force k-lateral))
