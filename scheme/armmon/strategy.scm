@@ -46,13 +46,34 @@
 (define seat-margin 4)              ; times the wrist's deflection under the insert force: the seated check's margin
 (define attempts 3)                 ; tries of the whole trial (approach onwards) after a failed self-check
 
-;; The forces the strategy works with (N).
-(define press 5.0)                  ; the constant force into the hole and the corner
-(define contact-force 8.0)          ; what counts as contact
-(define overshoot 15.0)             ; the most an unforeseen contact may build
+;; The forces the strategy works with (N): physical choices for these parts, not the loop's; each is hundreds of
+;; times the sensor's noise (0.05-0.1 N per sample, docs/cell.md) and well under the 40 N stop and 120 N range.
+(define press 5.0)                  ; the constant force into the hole and the corner: the paper's bias/gain scale
+(define contact-force 8.0)          ; what counts as contact: above press + friction, so a press is not a contact
+(define overshoot 15.0)             ; the most an unforeseen contact may build: under half the 40 N stop
 (define corner-force (* 1.6 press)) ; the corner is reached (above press + friction)
 (define rotate-force 20.0)          ; half the 40 N stop on the press axis
 (define insert-force 15.0)          ; the bottom (the paper used 30 N at 10 mm/s)
+(define stop-force 40.0)            ; the protective limit on the press axis: a third of the sensor's 120 N range
+
+;; The share of the ALTER port's step guard (cell-info's alter-step-limit, a speed) a bias may take: the other half
+;; is left to the compliant terms (gain x force), which add to the bias in the same offset, before the guard
+;; refuses a cycle. The guard is the only bound on speed that is not a force bound (speeds, below).
+(define step-guard-share 0.5)
+
+;; MCOMPLY starts its bias at once: a step to speed v rings the payload (mass m on the wrist's spring K) by up to
+;; v sqrt(K m) (0.8 of it at the wrist's 0.3 damping). A command's speed keeps that ring to ring-share of the force
+;; that would end it; the rest is left for friction and the sensor's noise.
+(define ring-share 0.5)
+
+(define (start-speed force k)
+  "The speed (mm/s) whose start rings the payload on the spring K (N/mm) by ring-share of FORCE (N)."
+  (* 1000 (/ (* ring-share force) (sqrt (* k 1000 (cell-ref 'payload-mass))))))
+
+;; A command's time limit is a watchdog, not a pace: three times its nominal duration, plus 10 s for the slow
+;; starts of the dashpot loop (its time constant is 2 delays, 0.1 s under paper timing). Only a stuck command
+;; (one that cannot reach its end condition) meets it.
+(define (watchdog seconds) (+ 10 (* 3 seconds)))
 
 (define (plan-ref plan key)
   (let ((e (assq key plan)))
@@ -87,7 +108,9 @@ period. Raises `bad-shape` for a non-convex or degenerate shape or one with no u
                   ((chamfer) (cell-ref 'hole-chamfer))
                   ((tilt) (approach-tilt r-target chamfer))
                   ((g-z g-lat g-yaw g-tilt) (gains delay r-target k-axial k-lateral k-torsion k-tilt))
-                  ((v-approach v-corner v-rotate v-insert) (speeds delay (+ r-target circumradius) k-axial k-lateral g-z))
+                  ((v-approach v-corner v-rotate v-insert v-rotate-clear)
+                   (speeds delay (+ r-target circumradius) k-axial k-lateral g-z))
+                  ((far-point far-reach) (far-side (assq-ref info 'outline) p d))
                   ((g-push) (push-gain g-lat v-corner))
                   ((press-unjam dwell-time unjam-tries) (unjamming e-yaw min-width g-yaw)))
       `((shape . ,shape) (clearance . ,clearance) (vision-error . ,vision-error)
@@ -98,8 +121,13 @@ period. Raises `bad-shape` for a non-convex or degenerate shape or one with no u
         (gain-z . ,g-z) (gain-lateral . ,g-lat) (gain-push . ,g-push) (gain-yaw . ,g-yaw) (gain-tilt . ,g-tilt)
         (press . ,press) (contact-force . ,contact-force) (corner-force . ,corner-force)
         (v-approach . ,v-approach) (v-corner . ,v-corner) (v-rotate . ,v-rotate) (v-insert . ,v-insert)
+        ;; Part 2 turns at v-rotate-clear while its far side cannot yet land on the top face: until that side is
+        ;; clear-margin above it, the distance it covers in three delays at that speed (3 x overshoot / K-axial).
+        (v-rotate-clear . ,v-rotate-clear) (far-point . ,far-point) (far-reach . ,far-reach)
+        (clear-margin . ,(/ (* 3 overshoot) k-axial))
         (insert-force . ,insert-force) (hole-depth . ,(cell-ref 'depth))
         (press-unjam . ,press-unjam) (dwell-time . ,dwell-time) (unjam-tries . ,unjam-tries)
+        ;; Past the shift and the target error, and the 3 mm of a peg tip's chamfer and more: no corner there.
         (corner-travel . ,(+ shift e-target 3.0))
         ;; The tip's depth at which the peg's full section is between the hole's walls: past both chamfers, and 0.5 mm.
         (hole-chamfer . ,chamfer)
@@ -112,6 +140,7 @@ period. Raises `bad-shape` for a non-convex or degenerate shape or one with no u
         ;; resting on a rim nearer than the plan's tilt expects): approach-check.
         (approach-depth . ,chamfer) (contact-band . ,(+ chamfer (cell-ref 'peg-tip-chamfer)))
         ;; After part 2 the peg is upright and its tip has left the top face (half the chamfer down).
+        ;; Upright within the scorer's 1 degree (the seated check's bound before its spring margin).
         (upright-tilt . 1.0) (orient-depth . ,(/ chamfer 2))
         ;; Seated: the arm's depth within the scorer's 1 mm of the nominal bottom, and its tilt within the scorer's
         ;; 1 degree, each less seat-margin times what the wrist's spring gives under the insert force (axially;
@@ -125,15 +154,16 @@ period. Raises `bad-shape` for a non-convex or degenerate shape or one with no u
 
 ;;; --- the plan, group by group -----------------------------------------------------------------------------
 
-;; The transport delay the strategy allows for (s): the paper cell's 2 ms, under every timing. Not cell-info's
-;; `sensor-delay`, which is 0 under ideal timing: the ideal plan was tuned and measured (docs/results.md) with
-;; 4 ms of delay, and 2 ms would double its gains.
+;; The least transport delay the strategy allows for (s): the paper cell's 2 ms. Cell-info's `sensor-delay` is
+;; 1 ms under modern timing and 0 under ideal, but the loop also holds the servo's lag (a first-order 5 ms,
+;; docs/cell.md), which cell-info does not give: with less than 2 ms here the gains K x delay = 0.5 leave too
+;; little margin for it (the ideal and modern plans were measured with this floor, docs/results.md).
 (define transport-allowance 0.002)
 
 (define (loop-delay)
-  "The loop's delay (s): one ALTER period plus the age of the newest sample (one sensor period and the transport
-delay allowed for)."
-  (+ (cell-ref 'alter-period) (cell-ref 'sensor-period) transport-allowance))
+  "The loop's delay (s): one ALTER period plus the age of the newest sample (one sensor period and the sensor's
+transport delay from cell-info, at least transport-allowance)."
+  (+ (cell-ref 'alter-period) (cell-ref 'sensor-period) (max (cell-ref 'sensor-delay) transport-allowance)))
 
 (define (tip-stiffness)
   "The cell's nominal wrist spring as the peg's tip sees it, which is all the compliance there is (docs/cell.md):
@@ -180,14 +210,39 @@ r-target away."
             (/ (* 0.5 (/ 180 pi)) (* k-tilt delay)))))
 
 (define (speeds delay lever k-axial k-lateral g-z)
-  "The speeds, as four values: v-approach, v-corner and v-insert in mm/s, v-rotate in deg/s. At an unforeseen
-contact the loop reacts one delay late; keep the force that overshoot builds (speed * delay * K) below the
-contact force aimed for. Part 2 turns the far side of the tip down, on a LEVER up to r-target + circumradius;
-where it lands on the top face the press holds it at press + speed/gain-z, so that speed is kept to rotate-force."
-  (values (min 20.0 (/ overshoot (* k-axial delay)))
-          (min 10.0 (/ (* 2 contact-force) (* k-lateral delay)))
-          (min 5.0 (rad->deg (/ (min (/ overshoot (* k-axial delay)) (* g-z (- rotate-force press))) lever)))
-          (min 10.0 (/ (* 1.5 insert-force) (* k-axial delay)))))
+  "The speeds, as five values: v-approach, v-corner and v-insert in mm/s, v-rotate and v-rotate-clear in deg/s.
+At an unforeseen contact the loop reacts one delay late; keep the force that overshoot builds (speed * delay * K)
+below the contact force aimed for. Part 2 turns the far side of the tip down, on a LEVER up to r-target +
+circumradius; where it lands on the top face the press holds it at press + speed/gain-z, so that speed is kept to
+rotate-force; while it cannot land (v-rotate-clear) only the overshoot bound holds. Each MCOMPLY speed also keeps
+the ring of its start (start-speed) within its stop's force, and each is at most step-guard-share of the ALTER
+port's step guard (cell-info's alter-step-limit): the bounds a fast loop meets first, as the loop's bounds fall
+with its delay. The approach's guarded move is VAL II's accelerated straight move: no step, so no start bound."
+  (let* ((guard (cell-ref 'alter-step-limit))
+         (v-max (* step-guard-share (min (vx guard) (vy guard) (vz guard))))
+         (w-max (* step-guard-share (min (vector-ref guard 3) (vector-ref guard 4) (vector-ref guard 5))))
+         ;; A turn about the tip sweeps the flange, gripper-length + peg-length above it, across the flange's own
+         ;; lateral spring (cell-info's stiffness: 100 N/mm, stiffer than the tip's 37, so the ring is larger).
+         (k-flange (let ((k (cell-ref 'stiffness))) (min (vx k) (vy k))))
+         (w-start (rad->deg (/ (start-speed contact-force k-flange)
+                               (+ (cell-ref 'gripper-length) (cell-ref 'peg-length))))))
+    (values (min v-max (/ overshoot (* k-axial delay)))
+            (min v-max (/ (* 2 contact-force) (* k-lateral delay)) (start-speed corner-force k-lateral))
+            (min w-max w-start
+                 (rad->deg (/ (min (/ overshoot (* k-axial delay)) (* g-z (- rotate-force press))) lever)))
+            (min v-max (/ (* 1.5 insert-force) (* k-axial delay)) (start-speed insert-force k-axial))
+            (min w-max w-start (rad->deg (/ (/ overshoot (* k-axial delay)) lever))))))
+
+(define (far-side outline p d)
+  "The outline's point farthest behind the target point P along its direction D (the first to come down in part 2)
+and that distance (mm), as two values."
+  (let loop ((pts outline) (best #f) (reach -1.0))
+    (if (null? pts)
+        (values best reach)
+        (let ((behind (+ (* (- (vx p) (vx (car pts))) (vx d)) (* (- (vy p) (vy (car pts))) (vy d)))))
+          (if (> behind reach)
+              (loop (cdr pts) (car pts) behind)
+              (loop (cdr pts) best reach))))))
 
 (define (push-gain g-lat v-corner)
   "The gain along the push to the corner: its stall force bias/gain must exceed the corner threshold (twice it),
@@ -197,7 +252,8 @@ so it is the smaller of the stability bound G-LAT and V-CORNER / (2 corner-force
 (define (unjamming e-yaw min-width g-yaw)
   "Unjamming, as three values: the press (N), the dwell's time (s) and the tries. The press on the chamfer turns
 the peg at about gain-yaw x press x (min-width / 2); dwell long enough for that to undo the estimate's yaw error
-E-YAW, at most 3 times."
+E-YAW, at most 3 times (a count, not a pace: a jam that three dwells of the whole error do not free is not a yaw
+error)."
   (let ((press-unjam insert-force))
     (values press-unjam (/ e-yaw (* g-yaw press-unjam (/ min-width 2))) 3)))
 
@@ -368,18 +424,21 @@ the tip rests on a rim behind it). A target point that landed on the top face is
 point is dip + chamfer + 3 mm below the top face."
   (set-speed! (plan-ref plan 'v-approach))
   (let* ((r (estimate-readings plan hole))
+         ;; The goal: 3 mm past the planned dip, a backstop (the contact, or the slide down the chamfer, ends it).
          (down (- (+ dip-depth (plan-ref plan 'hole-chamfer) 3) (reading r 'target-depth)))
          (here (tool-pose))
          (goal (pose* hole (make-pose 0 0 down 0 0 0) (pose-inverse hole) here))
          (f (plan-ref plan 'contact-force))
-         (c (guarded-move goal (vector f f f 0 0 0) #:timeout 60)))
+         (c (guarded-move goal (vector f f f 0 0 0) #:timeout (watchdog (/ (abs down) (plan-ref plan 'v-approach))))))
     (set-speed! 50)
     ;; Hold still while the wrist's spring settles from the stop (as zero-sensor! does), so that the wrench the
     ;; approach's check reads is the resting contact's, not the impact's ringing.
     (when (eq? (completion-reason c) 'force) (hold settle-time))
     c))
 
-(define settle-time 0.25)  ; s, zero-sensor!'s settling time
+;; s, zero-sensor!'s settling time: a physical choice, the wrist's spring-damper (0.3 of critical, 40-60 Hz with
+;; the payload, docs/cell.md) rings down to the sensor's noise in well under it, whatever the loop's timing.
+(define settle-time 0.25)
 
 (define (hold seconds)
   "Hold the arm still for SECONDS (an MCOMPLY with no gain, bias or limit, ended by its timeout)."
@@ -390,6 +449,9 @@ point is dip + chamfer + 3 mm below the top face."
 tilt it so the target point leads, and come down in a guarded move until contact. Self-check: the target point
 ends below the top face by the chamfer or more (approach-check). Returns what it saw."
   (set-stage! 'approach)
+  ;; Free-air moves at 50 mm/s (VAL II's SPEED; their time is the trial's, not the insertion's: docs/results.md),
+  ;; down to 10 mm over the face, then to 1 mm: clear of the face by ten times the wrist's 0.07 mm sag, so that the
+  ;; tare is taken in free air and the guarded descent starts before any contact can.
   (set-speed! 50)
   (let ((moves (transfer plan hole)))
     (move-straight (pose* hole (approach-pose-in-h plan 10)))
@@ -416,9 +478,10 @@ below the chamfer."
          (gp (plan-ref plan 'gain-push)) (press (plan-ref plan 'press))
          (c (mcomply (vector gp g gz 0 0 gy)
                      (vector (plan-ref plan 'v-corner) 0 (* gz press) 0 0 0)
-                     (vector (plan-ref plan 'corner-force) 0 40 0 0 0)
+                     (vector (plan-ref plan 'corner-force) 0 stop-force 0 0 0)
                      (vector (plan-ref plan 'corner-travel) 0 0 0 0 0)
-                     #:frame (corner-frame plan) #:timeout 30))
+                     #:frame (corner-frame plan)
+                     #:timeout (watchdog (/ (plan-ref plan 'corner-travel) (plan-ref plan 'v-corner)))))
          (r (estimate-readings plan hole)))
     (stage-result 'orient-1 (and (eq? (completion-reason c) 'force) (eqv? (completion-ref c 'axis) 0)
                                  (>= (reading r 'target-depth) (plan-ref plan 'approach-depth)))
@@ -434,11 +497,20 @@ done, the tool upright (within upright-tilt) and its tip down off the top face (
   (set-stage! 'orient-2)
   (let* ((g (plan-ref plan 'gain-lateral)) (gz (plan-ref plan 'gain-z)) (gy (plan-ref plan 'gain-yaw))
          (press (plan-ref plan 'press)) (tilt (plan-ref plan 'tilt))
-         (c (mcomply (vector g g gz 0 0 gy)
-                     (vector (* g press) 0 (* gz press) 0 (plan-ref plan 'v-rotate) 0)
-                     (vector 0 0 40 0 0 0)
-                     (vector 0 0 0 0 tilt 0)
-                     #:frame (corner-frame plan) #:timeout (+ 10 (* 3 (/ tilt (plan-ref plan 'v-rotate))))))
+         (turn (lambda (speed angle)
+                 (mcomply (vector g g gz 0 0 gy)
+                          (vector (* g press) 0 (* gz press) 0 speed 0)
+                          (vector 0 0 stop-force 0 0 0)
+                          (vector 0 0 0 0 angle 0)
+                          #:frame (corner-frame plan) #:timeout (watchdog (/ angle speed)))))
+         ;; First, while the far side is clear of the top face, at v-rotate-clear; the rest at v-rotate.
+         (clear (clear-turn plan hole))
+         (first (and (> clear 0.01) (turn (plan-ref plan 'v-rotate-clear) clear)))
+         (left (if first (- tilt (abs (vector-ref (completion-ref first 'moved) 4))) tilt))
+         (c (if (and first (not (eq? (completion-reason first) 'constraint)))
+                first
+                (turn (plan-ref plan 'v-rotate) (max left 0.01))))
+         (earlier (if (and first (not (eq? c first))) (list first) '()))
          (in-line (plan-ref plan 'in-line-depth)))
     ;; Upright but still on the chamfers (the walls not yet reached): the yaw may not be corrected yet, so dwell
     ;; pressing down, compliant in yaw, until the section is between the walls, as the insertion does on a jam.
@@ -451,9 +523,24 @@ done, the tool upright (within upright-tilt) and its tip down off the top face (
               (stage-result/dwells 'orient-2 (and (eq? (completion-reason c) 'constraint)
                                                   (< (reading r 'tilt) (plan-ref plan 'upright-tilt))
                                                   (>= (reading r 'tip-depth) (plan-ref plan 'orient-depth)))
-                                   c '() (reverse dwells)
+                                   c earlier (reverse dwells)
                                    (cons 'allowed-yaw (plan-ref plan 'allowed-yaw))
                                    (cons 'tip-depth (reading r 'tip-depth)) (cons 'arm-tilt (reading r 'tilt)))))))))
+
+(define (clear-turn plan hole)
+  "How far (degrees) part 2 may turn before the far side (far-point, far-reach behind the target point) comes
+within clear-margin of the top face, from the arm's pose: it is h above the face at the tilt theta now, and
+turning to theta' lowers it by far-reach (sin theta - sin theta'). At most the plan's tilt; 0 when already near."
+  (let* ((X (pose* (pose-inverse hole) (tool-pose)))
+         (q (plan-ref plan 'far-point))
+         (h (- (vz (transform-point X (vector (vx q) (vy q) 0)))))
+         (theta (deg->rad (reading (estimate-readings plan hole) 'tilt)))
+         (reach (plan-ref plan 'far-reach))
+         (room (- h (plan-ref plan 'clear-margin))))
+    (if (<= room 0)
+        0
+        (let ((s (- (sin theta) (/ room reach))))
+          (min (plan-ref plan 'tilt) (if (<= s 0) (plan-ref plan 'tilt) (rad->deg (- theta (asin s)))))))))
 
 (define (depth-in-estimate hole)
   "The tip's depth below the estimate's top face (mm), from the arm's own pose: the vision error is in-plane, so
@@ -468,7 +555,7 @@ SINK mm (it is in line) or after `dwell-time`."
          (gz (plan-ref plan 'gain-z)) (f (plan-ref plan 'press-unjam)))
     (mcomply (vector g g gz gt gt gy)
              (vector 0 0 (* gz f) 0 0 0)
-             (vector 0 0 40 0 0 0)
+             (vector 0 0 stop-force 0 0 0)
              (vector 0 0 sink 0 0 0)
              #:timeout (plan-ref plan 'dwell-time))))
 
@@ -485,8 +572,9 @@ force stop along z), the arm's depth is the hole's nominal depth (within seated-
                  (mcomply (vector g g 0 gt gt gy)
                           (vector 0 0 v 0 0 0)
                           (vector 0 0 (plan-ref plan 'insert-force) 0 0 0)
+                          ;; A backstop 10 mm past the nominal bottom: the bottom's force ends the descent.
                           (vector 0 0 (+ depth 10) 0 0 0)
-                          #:timeout (+ 10 (* 2 (/ (+ depth 10) v)))))))
+                          #:timeout (watchdog (/ (+ depth 10) v))))))
     (let loop ((c (down)) (tries 0) (descents '()) (dwells '()))
       (if (and (eq? (completion-reason c) 'force) (< tries (plan-ref plan 'unjam-tries))
                (< (depth-in-estimate hole) (- depth 1)) (not (and (pair? dwells) (stopped? (car dwells)))))
@@ -508,6 +596,8 @@ force stop along z), the arm's depth is the hole's nominal depth (within seated-
   "After a failed self-check: clear a latched protective stop (backing off along the force), then straight up
 along the hole's axis until the tip is 10 mm above the top face. Returns the completions."
   (set-stage! 'back-off)
+  ;; Back off along the force at most 5 mm (past any wrist deflection under the 120 N range), then up at 20 mm/s
+  ;; (a slow free move out of the hole, the peg still between the walls) to 10 mm over the face, clear of it.
   (let* ((cleared (clear-protective-stop! 5))
          (back (assq-ref cleared 'back-off)))
     (set-speed! 20)
@@ -573,9 +663,9 @@ the target point below the chamfer."
                   (if (< length 0.05)
                       (loop (cdr points) cs (+ n 1))
                       (let* ((c (mcomply (vector 0 0 gz 0 0 0) (vector v 0 (* gz press) 0 0 0)
-                                         (vector catch catch 40 0 0 0) (vector length 0 drop 0 0 0)
+                                         (vector catch catch stop-force 0 0 0) (vector length 0 drop 0 0 0)
                                          #:frame (search-frame plan hole (rad->deg (atan dy dx)))
-                                         #:timeout (+ 5 (* 3 (/ length v)))))
+                                         #:timeout (watchdog (/ length v))))
                              (why (completion-reason c)) (axis (completion-ref c 'axis))
                              (signal (or (and (eq? why 'constraint) (eqv? axis 2))
                                          (and (eq? why 'force) (memv axis '(0 1)) #t))))
