@@ -49,7 +49,7 @@ if(ARMMON_PYTHON3)
   set(ARMMON_VIEW_TESTS ${CMAKE_CURRENT_SOURCE_DIR}/view)
   add_test(NAME view/socket COMMAND ${ARMMON_PYTHON3} ${ARMMON_VIEW_TESTS}/test_view_socket.py ${ARMMON})
   set_tests_properties(view/socket PROPERTIES LABELS "server;view" TIMEOUT 600 FAIL_REGULAR_EXPRESSION "FAIL"
-                       ENVIRONMENT "GUILE_AUTO_COMPILE=0;PYTHONDONTWRITEBYTECODE=1" RESOURCE_LOCK armmon-server)
+                       ENVIRONMENT "GUILE_AUTO_COMPILE=0;PYTHONDONTWRITEBYTECODE=1" RUN_SERIAL TRUE)
   # armmon bench --realtime --view-clients: its view columns, and frames counted by its own WebSocket clients.
   add_test(NAME view/bench-realtime COMMAND ${ARMMON_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/realtime_test.py ${ARMMON}
                                             --bench-view)

@@ -150,8 +150,13 @@ def main(armmon):
         # (up, out of the hole), at the peg's tip.
         press = server.client(timeout=120)
         press.send("(begin (set-stage! 'insert) %s)\n" % (PRESS % 6))
-        touching, types = messages_until(ws, lambda f: len(f.get("points", [])) >= 3 and abs(f["wrench"][2]) > 5)
-        check("with --scoring yes frames carry the contact points", touching is not None)
+        seen = []
+        def pressed_with_points(f):
+            seen.append((round(f["t"], 3), len(f.get("points", [])), round(f["wrench"][2], 1), f.get("stage")))
+            return len(f.get("points", [])) >= 3 and abs(f["wrench"][2]) > 5
+        touching, types = messages_until(ws, pressed_with_points)
+        check("with --scoring yes frames carry the contact points", touching is not None,
+              "last frames (t, points, fz, stage): %s" % seen[-8:])
         if touching:
             pts = touching["points"]
             tip_z = touching["X_WT_peg"][11]
