@@ -7,13 +7,17 @@
 // Sign: every wrench here is the wrench the environment exerts on the peg (design §3), order (fx fy fz tx ty tz),
 // N and N·m. With tool +z along the insertion, the hole's bottom reads negative fz.
 //
-// Timing: the sensor has its own clock. Sample k is due at phase + k * period (computed from k, so the schedule does
-// not drift) and is taken at the first update() with t >= that time; it becomes readable transport_delay later.
-// Times within kTimeTolerance count as equal, so a physics clock built by summing steps does not lose a sample to
-// rounding.
+// Timing: the sensor has its own free-running clock (sim/sensor_clock.h): sample k falls at
+// phase + k * period * (1 + rate_error) + its jitter, on no physics step's grid. The first update() at or after that
+// time takes it, at that time: the wrench is interpolated linearly between the previous update's and this one's
+// (the physics between two steps is not known better). It becomes readable transport_delay later. Times within
+// kTimeTolerance count as equal, so a physics clock built by summing steps does not lose a sample to rounding, and a
+// sample due on this step's time reads this step's wrench exactly (the `ideal` timing stays synchronous).
 //
-// Per sample:  raw = true + noise  ->  clip each axis to +-range (flag `saturated` if any axis was beyond)
-//              ->  subtract the payload's weight wrench (from R_WE)  ->  subtract the tare offset  ->  move to S.
+// Per sample (the instrument, docs/cell.md "The wrist sensor"):
+//   raw = calibration * true + bias_drift_rate * t + noise  ->  clip each axis to +-range (flag `saturated`)
+//   ->  quantise to the converter's counts over +-range  ->  subtract the NOMINAL payload's weight wrench (from R_WE)
+//   ->  subtract the tare offset  ->  move to S.
 //
 // Allocation happens only in the constructor (the ring of pending samples is sized there); update(),
 // latest_available(), tare() and the accessors neither allocate nor throw.
@@ -25,6 +29,8 @@
 #include <vector>
 
 #include "sim/rng.h"
+#include "sim/sensor_clock.h"
+#include "sim/sensor_fault.h"
 #include "sim/types.h"
 
 namespace armmon::sim {
@@ -35,6 +41,12 @@ struct WristSensorSettings {
   double period = 0.016;
   /// s, time of the first sample; in [0, period). The cell draws it at random in [0, period).
   double phase = 0;
+  /// How the sensor's clock errs (ideal by default); the `paper` timing sets it (daemon/control/timing.h).
+  ClockSettings clock;
+  /// The clock's rate error (dimensionless, 1e-6 = 1 ppm), drawn by the cell within clock's bound; |.| < 0.01.
+  double rate_error = 0;
+  /// Seed of the clock's jitter stream (the cell derives it from its seed).
+  std::uint64_t clock_seed = 0;
   /// s from a sample's measurement until the monitor can read it; >= 0 and at most 1000 periods.
   double transport_delay = 0.002;
   /// Standard deviation of the Gaussian noise added to each axis of each sample, N and N·m, in E; >= 0.
@@ -50,8 +62,18 @@ struct WristSensorSettings {
   Eigen::Vector3d payload_com_E = Eigen::Vector3d::Zero();
   /// Subtract the payload's weight wrench, so a still peg in free air reads ~0 at any orientation.
   bool compensate_payload = true;
+  /// The instrument's errors (off by default: identity, 0, 0; the cell's --perturb draws them per trial).
+  /// Calibration: what the sensor reports per unit of true wrench (gains on the diagonal, cross-talk off it).
+  Matrix6 calibration = Matrix6::Identity();
+  /// Bits of the converter that digitises each axis over +-range (0: not quantised); at most 24. An axis whose
+  /// range is infinite is not quantised.
+  int converter_bits = 0;
+  /// N/s and N·m/s per axis: the strain gauges' zero drifts linearly with time (warm-up), from 0 at t = 0.
+  Vector6 bias_drift_rate = Vector6::Zero();
   /// m/s², gravity expressed in W.
   Eigen::Vector3d gravity_W{0, 0, -9.81};
+  /// A fault injected into the output, for tests only (sim/sensor_fault.h); none in a normal run.
+  SensorFault fault;
 };
 
 /// Throws std::invalid_argument naming the field (and axis) on a bad setting: a NaN or infinity (except +infinity in
@@ -61,7 +83,8 @@ void validate(const WristSensorSettings& settings);
 
 /// One sample as the monitor receives it.
 struct SensorSample {
-  /// s, simulated time of the update() that took the sample (the instant whose wrench it holds).
+  /// s, simulated time of the sample's tick on the sensor's clock (the instant whose wrench it holds, interpolated
+  /// between the two updates around it).
   double measured_at = 0;
   /// s, simulated time from which the monitor can read it: measured_at + transport_delay.
   double available_at = 0;
@@ -97,8 +120,8 @@ class WristSensor {
   /// @param R_WE orientation of E in W (v_W = R_WE v_E), for payload compensation.
   /// @param rng the noise source; exactly six normal() draws per sample taken, whatever the noise settings, so
   ///        changing noise_stddev does not shift the draws of anything else sharing the generator.
-  /// If update() is called late (several sample times passed since the last), one sample is taken and the missed
-  /// ones are counted in missed_samples().
+  /// If update() is called late (several sample times passed since the last), one sample is taken (at the newest
+  /// tick) and the missed ones are counted in missed_samples(). Remembers t and the wrench, to interpolate from.
   bool update(double t, const Vector6& true_wrench_E, const Eigen::Matrix3d& R_WE, Rng& rng) noexcept;
 
   /// The newest sample with available_at <= t, or nullptr if none yet. Meant for t at or after the last update();
@@ -136,6 +159,9 @@ class WristSensor {
   /// s, the time the next sample is due.
   double next_sample_time() const noexcept;
 
+  /// The size of one converter count per axis (0 where not quantised), N and N·m.
+  Vector6 count_size() const noexcept;
+
   /// Samples taken so far (the sequence number of the newest).
   std::uint64_t samples_taken() const noexcept { return sequence_; }
 
@@ -147,9 +173,12 @@ class WristSensor {
   Pose X_ES_ = Pose::Identity();
   Vector6 tare_offset_E_ = Vector6::Zero();
 
-  std::uint64_t next_index_ = 0;  // schedule index k of the next sample due, at phase + k * period
+  TickClock clock_;
+  double last_t_ = -1;                     // the previous update()'s time (-1: none), and its true wrench
+  Vector6 last_wrench_E_ = Vector6::Zero();
   std::uint64_t sequence_ = 0;
   std::uint64_t missed_ = 0;
+  SensorFaultInjector injector_;
 
   // Ring of the newest samples, oldest overwritten first; sized in the constructor to hold every sample still in
   // transport plus the newest available one.

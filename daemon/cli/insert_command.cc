@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "daemon/cli/campaign_format.h"
+#include "daemon/cli/command_line.h"
 #include "daemon/control/shape_syntax.h"
 #include "daemon/control/timing_options.h"
 #include "sim/rng.h"
@@ -39,15 +40,19 @@ using campaign::Json;
 
 const char* kInsertUsage =
     "usage: armmon insert --peg SHAPE [--clearance MM] [--contact hull|exact] [--trials N] [--seed S] [--jobs J]\n"
-    "                     [--vision-error MM,DEG] [--timing paper|ideal|modern|both|A,B] [--json FILE] [--trace-dir DIR]\n"
+    "                     [--vision-error MM,DEG] [--assumed-error MM,DEG] [--vision-model uniform|gaussian]\n"
+    "                     [--perturb none|nominal|wide] [--start home|over-hole] [--block drawn|fixed]\n"
+    "                     [--timing paper|ideal|modern|both|A,B] [--json FILE] [--trace-dir DIR]\n"
     "                     [--alter-period MS] [--sensor-period MS] [--sensor-delay MS]\n"
     "                     [--only K] [--shard K/N] [--results FILE] [--keep-traces all|failed]\n"
     "  Runs N oriented insertions (the paper's multi-stage strategy, scheme/armmon/strategy.scm), each in a fresh\n"
-    "  cell with its own seeded vision error, J at a time. A trial counts as inserted when, under every timing\n"
-    "  (default both paper and ideal), the strategy judged itself inserted (from the arm's pose and the force\n"
-    "  sensor) and the ground truth, read after it returned, agrees: the peg seated within 1 mm of the bottom\n"
-    "  with a tilt under 1 degree. Self-judged inserted and not seated is a false success, the reverse a false\n"
-    "  alarm; the summary counts both. Prints a line per trial and a summary `inserted K/N`; exit 0 when all\n"
+    "  cell with its own seeded world (block pose, vision error, perturbation, clocks; docs/cell.md), J at a\n"
+    "  time. --vision-error is the world's vision error bound, --assumed-error the one the strategy is told; each\n"
+    "  trial starts at home with the block drawn (--start, --block change that). A trial counts as inserted when,\n"
+    "  under every timing (default both paper and ideal), the strategy judged itself inserted (from the arm's pose\n"
+    "  and the force sensor) and the ground truth, read after it returned, agrees: the peg seated within 1 mm of\n"
+    "  the bottom with a tilt under 1 degree. Self-judged inserted and not seated is a false success, the reverse a\n"
+    "  false alarm; the summary counts both. Prints a line per trial and a summary `inserted K/N`; exit 0 when all\n"
     "  inserted, 1 when some failed, 2 on a usage error.\n"
     "  --only K re-runs trial K alone and writes its traces (to --trace-dir, default insert-traces).\n"
     "  --shard K/N runs only the trials k with k mod N = K-1 (round-robin); --trials and --seed stay the whole\n"
@@ -55,11 +60,8 @@ const char* kInsertUsage =
     "  --results FILE writes the per-trial file (JSON Lines, docs/campaigns.md), a line per trial as it finishes.\n"
     "  --keep-traces failed deletes the traces of trials that inserted (default all).\n"
     "  --alter-period, --sensor-period, --sensor-delay (ms) are laid over every timing run (docs/timing.md).\n"
-    "  Defaults: --trials 10 --seed 1 --jobs 1 --vision-error 6.35,5 --timing both; --clearance: the cell's.";
-
-struct Usage {
-  std::string message;
-};
+    "  Defaults: --trials 10 --seed 1 --jobs 1 --vision-error 6.35,5 --assumed-error 6.35,5 --vision-model uniform\n"
+    "  --perturb none --start home --block drawn --timing both; --clearance: the cell's.";
 
 struct Run {  // one child: one trial under one timing
   std::string timing;
@@ -68,6 +70,7 @@ struct Run {  // one child: one trial under one timing
   std::vector<std::pair<std::string, std::string>> in_order;  // the same, as printed
   double wall_s = 0;         // the child's wall-clock time (a measurement, never a seed)
   std::string error;         // the child's error output when it did not
+  bool drawn_block = false;  // the campaign drew the block's pose
   // The truth's verdict (outcome=) and the strategy's own (self_judged=).
   bool seated() const { return ran && values.count("outcome") && values.at("outcome") == "inserted"; }
   bool self_inserted() const { return ran && values.count("self_judged") && values.at("self_judged") == "inserted"; }
@@ -105,7 +108,9 @@ struct Options {
   int trials = 10;
   std::uint64_t seed = 1;
   int jobs = 1;
-  std::string vision_mm = "6.35", vision_deg = "5";
+  std::string vision_mm = "6.35", vision_deg = "5";    // the world's vision error bound
+  std::string assumed_mm = "6.35", assumed_deg = "5";  // the strategy's assumption (the paper's)
+  std::string vision_model = "uniform", perturb = "none", start = "home", block = "drawn";
   std::vector<std::string> timings{"paper", "ideal"};
   std::vector<std::pair<std::string, std::string>> timing_settings;  // --alter-period etc. as given, in order
   std::string json, trace_dir;
@@ -147,19 +152,14 @@ std::string script_path() {
   return std::string(overridden && *overridden ? overridden : ARMMON_SCHEME_DIR) + "/examples/oriented-insert.scm";
 }
 
-double number_option(const std::string& option, const std::string& text) {
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (text.empty() || *end != '\0' || !std::isfinite(v)) throw Usage{option + ": expected a number, got '" + text + "'"};
-  return v;
-}
+double number_option(const std::string& option, const std::string& text) { return number_value(option, text); }
 
 long integer_option(const std::string& option, const std::string& text, long low, long high) {
   char* end = nullptr;
   errno = 0;
   const long v = std::strtol(text.c_str(), &end, 10);
   if (text.empty() || *end != '\0' || errno != 0 || v < low || v > high) {
-    throw Usage{option + ": expected an integer from " + std::to_string(low) + " to " + std::to_string(high) +
+    throw UsageError{option + ": expected an integer from " + std::to_string(low) + " to " + std::to_string(high) +
                 ", got '" + text + "'"};
   }
   return v;
@@ -170,35 +170,46 @@ Options parse(const std::vector<std::string>& args) {
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     auto value = [&]() -> std::string {
-      if (i + 1 >= args.size()) throw Usage{a + ": missing value"};
+      if (i + 1 >= args.size()) throw UsageError{a + ": missing value"};
       return args[++i];
     };
     if (a == "--peg") {
       o.peg = value();
     } else if (a == "--clearance") {
       o.clearance = value();
-      if (number_option(a, o.clearance) < 0) throw Usage{"--clearance: must not be negative"};
+      if (number_option(a, o.clearance) < 0) throw UsageError{"--clearance: must not be negative"};
     } else if (a == "--contact") {
       o.contact = value();
-      if (o.contact != "hull" && o.contact != "exact") throw Usage{"--contact: expected hull or exact"};
+      if (o.contact != "hull" && o.contact != "exact") throw UsageError{"--contact: expected hull or exact"};
     } else if (a == "--trials") {
       o.trials = static_cast<int>(integer_option(a, value(), 1, 100000));
     } else if (a == "--seed") {
       const std::string text = value();
       char* end = nullptr;
       o.seed = std::strtoull(text.c_str(), &end, 10);
-      if (text.empty() || *end != '\0' || text[0] == '-') throw Usage{"--seed: expected a non-negative integer"};
+      if (text.empty() || *end != '\0' || text[0] == '-') throw UsageError{"--seed: expected a non-negative integer"};
     } else if (a == "--jobs") {
       o.jobs = static_cast<int>(integer_option(a, value(), 1, 64));
-    } else if (a == "--vision-error") {
-      const std::string text = value();
-      const auto comma = text.find(',');
-      if (comma == std::string::npos) throw Usage{"--vision-error: expected MM,DEG, e.g. 6.35,5"};
-      o.vision_mm = text.substr(0, comma);
-      o.vision_deg = text.substr(comma + 1);
-      if (number_option(a, o.vision_mm) < 0 || number_option(a, o.vision_deg) < 0) {
-        throw Usage{"--vision-error: must not be negative"};
+    } else if (a == "--vision-error" || a == "--assumed-error") {
+      auto [mm, deg] = mm_deg_value(a, value());
+      (a == "--vision-error" ? o.vision_mm : o.assumed_mm) = mm;
+      (a == "--vision-error" ? o.vision_deg : o.assumed_deg) = deg;
+    } else if (a == "--vision-model") {
+      o.vision_model = value();
+      if (o.vision_model != "uniform" && o.vision_model != "gaussian") {
+        throw UsageError{"--vision-model: expected uniform or gaussian"};
       }
+    } else if (a == "--perturb") {
+      o.perturb = value();
+      if (o.perturb != "none" && o.perturb != "nominal" && o.perturb != "wide") {
+        throw UsageError{"--perturb: expected none, nominal or wide"};
+      }
+    } else if (a == "--start") {
+      o.start = value();
+      if (o.start != "home" && o.start != "over-hole") throw UsageError{"--start: expected home or over-hole"};
+    } else if (a == "--block") {
+      o.block = value();
+      if (o.block != "drawn" && o.block != "fixed") throw UsageError{"--block: expected drawn or fixed"};
     } else if (a == "--timing") {
       const std::string t = value();
       o.timings.clear();
@@ -211,7 +222,7 @@ Options parse(const std::vector<std::string>& args) {
         } else if (timing_by_name(name)) {
           o.timings.push_back(name);
         } else {
-          throw Usage{"--timing: expected paper, ideal, modern, both or a comma-separated list, got '" + t + "'"};
+          throw UsageError{"--timing: expected paper, ideal, modern, both or a comma-separated list, got '" + t + "'"};
         }
         from = comma + 1;
       }
@@ -220,7 +231,7 @@ Options parse(const std::vector<std::string>& args) {
       try {
         parse_timing_ms(a, text);
       } catch (const std::invalid_argument& e) {
-        throw Usage{e.what()};
+        throw UsageError{e.what()};
       }
       o.timing_settings.emplace_back(a, normalised(text));
     } else if (a == "--json") {
@@ -233,22 +244,22 @@ Options parse(const std::vector<std::string>& args) {
       try {
         o.shard = campaign::parse_shard(value());
       } catch (const std::invalid_argument& e) {
-        throw Usage{"--shard: " + std::string(e.what())};
+        throw UsageError{"--shard: " + std::string(e.what())};
       }
       o.sharded = true;
     } else if (a == "--results") {
       o.results = value();
-      if (o.results.empty()) throw Usage{"--results: expected a file name"};
+      if (o.results.empty()) throw UsageError{"--results: expected a file name"};
     } else if (a == "--keep-traces") {
       const std::string k = value();
       if (k == "all") o.keep_passed_traces = true;
       else if (k == "failed") o.keep_passed_traces = false;
-      else throw Usage{"--keep-traces: expected all or failed, got '" + k + "'"};
+      else throw UsageError{"--keep-traces: expected all or failed, got '" + k + "'"};
     } else {
-      throw Usage{"insert: unknown option or argument '" + a + "'"};
+      throw UsageError{"insert: unknown option or argument '" + a + "'"};
     }
   }
-  if (o.peg.empty()) throw Usage{"insert: which peg? (--peg SHAPE)"};
+  if (o.peg.empty()) throw UsageError{"insert: which peg? (--peg SHAPE)"};
   for (const std::string& name : o.timings) {  // every profile with the free settings must run
     TimingOverrides overrides;
     for (const auto& [option, text] : o.timing_settings) {
@@ -257,16 +268,18 @@ Options parse(const std::vector<std::string>& args) {
           parse_timing_ms(option, text);
     }
     if (const std::string error = timing_error(with_overrides(*timing_by_name(name), overrides)); !error.empty()) {
-      throw Usage{error + " (timing " + name + ")"};
+      throw UsageError{error + " (timing " + name + ")"};
     }
   }
-  if (o.only >= 0 && o.sharded) throw Usage{"--only and --shard: choose one (--only re-runs one trial)"};
+  if (o.only >= 0 && o.sharded) throw UsageError{"--only and --shard: choose one (--only re-runs one trial)"};
   if (o.only >= 0 && !o.results.empty()) {
-    throw Usage{"--only and --results: a re-run of one trial writes no campaign file (use --shard or nothing)"};
+    throw UsageError{"--only and --results: a re-run of one trial writes no campaign file (use --shard or nothing)"};
   }
   if (!o.clearance.empty()) o.clearance = normalised(o.clearance);
   o.vision_mm = normalised(o.vision_mm);
   o.vision_deg = normalised(o.vision_deg);
+  o.assumed_mm = normalised(o.assumed_mm);
+  o.assumed_deg = normalised(o.assumed_deg);
   if (o.only >= o.trials && o.only >= 0) o.trials = o.only + 1;
   if (o.only >= 0 && o.trace_dir.empty()) o.trace_dir = "insert-traces";
   return o;
@@ -292,7 +305,9 @@ std::string child_command(const Options& o, const std::string& timing, std::uint
   if (!o.clearance.empty()) c += " --clearance " + quote(o.clearance);
   if (!o.contact.empty()) c += " --contact " + o.contact;
   if (!trace.empty()) c += " --trace " + quote(trace);
-  c += " " + quote(script_path()) + " " + quote(o.peg) + " " + quote(o.vision_mm) + " " + quote(o.vision_deg);
+  c += " --start " + o.start + " --block " + o.block + " --vision-error " + o.vision_mm + "," + o.vision_deg +
+       " --vision-model " + o.vision_model + " --perturb " + o.perturb;
+  c += " " + quote(script_path()) + " " + quote(o.peg) + " " + quote(o.assumed_mm) + " " + quote(o.assumed_deg);
   if (check) c += " check";
   return c;
 }
@@ -300,6 +315,7 @@ std::string child_command(const Options& o, const std::string& timing, std::uint
 Run run_trial_under(const Options& o, const Trial& t, const std::string& timing) {
   Run r;
   r.timing = timing;
+  r.drawn_block = o.block == "drawn";
   std::string trace;
   if (!o.trace_dir.empty()) trace = o.trace_dir + "/trial-" + std::to_string(t.index) + "-" + timing + ".csv";
   const auto started = std::chrono::steady_clock::now();
@@ -383,9 +399,24 @@ bool is_stage_value(const std::string& v) {
   return slashes == 3 || slashes == 4;
 }
 
+// A comma-separated field of the child's line as a JSON array of numbers (null when absent).
+Json number_list(const Run& r, const std::string& key) {
+  auto it = r.values.find(key);
+  if (it == r.values.end()) return Json{};
+  Json list = Json::array();
+  std::istringstream in(it->second);
+  std::string part;
+  while (std::getline(in, part, ',')) {
+    Run piece;
+    piece.values = {{"v", part}};
+    list.push(number_field(piece, "v"));
+  }
+  return list;
+}
+
 // One run's record (docs/campaigns.md): the outcome from ground truth and the strategy's self-judged one, the
-// recovery's counts, the stages, time, peak force and the world the cell drew. What issue #13 adds to the world
-// (drawn block pose, perturbation, drifting clocks) has its field now, holding what exists today.
+// recovery's counts, the stages, time, peak force and the world the cell drew (block pose, vision error,
+// perturbation, clocks).
 Json run_record(const Run& r) {
   Json j = Json::object();
   j.set("timing", Json::of(r.timing));
@@ -408,15 +439,26 @@ Json run_record(const Run& r) {
     block.set("x_mm", number_field(r, "hole_x_mm"));
     block.set("y_mm", number_field(r, "hole_y_mm"));
     block.set("yaw_deg", number_field(r, "hole_yaw_deg"));
-    block.set("drawn", Json::of(false));  // the cell's nominal block pose: not drawn per trial yet (#13 point 1)
+    block.set("drawn", Json::of(r.drawn_block));
     world.set("block_pose", block);
     Json vision = Json::object();
     vision.set("x_mm", number_field(r, "vision_x_mm"));
     vision.set("y_mm", number_field(r, "vision_y_mm"));
     vision.set("yaw_deg", number_field(r, "vision_yaw_deg"));
     world.set("vision_error", vision);
-    world.set("perturbation", Json::of("none"));
-    world.set("clocks", Json::of("nominal"));
+    Json perturbation = Json::object();
+    const auto level = r.values.find("perturb");
+    perturbation.set("level", level == r.values.end() ? Json{} : Json::of(level->second));
+    for (const char* key : {"friction", "compliance_scale", "payload_mass_scale", "sensor_crosstalk", "converter_bits",
+                            "hole_chamfer_mm"}) {
+      perturbation.set(key, number_field(r, key));
+    }
+    for (const char* key : {"com_offset_mm", "sensor_gain", "bias_drift"}) perturbation.set(key, number_list(r, key));
+    world.set("perturbation", perturbation);
+    Json clocks = Json::object();
+    clocks.set("sensor_ppm", number_field(r, "sensor_clock_ppm"));
+    clocks.set("controller_ppm", number_field(r, "controller_clock_ppm"));
+    world.set("clocks", clocks);
     j.set("world", world);
     Json stages = Json::array();
     for (const auto& [key, value] : r.in_order) {
@@ -474,6 +516,11 @@ Json header_record(const Options& o) {
   c.set("clearance_mm", o.clearance.empty() ? Json{} : Json::number(o.clearance));
   c.set("vision_error_mm", Json::number(o.vision_mm));
   c.set("vision_error_deg", Json::number(o.vision_deg));
+  c.set("assumed_error_mm", Json::number(o.assumed_mm));
+  c.set("assumed_error_deg", Json::number(o.assumed_deg));
+  c.set("vision_model", Json::of(o.vision_model));
+  c.set("start", Json::of(o.start));
+  c.set("block", Json::of(o.block));
   Json timings = Json::array();
   for (const auto& t : o.timings) timings.push(Json::of(t));
   c.set("timings", timings);
@@ -482,7 +529,7 @@ Json header_record(const Options& o) {
     for (const auto& [option, text] : o.timing_settings) settings.set(option.substr(2) + "_ms", Json::number(text));
     c.set("timing_settings", settings);
   }
-  c.set("perturb", Json::of("none"));
+  c.set("perturb", Json::of(o.perturb));
   c.set("trials", Json::number(static_cast<std::int64_t>(o.trials)));
   c.set("seed", Json::number(o.seed));
   Json h = Json::object();
@@ -521,7 +568,7 @@ Options parse_checked(const std::vector<std::string>& args) {
   try {
     sim::target_point(sim::Section::make(parse_shape(o.peg)));
   } catch (const std::exception& e) {
-    throw Usage{std::string("--peg: ") + e.what()};
+    throw UsageError{std::string("--peg: ") + e.what()};
   }
   return o;
 }
@@ -618,7 +665,7 @@ int run_insert(const std::vector<std::string>& args) {
   Options o;
   try {
     o = parse_checked(args);
-  } catch (const Usage& u) {
+  } catch (const UsageError& u) {
     std::fprintf(stderr, "armmon: %s (armmon insert --help for usage)\n", u.message.c_str());
     return 2;
   }

@@ -17,6 +17,7 @@
 #include "daemon/cli/insert_command.h"
 #include "daemon/cli/plot.h"
 #include "daemon/cli/serve.h"
+#include "daemon/cli/view_command.h"
 #include "daemon/control/shape_syntax.h"
 #include "daemon/control/timing_options.h"
 #include "daemon/guile/shell.h"
@@ -48,6 +49,19 @@ const char* kCellHelp =
     "  --rt-priority N      SCHED_FIFO priority of the control thread at realtime pace, 1..99; 0 asks none;\n"
     "                       memory is locked with it (a one-line warning when refused)  [80]\n"
     "  --trace FILE         write every controller cycle to a CSV trace          [none]\n"
+    "  --view PORT          repl, run, serve: the cell's 3-D view in a browser on 127.0.0.1:PORT\n"
+    "                       (docs/view.md); 0 picks a free port                  [off]\n"
+    "  --start NAME         where the arm starts: over-hole (the paper's figure 1a, over the TRUE hole) or\n"
+    "                       home (a pose clear of the work; docs/cell.md)        [over-hole]\n"
+    "  --block NAME         the block's pose: fixed, or drawn per trial from a 120 x 120 mm region  [fixed]\n"
+    "  --vision-error MM,DEG  the vision system's error bound                    [6.35,5]\n"
+    "  --vision-model NAME  its persistent error: uniform within the bound, or gaussian (sigma = bound/3)\n"
+    "                                                                            [uniform]\n"
+    "  --perturb NAME       the per-trial perturbation of the cell: none, nominal or wide (docs/cell.md)\n"
+    "                                                                            [none]\n"
+    "  --inject-fault KIND@S  for tests: inject a fault at S s of simulated time: dropout, stuck, spike or nan\n"
+    "                       (the wrist sensor), overrun (a controller cycle); each ends the motion running\n"
+    "                       then with a protective stop (docs/faults.md)        [none]\n"
 ;
 
 const char* kUsage =
@@ -62,6 +76,7 @@ const char* kUsage =
     "  bench                     real-time factor of the simulation on this machine\n"
     "  servo-response            the arm's servo step, sweep and tip stiffness as CSV (docs/cell.md)\n"
     "  plot TRACE.csv -o FILE.png  force and position against time from a trace\n"
+    "  view TRACE.csv            the cell in 3-D in a browser, replaying a trace (docs/view.md)\n"
     "  insert --peg SHAPE        campaigns of oriented insertions (armmon insert --help)\n"
     "  campaign merge FILE...    join a campaign's shards; summary, compare (armmon campaign --help)\n"
     "  serve                     the daemon: TCP clients send S-expressions (docs/protocol.md)\n"
@@ -73,14 +88,19 @@ const char* kUsage =
     "armmon --version the version. A mistake on the command line exits 2.\n";
 
 // The cell options (repl, run, eval, serve), each taking a value.
-const std::vector<std::string> kCellOptions = {"--peg", "--clearance", "--depth", "--contact", "--seed", "--timing",
-                                               "--alter-period", "--sensor-period", "--sensor-delay", "--pace", "--rt-priority",
-                                               "--trace"};
-const std::vector<std::string> kServeOptions = {"--bind", "--port", "--token-file", "--max-clients", "--repl-server",
+const std::vector<std::string> kCellOptions = {"--peg",   "--clearance", "--depth",        "--contact",      "--seed",
+                                               "--timing", "--alter-period", "--sensor-period", "--sensor-delay",
+                                               "--pace",  "--rt-priority", "--trace",       "--start",        "--block",
+                                               "--vision-error", "--vision-model", "--perturb",
+                                               "--inject-fault"};
+const std::vector<std::string> kServeOptions = {"--bind", "--port", "--unix", "--unix-mode", "--max-per-peer",
+                                                "--request-deadline", "--sandbox-budget-mib",
+                                                "--token-file", "--max-clients", "--repl-server",
                                                 "--idle-timeout", "--max-request-bytes", "--request-seconds",
                                                 "--request-mib", "--client-mib", "--client-seconds",
-                                                "--sandbox-stderr", "--scoring", "--worker"};
-const std::vector<std::string> kClientOptions = {"--host", "--port", "--token-file"};
+                                                "--sandbox-stderr", "--scoring", "--sandbox-user", "--sandbox-starts",
+                                                "--worker", "--sandbox-identity", "--view"};
+const std::vector<std::string> kClientOptions = {"--host", "--port", "--unix", "--token-file"};
 
 std::vector<std::string> with(std::vector<std::string> a, const std::vector<std::string>& b) {
   a.insert(a.end(), b.begin(), b.end());
@@ -88,18 +108,7 @@ std::vector<std::string> with(std::vector<std::string> a, const std::vector<std:
   return a;
 }
 
-// exit_status 2: the command line itself is wrong; 1: a value in it is (a bad shape, a negative clearance).
-struct UsageError {
-  std::string message;
-  int exit_status = 2;
-};
-
-double parse_number(const std::string& option, const char* text) {
-  char* end = nullptr;
-  const double v = std::strtod(text, &end);
-  if (end == text || *end != '\0' || !std::isfinite(v)) throw UsageError{option + ": expected a number, got '" + text + "'"};
-  return v;
-}
+double parse_number(const std::string& option, const char* text) { return number_value(option, text); }
 
 // Parses the cell options it knows from args, leaving the rest (positional) in order.
 std::vector<std::string> parse_cell_options(const std::vector<std::string>& args, ShellOptions& options, bool stop_at_positional) {
@@ -161,6 +170,32 @@ std::vector<std::string> parse_cell_options(const std::vector<std::string>& args
       options.robot.realtime_priority = static_cast<int>(n);
     } else if (a == "--trace") {
       options.trace_file = value();
+    } else if (a == "--view") {
+      const double n = parse_number(a, value());
+      if (n != std::floor(n) || n < 0 || n > 65535) throw UsageError{"--view: expected a port from 0 to 65535"};
+      options.view_port = static_cast<int>(n);
+    } else if (a == "--start") {
+      if (!sim::parse_start_pose(value(), &options.robot.cell.start))
+        throw UsageError{"--start: expected home or over-hole"};
+    } else if (a == "--block") {
+      if (!sim::parse_block_placement(value(), &options.robot.cell.block))
+        throw UsageError{"--block: expected fixed or drawn"};
+    } else if (a == "--vision-error") {
+      const auto [mm, deg] = mm_deg_value(a, value());
+      options.robot.cell.vision.position_error_radius = from_mm(number_value(a, mm));
+      options.robot.cell.vision.yaw_error = from_deg(number_value(a, deg));
+    } else if (a == "--vision-model") {
+      if (!sim::parse_vision_error_model(value(), &options.robot.cell.vision.model))
+        throw UsageError{"--vision-model: expected uniform or gaussian"};
+    } else if (a == "--perturb") {
+      if (!sim::parse_perturb_level(value(), &options.robot.cell.perturb))
+        throw UsageError{"--perturb: expected none, nominal or wide"};
+    } else if (a == "--inject-fault") {
+      try {
+        options.robot.fault = parse_fault_injection(value());
+      } catch (const std::invalid_argument& e) {
+        throw UsageError{std::string("--inject-fault: ") + e.what()};
+      }
     } else if (a.size() > 1 && a[0] == '-' && a != "-") {
       throw UsageError{"unknown option " + a + did_you_mean(a, with(kCellOptions, {}))};
     } else {
@@ -201,11 +236,14 @@ int main(int argc, char** argv) {
   if (command == "serve") args = split_option_values(args, with(kCellOptions, kServeOptions), false);
   else if (command == "client") args = split_option_values(args, kClientOptions, true);
   else if (command == "run" || command == "repl" || command == "eval") {
-    args = split_option_values(args, with(kCellOptions, {"--connect"}), true);
+    args = split_option_values(args, with(kCellOptions, {"--connect", "--view"}), true);
+  } else if (command == "view") {
+    args = split_option_values(args, {"--port", "--snapshot", "--out", "--size", "--camera"}, false);
   } else if (command == "insert") {
     args = split_option_values(args, {"--peg", "--clearance", "--trials", "--seed", "--jobs", "--vision-error",
                                       "--timing", "--json", "--trace-dir", "--only", "--alter-period", "--sensor-period",
-                                      "--sensor-delay"}, false);
+                                      "--sensor-delay", "--assumed-error", "--vision-model", "--perturb", "--start",
+                                      "--block"}, false);
   } else {
     args = split_option_values(args, {}, false);
   }
@@ -242,6 +280,13 @@ int main(int argc, char** argv) {
       }
       return run_servo_response(args);
     }
+    if (command == "view") {
+      if (wants_help(args)) {
+        std::puts(kViewUsage);
+        return 0;
+      }
+      return run_view(args);
+    }
     if (command == "insert") return run_insert(args);  // oriented-insertion campaigns (armmon insert --help)
     if (command == "campaign") return run_campaign(args);  // per-trial campaign files (armmon campaign --help)
     if (command == "plot") {
@@ -270,20 +315,31 @@ int main(int argc, char** argv) {
         std::puts("usage: armmon serve [CELL OPTIONS] [OPTIONS]\n"
                   "  The daemon for TCP clients sending S-expressions (docs/protocol.md).\n"
                   "  --bind ADDR              address to listen on; beyond loopback needs --token-file   [127.0.0.1]\n"
-                  "  --port N                 TCP port; 0 picks a free one and prints it                 [7301]\n"
+                  "  --port N|none            TCP port; 0 picks a free one and prints it; none: no TCP   [7301]\n"
+                  "  --unix PATH              a Unix socket endpoint too, its file's mode the access control [off]\n"
+                  "  --unix-mode MODE         the socket file's permissions (octal, owner rw at least)   [600]\n"
+                  "  --max-per-peer N         connections per uid (Unix socket) or address (TCP)\n"
+                  "                           [16; --max-clients for the loopback address]\n"
+                  "  --request-deadline S     a request must be complete this long after its first byte  [10]\n"
+                  "  --sandbox-budget-mib N   --client-mib summed over live sandboxes  [3/4 of the RAM]\n"
                   "  --token-file F           clients send (auth TOKEN) first, TOKEN read from F         [none]\n"
-                  "  --max-clients N          connections at once, 1..1000                               [64]\n"
+                  "  --max-clients N          sessions at once, 1..1000; past it 8 emergency slots that may\n"
+                  "                           only (abort), (status), (ping)                           [64]\n"
                   "  --repl-server PORT|PATH  Guile's own REPL server, full Scheme, loopback or a Unix socket [off]\n"
                   "  --idle-timeout S         close a client idle this long with nothing outstanding     [600]\n"
                   "  --max-request-bytes N    largest request, 256..16777216                             [65536]\n"
                   "  --request-seconds S      CPU time of one request in a client's sandbox              [2]\n"
                   "  --request-mib N          memory one request may allocate, MiB                       [256]\n"
                   "  --client-mib N           address space of a client's sandbox process, MiB           [512]\n"
-                  "  --client-seconds S       CPU time of a client's sandbox over the connection's life  [600]\n"
+                  "  --client-seconds S       CPU time of a peer's sandboxes, refilled per hour          [600]\n"
                   "  --sandbox-stderr yes|no  let sandbox processes write to the daemon's stderr (debugging) [no]\n"
                   "  --scoring yes|no         clients' sandboxes get the ground truth ((armmon truth): hole-pose,\n"
                   "                           peg-in-hole), for scoring; without it they never do      [no]\n"
+                  "  --view PORT              the cell's 3-D view in a browser on 127.0.0.1:PORT (docs/view.md) [off]\n"
+                  "  --sandbox-user NAME      who the sandboxes run as when the daemon runs as root      [nobody]\n"
+                  "  --sandbox-starts N       sandbox processes starting at once; the others wait, 1..64 [2]\n"
                   "  --worker FD              internal: run as a client's sandbox process on FD\n"
+                  "  --sandbox-identity U:G:N internal: the sandbox process's user, group and NPROC headroom\n"
                   "  The pace defaults to realtime.\n");
         std::fputs(kCellHelp, stdout);
         return 0;
@@ -302,12 +358,13 @@ int main(int argc, char** argv) {
     }
     if (command == "client") {
       if (wants_help(args)) {
-        std::puts("usage: armmon client [--host H] [--port N] [--token-file F] [EXPR...]\n"
+        std::puts("usage: armmon client [--host H] [--port N] [--unix PATH] [--token-file F] [EXPR...]\n"
                   "  Sends each EXPR (or, without one, standard input) to the daemon and prints the replies; a\n"
                   "  malformed request on standard input is reported and its line dropped. Exit 1 after an error\n"
                   "  reply, 2 when the connection failed.\n"
                   "  --host H          the daemon's address            [127.0.0.1]\n"
                   "  --port N          its port                        [7301]\n"
+                  "  --unix PATH       its Unix socket (serve --unix) instead of TCP   [none]\n"
                   "  --token-file F    send (auth TOKEN) first, TOKEN read from F   [none]");
         return 0;
       }
@@ -321,9 +378,9 @@ int main(int argc, char** argv) {
       }
       if (wants_help(args)) {
         std::puts("usage: armmon repl [CELL OPTIONS]\n"
-                  "       armmon repl --connect HOST:PORT\n"
+                  "       armmon repl --connect HOST:PORT|PATH\n"
                   "  Interactive Scheme with the cell loaded; Ctrl-C stops a motion; (help NAME); ,q leaves.\n"
-                  "  --connect HOST:PORT  a REPL on a running daemon (armmon serve) instead of a local cell\n"
+                  "  --connect HOST:PORT|PATH  a REPL on a running daemon (armmon serve; PATH: its --unix socket)\n"
                   "  --quiet              no live status line (time, force, distance moved) during motions;\n"
                   "                       it shows in real-time pace at a terminal only          [shown]\n"
                   "  The REPL's pace defaults to realtime.\n");
@@ -333,6 +390,7 @@ int main(int argc, char** argv) {
       const auto rest = parse_cell_options(args, options, false);
       if (!rest.empty()) throw UsageError{"takes no arguments"};
       if (!options.pace_given) options.robot.pace = Pace::realtime;
+      if (options.view_port >= 0) options.attach = live_view(options.view_port);
       return run_repl(options);
     }
     if (command == "run") {
@@ -346,6 +404,7 @@ int main(int argc, char** argv) {
       }
       const auto rest = parse_cell_options(args, options, true);
       if (rest.empty()) throw UsageError{"which FILE.scm?"};
+      if (options.view_port >= 0) options.attach = live_view(options.view_port);
       return run_script(options, rest[0], std::vector<std::string>(rest.begin() + 1, rest.end()));
     }
     if (command == "eval") {
@@ -356,11 +415,12 @@ int main(int argc, char** argv) {
         return 0;
       }
       const auto rest = parse_cell_options(args, options, false);
+      if (options.view_port >= 0) throw UsageError{"--view: for repl, run and serve, not eval"};
       if (rest.size() != 1) throw UsageError{"give exactly one expression (quote it)"};
       return run_eval(options, rest[0]);
     }
     std::fprintf(stderr, "armmon: unknown command '%s'%s (armmon --help)\n", command.c_str(),
-                 did_you_mean(command, {"repl", "run", "eval", "bench", "servo-response", "plot", "insert", "campaign", "serve", "client"}).c_str());
+                 did_you_mean(command, {"repl", "run", "eval", "bench", "servo-response", "plot", "insert", "campaign", "serve", "client", "view"}).c_str());
     return 2;
   } catch (const UsageError& e) {
     if (e.exit_status == 2) return usage_error(command, e.message);

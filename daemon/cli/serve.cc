@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,9 @@
 #include "daemon/server/sandbox_worker.h"
 #include "daemon/server/server.h"
 #include "daemon/server/server_telemetry.h"
+#include "daemon/view/view_observer.h"
+#include "daemon/view/view_scene.h"
+#include "daemon/view/view_server.h"
 #include "protocol/sexp_view.h"
 
 namespace armmon::daemon {
@@ -72,6 +76,7 @@ struct ServeJob {
   const ShellOptions* shell;
   ServerOptions server;
   std::string repl_server;  // PORT or PATH; empty: none
+  int view_port = -1;       // the browser's view (docs/view.md); -1: none
   int status = 1;
 };
 
@@ -119,8 +124,11 @@ void* serve_main(void* data) {
     return nullptr;
   }
   TelemetryHub hub;
-  loop->set_step_observer(&hub);
-  loop->post([&hub](World& w) { hub.after_step(w, nullptr); }).get();  // a snapshot before the first step
+  // With the view, its observer takes the loop's one slot and passes every step on to the hub.
+  view::ViewObserver view_observer(&hub);
+  StepObserver* observer = job->view_port >= 0 ? static_cast<StepObserver*>(&view_observer) : &hub;
+  loop->set_step_observer(observer);
+  loop->post([observer](World& w) { observer->after_step(w, nullptr); }).get();  // a snapshot before the first step
   bind_robot(loop);
   bool ok = true;
   const std::string& trace = job->shell->trace_file;
@@ -131,6 +139,24 @@ void* serve_main(void* data) {
   if (ok) {
     try {
       server = new Server(job->server, *loop, hub);
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "armmon: %s\n", e.what());
+      ok = false;
+    }
+  }
+  view::ViewServer* view_server = nullptr;
+  if (ok && job->view_port >= 0) {
+    const bool truth = job->server.sandbox.scoring;
+    std::string scene = loop->post([truth](World& w) {
+      view::SceneGeometry g = view::geometry_of(w.cell, w.settings.timing.name, truth);
+      g.title = "live";
+      return view::scene_json(g);
+    }).get();
+    try {
+      view::ViewOptions v;
+      v.port = static_cast<unsigned short>(job->view_port);
+      view_server = new view::ViewServer(v, *loop, view_observer, std::move(scene), truth);
+      view_server->start();
     } catch (const std::exception& e) {
       std::fprintf(stderr, "armmon: %s\n", e.what());
       ok = false;
@@ -149,7 +175,9 @@ void* serve_main(void* data) {
   }
   if (ok) {
     std::printf("listening on %s\n", server->endpoint().c_str());
+    if (job->server.tcp && !job->server.unix_path.empty()) std::printf("listening on unix:%s\n", job->server.unix_path.c_str());
     if (repl) std::printf("repl server on %s\n", job->repl_server.c_str());
+    if (view_server) std::printf("view on http://%s/\n", view_server->endpoint().c_str());
     std::fflush(stdout);
     scm_without_guile(run_server, server);
     job->status = 0;
@@ -159,6 +187,7 @@ void* serve_main(void* data) {
     if (job->repl_server.find_first_not_of("0123456789") != std::string::npos) ::unlink(job->repl_server.c_str());
   }
   if (server) scm_without_guile(destroy_server, server);
+  delete view_server;  // before the loop: it posts tasks to it
   if (!trace.empty()) eval_checked("((@ (armmon primitives) %trace-stop))");
   loop->set_step_observer(nullptr);
   bind_robot(nullptr);
@@ -175,6 +204,7 @@ int run_serve(const std::vector<std::string>& args, const ShellOptions& options)
   ServerOptions& s = job.server;
   s.port = kDefaultPort;
   std::string token_file;
+  std::string sandbox_user;  // empty: nobody, when the daemon runs as root
   int worker_fd = -1;
   try {
     for (std::size_t i = 0; i < args.size(); ++i) {
@@ -184,7 +214,24 @@ int run_serve(const std::vector<std::string>& args, const ShellOptions& options)
       if (a == "--bind") {
         s.bind_address = v;
       } else if (a == "--port") {
-        s.port = static_cast<unsigned short>(parse_long(a, v, 0, 65535));
+        s.tcp = v != "none";
+        if (s.tcp) s.port = static_cast<unsigned short>(parse_long(a, v, 0, 65535));
+      } else if (a == "--unix") {
+        if (v.empty()) throw ArgError{"--unix: expected the PATH of a socket"};
+        s.unix_path = v;
+      } else if (a == "--unix-mode") {
+        char* end = nullptr;
+        const long mode = std::strtol(v.c_str(), &end, 8);
+        if (v.empty() || *end != '\0' || mode < 0 || mode > 0777 || (mode & 0600) != 0600) {
+          throw ArgError{"--unix-mode: expected octal permissions with the owner's rw, like 600 or 660, got '" + v + "'"};
+        }
+        s.unix_mode = static_cast<unsigned>(mode);
+      } else if (a == "--max-per-peer") {
+        s.max_per_peer = static_cast<int>(parse_long(a, v, 1, 1000));
+      } else if (a == "--request-deadline") {
+        s.request_deadline = parse_double(a, v, 0.1, 3600);
+      } else if (a == "--sandbox-budget-mib") {
+        s.sandbox_budget_bytes = static_cast<std::size_t>(parse_long(a, v, 64, 1L << 30)) << 20;
       } else if (a == "--token-file") {
         token_file = v;
       } else if (a == "--max-clients") {
@@ -208,19 +255,40 @@ int run_serve(const std::vector<std::string>& args, const ShellOptions& options)
       } else if (a == "--scoring") {
         if (v != "yes" && v != "no") throw ArgError{"--scoring: expected yes or no, got '" + v + "'"};
         s.sandbox.scoring = v == "yes";
+      } else if (a == "--view") {
+        job.view_port = static_cast<int>(parse_long(a, v, 0, 65535));
+      } else if (a == "--sandbox-user") {
+        sandbox_user = v;
+      } else if (a == "--sandbox-starts") {
+        s.sandbox_starts = static_cast<int>(parse_long(a, v, 1, 64));
+      } else if (a == "--sandbox-identity") {  // the daemon's to its worker: UID:GID:NPROC-HEADROOM
+        SandboxIdentity& id = s.sandbox.identity;
+        unsigned long uid = 0, gid = 0;
+        long headroom = 0;
+        if (std::sscanf(v.c_str(), "%lu:%lu:%ld", &uid, &gid, &headroom) != 3 || uid == 0 || gid == 0 ||
+            headroom < 0) {
+          throw ArgError{"--sandbox-identity: expected UID:GID:N, not root, got '" + v + "'"};
+        }
+        id.drop = true;
+        id.uid = static_cast<uid_t>(uid);
+        id.gid = static_cast<gid_t>(gid);
+        id.nproc_headroom = headroom;
       } else if (a == "--worker") {
         worker_fd = static_cast<int>(parse_long(a, v, 3, 1023));
       } else {
         throw ArgError{"unknown option " + a +
-                       did_you_mean(a, {"--bind", "--port", "--token-file", "--max-clients", "--repl-server",
+                       did_you_mean(a, {"--bind", "--port", "--unix", "--unix-mode", "--token-file", "--max-clients",
+                                        "--max-per-peer", "--request-deadline", "--sandbox-budget-mib", "--repl-server",
                                         "--idle-timeout", "--max-request-bytes", "--request-seconds", "--request-mib",
-                                        "--client-mib", "--client-seconds", "--sandbox-stderr", "--scoring", "--peg",
+                                        "--client-mib", "--client-seconds", "--sandbox-stderr", "--scoring", "--view",
+                                        "--sandbox-user", "--sandbox-starts", "--peg",
                                         "--clearance", "--depth", "--seed", "--timing", "--pace", "--trace"})};
       }
     }
     if (worker_fd >= 0) return run_sandbox_worker(worker_fd, s.sandbox);
     if (!token_file.empty()) s.token = read_token(token_file);
-    if (!is_loopback(s.bind_address) && s.token.empty()) {
+    if (!s.tcp && s.unix_path.empty()) throw ArgError{"--port none: give --unix PATH, or there is no way in"};
+    if (s.tcp && !is_loopback(s.bind_address) && s.token.empty()) {
       throw ArgError{"--bind " + s.bind_address + ": binding beyond loopback needs --token-file (clients send (auth TOKEN) first)"};
     }
     if (!job.repl_server.empty() && job.repl_server.find_first_not_of("0123456789") == std::string::npos) {
@@ -231,6 +299,16 @@ int run_serve(const std::vector<std::string>& args, const ShellOptions& options)
     }
   } catch (const ArgError& e) {
     return usage_error("serve", e.message);
+  }
+  if (!sandbox_user.empty() && geteuid() != 0) {
+    return usage_error("serve", "--sandbox-user " + sandbox_user + ": the daemon is not root, so its sandboxes run "
+                                "as its own user (only root can start them as another)");
+  }
+  try {
+    s.sandbox.identity = resolve_sandbox_user(sandbox_user.empty() ? "nobody" : sandbox_user, s.max_clients);
+  } catch (const std::runtime_error& e) {
+    std::fprintf(stderr, "armmon serve: %s\n", e.what());
+    return 2;
   }
   s.executable = this_executable();
   signal(SIGPIPE, SIG_IGN);

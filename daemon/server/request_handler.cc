@@ -69,6 +69,13 @@ RequestHandler::Outcome RequestHandler::handle(const std::string& datum) {
     out.close = true;
     return out;
   }
+  if (!limited_key_.empty()) {
+    const std::string_view head = request->head();
+    if (head != "abort" && head != "status" && head != "ping") {
+      out.text = error_reply(limited_key_, limited_message_);
+      return out;
+    }
+  }
   if (!answer(*request, out.text)) {
     out.evaluate = true;
     out.text = std::string(request->text);
@@ -91,8 +98,10 @@ std::string RequestHandler::status_reply() const {
   const char* control = server_.control.holder() == 0 ? "none" : seat_.holds() ? "self" : "other";
   std::string alist = sample_alist(s);
   alist.pop_back();  // extend the sample's alist
+  const auto latched = static_cast<ProtectiveCause>(s.latched_cause);
   return "(ok " + alist + " (control . " + control + ") (clients . " + std::to_string(server_.sessions.size()) +
-         ") (pace . " + to_string(server_.loop.pace()) + ")))";
+         ") (pace . " + to_string(server_.loop.pace()) + ") (protective-stop . " +
+         (latched == ProtectiveCause::none ? "#f" : to_string(latched)) + ")))";
 }
 
 bool RequestHandler::answer(const SexpNode& r, std::string& reply) {
@@ -152,13 +161,20 @@ bool RequestHandler::answer(const SexpNode& r, std::string& reply) {
       return bad("(server-stats [reset])");
     }
     reply = "(ok ((clients . " + std::to_string(server_.sessions.size()) + ") (sandboxes-started . " +
-            std::to_string(server_.workers_started) + ") (step-lateness . " +
+            std::to_string(server_.workers_started) + ") (sandboxes-starting . " +
+            std::to_string(server_.starts.starting()) + ") (sandboxes-waiting . " +
+            std::to_string(server_.starts.waiting()) + ") (step-lateness . " +
             lateness_alist(server_.hub.step_lateness()) + ") (cycle-lateness . " +
             lateness_alist(server_.hub.cycle_lateness()) + ") (telemetry-dropped . " +
             std::to_string(server_.hub.dropped() + telemetry_.dropped()) + ") (realtime . " +
             protocol::quote_string(describe(server_.loop.realtime_grant()) +
                    (server_.loop.realtime_dropped() ? "; SCHED_FIFO dropped: the thread ran 2 s without sleeping" : "")) +
-            ") (overruns . " + std::to_string(server_.loop.overruns()) + ")))";
+            ") (overruns . " + std::to_string(server_.loop.overruns()) + ") (sandbox-memory . ((budget-mib . " +
+            std::to_string(server_.memory.budget() >> 20) + ") (reserved-mib . " +
+            std::to_string(server_.memory.reserved() >> 20) + ") (sandboxes . " + std::to_string(server_.memory.live()) +
+            ") (wall . " + protocol::quote_string(server_.memory.wall()) + "))) (sandbox-cpu . " +
+            protocol::quote_string(server_.cpu_group.describe()) + ") (emergency-sessions . " +
+            std::to_string(server_.emergency_sessions) + ")))";
   } else {
     return false;
   }

@@ -68,20 +68,21 @@ void Reaper::run() {
   }
 }
 
-void SandboxBudget::request_started(double cpu) {
+void SandboxBudget::request_started(double cpu, double waited) {
   request_cpu_start_ = cpu;
+  request_waited_start_ = waited;
   request_wall_start_ = Clock::now();
   robot_wait_ = 0;
 }
 
-void SandboxBudget::request_ended(double cpu) { cpu_used_ += std::max(0.0, cpu - request_cpu_start_); }
+void SandboxBudget::request_ended(double cpu) { peer_.used += std::max(0.0, cpu - request_cpu_start_); }
 
-const char* SandboxBudget::overrun(double cpu, bool in_robot_call) const {
+const char* SandboxBudget::overrun(double cpu, bool in_robot_call, double waited) const {
   const double used = cpu - request_cpu_start_;
-  double wall = seconds_since(request_wall_start_) - robot_wait_;
+  double wall = seconds_since(request_wall_start_) - robot_wait_ - std::max(0.0, waited - request_waited_start_);
   if (in_robot_call) wall -= seconds_since(robot_since_);
   if (used > limits_.request_seconds + 1.0 || wall > 4 * limits_.request_seconds + 10) return "time-limit";
-  if (cpu_used_ + used > limits_.client_seconds + 1.0) return "client-time-limit";
+  if (peer_.used + used > limits_.client_seconds + 1.0) return "client-time-limit";
   return nullptr;
 }
 
@@ -89,6 +90,14 @@ const char* SandboxBudget::overrun(double cpu, bool in_robot_call) const {
 // old one see that they are stale (child != child_).
 struct SandboxProcess::Child {
   explicit Child(asio::io_context& io) : channel(io) {}
+  ~Child() {
+    if (budget) budget->release(reserved);  // after it was reaped (the reaper's handler holds it till then)
+  }
+  Child(const Child&) = delete;
+  Child& operator=(const Child&) = delete;
+  MemoryBudget* budget = nullptr;
+  std::size_t reserved = 0;  // bytes of the sandboxes' memory budget
+  bool retiring = false;     // out of memory: killed once its last reply is out, takes no more requests
   pid_t pid = -1;
   local_stream::socket channel;
   protocol::ChannelDecoder decoder{std::size_t{1} << 20};
@@ -96,7 +105,8 @@ struct SandboxProcess::Child {
   std::deque<std::string> out;
   bool writing = false;
   bool ready = false;
-  bool ended = false;       // the channel closed: waiting for the reaper
+  bool holds_start = false;  // one of the server's start slots, until ready or ended
+  bool ended = false;        // the channel closed: waiting for the reaper
   std::string kill_reason;  // set when the daemon killed it: time-limit, closed, shutdown, protocol
   clockid_t cpu_clock{};
   bool has_cpu_clock = false;
@@ -107,18 +117,31 @@ struct SandboxProcess::Child {
     if (clock_gettime(cpu_clock, &ts) != 0) return 0;
     return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
   }
+  // How long its main thread (the one that evaluates) has waited on a run queue, s: /proc/PID/schedstat's second
+  // field. 0 when it cannot be read.
+  double waited_seconds() const {
+    char path[40];
+    std::snprintf(path, sizeof path, "/proc/%d/schedstat", static_cast<int>(pid));
+    std::FILE* f = std::fopen(path, "r");
+    if (!f) return 0;
+    unsigned long long running = 0, waiting = 0;
+    const int n = std::fscanf(f, "%llu %llu", &running, &waiting);
+    std::fclose(f);
+    return n == 2 ? static_cast<double>(waiting) * 1e-9 : 0;
+  }
   void kill_now(const std::string& reason) {
     if (kill_reason.empty()) kill_reason = reason;
     if (pid > 0) ::kill(pid, SIGKILL);
   }
 };
 
-SandboxProcess::SandboxProcess(Server::Impl& server, Session& session, ControlSeat& seat)
-    : server_(server), session_(session), seat_(seat), budget_(server.options.sandbox), watchdog_(server.io) {}
+SandboxProcess::SandboxProcess(Server::Impl& server, Session& session, ControlSeat& seat, PeerCpu& peer)
+    : server_(server), session_(session), seat_(seat), budget_(server.options.sandbox, peer), watchdog_(server.io) {}
 
 SandboxProcess::~SandboxProcess() = default;
 
 void SandboxProcess::submit(std::string text, ReplyQueue::Ticket ticket) {
+  queued_bytes_ += text.size();
   jobs_.push_back(Job{next_job_++, std::move(text), std::move(ticket)});
   pump();
 }
@@ -130,6 +153,7 @@ void SandboxProcess::kill(const std::string& reason) {
 std::unique_ptr<RobotExecutor> SandboxProcess::close() {
   watchdog_.cancel();
   if (child_) {
+    start_ended(*child_);
     child_->kill_now("closed");
     boost::system::error_code ignored;
     child_->channel.close(ignored);
@@ -155,18 +179,57 @@ void SandboxProcess::wait_exit() {
 void SandboxProcess::fail_first(std::string reply) {
   Job job = std::move(jobs_.front());
   jobs_.pop_front();
+  queued_bytes_ -= job.text.size();
   session_.reply(job.ticket, std::move(reply));
 }
 
 void SandboxProcess::pump() {
-  if (session_.closed() || in_flight_ || jobs_.empty()) return;
-  if (!child_) spawn();
-  if (!child_ || !child_->ready) return;
+  // A client that does not read its replies gets no more evaluated: what the daemon holds for it stays bounded.
+  if (session_.closed() || in_flight_ || jobs_.empty() || session_.replies_full()) return;
+  if (!child_ && take_start_slot()) {
+    spawn();
+    if (child_) {
+      child_->holds_start = true;
+    } else {
+      server_.starts.release();
+    }
+  }
+  if (!child_ || !child_->ready || child_->retiring) return;
   in_flight_ = std::move(jobs_.front());
   jobs_.pop_front();
-  budget_.request_started(child_->cpu_seconds());
+  queued_bytes_ -= in_flight_->text.size();
+  budget_.request_started(child_->cpu_seconds(), child_->waited_seconds());
   write(protocol::encode_frame(ChannelType::eval, in_flight_->id, in_flight_->text));
   arm_watchdog();
+}
+
+// The cap on sandboxes starting at once (sandbox_starts.h): true when this session may start its process now;
+// else it waits in line (once) and resume_start runs when a slot is its.
+bool SandboxProcess::take_start_slot() {
+  if (start_queued_) return false;
+  std::weak_ptr<Session> weak = session_.weak_from_this();
+  if (server_.starts.acquire([this, weak] { return resume_start(weak); })) return true;
+  start_queued_ = true;
+  return false;
+}
+
+// A start slot came free for this session: its process starts, if it still wants one.
+bool SandboxProcess::resume_start(const std::weak_ptr<Session>& weak) {
+  auto self = weak.lock();
+  if (!self) return false;
+  start_queued_ = false;
+  if (session_.closed() || child_ || in_flight_ || jobs_.empty()) return false;
+  spawn();
+  if (!child_) return false;  // it failed: its request has the error, the slot goes on
+  child_->holds_start = true;
+  return true;
+}
+
+// The process is ready, or ended before it was: its slot goes to the next in line.
+void SandboxProcess::start_ended(Child& child) {
+  if (!child.holds_start) return;
+  child.holds_start = false;
+  server_.starts.release();
 }
 
 void SandboxProcess::spawn() {
@@ -176,8 +239,10 @@ void SandboxProcess::spawn() {
     fail_first(error_reply("client-time-limit", "this client has used its CPU time; closing the connection"));
     return session_.close_after_flush();
   }
+  if (!reserve_memory()) return;
   int fds[2];
   if (socketpair(AF_UNIX, SOCK_STREAM | SOCK_CLOEXEC, 0, fds) != 0) {
+    server_.memory.release(limits.client_bytes);
     return fail_first(error_reply("server-busy", "could not start a sandbox process"));
   }
   auto fmt = [](double v) {
@@ -197,6 +262,11 @@ void SandboxProcess::spawn() {
   if (limits.scoring) {
     args.push_back("--scoring");
     args.push_back("yes");
+  }
+  if (limits.identity.drop) {  // the daemon is root: the process becomes the sandbox user (sandbox_wall.h)
+    args.push_back("--sandbox-identity");
+    args.push_back(std::to_string(limits.identity.uid) + ":" + std::to_string(limits.identity.gid) + ":" +
+                   std::to_string(limits.identity.nproc_headroom));
   }
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
@@ -230,10 +300,15 @@ void SandboxProcess::spawn() {
   ::close(fds[1]);
   if (rc != 0) {
     ::close(fds[0]);
+    server_.memory.release(limits.client_bytes);
     return fail_first(error_reply("server-busy", "could not start a sandbox process"));
   }
   ++server_.workers_started;
   child_ = std::make_shared<Child>(server_.io);
+  child_->budget = &server_.memory;
+  child_->reserved = limits.client_bytes;
+  server_.memory.adopt(pid);
+  server_.cpu_group.adopt(pid);
   child_->pid = pid;
   child_->channel.assign(local_stream(), fds[0]);
   child_->has_cpu_clock = clock_getcpuclockid(pid, &child_->cpu_clock) == 0;
@@ -289,6 +364,7 @@ void SandboxProcess::on_frame(protocol::ChannelFrame frame) {
   switch (frame.type) {
     case ChannelType::ready:
       child_->ready = true;
+      start_ended(*child_);
       return pump();
     case ChannelType::result: {
       if (!in_flight_ || frame.id != in_flight_->id) {
@@ -299,6 +375,7 @@ void SandboxProcess::on_frame(protocol::ChannelFrame frame) {
       watchdog_.cancel();
       Job job = std::move(*in_flight_);
       in_flight_.reset();
+      replace_if_out_of_memory(frame.payload);
       session_.reply(job.ticket, std::move(frame.payload));
       if (budget_.spent()) {
         session_.event(error_reply("client-time-limit", "this client has used its CPU time; closing the connection"));
@@ -328,6 +405,10 @@ void SandboxProcess::robot_call(std::uint64_t seq, const std::string& text) {
   // Whatever the sandbox process sends: the truth only to a server started for scoring.
   if (info->is_truth && !server_.options.sandbox.scoring) {
     return answer(seq, error_reply("bad-call", "ground truth is for scoring: the server was not started with --scoring yes"));
+  }
+  if (info->is_motion && session_.input_closed()) {
+    // Like the motion the half-close stopped: the client may be gone, and no one would be there to stop it.
+    return answer(seq, error_reply("half-closed", "the client shut its sending side: no motion starts for it"));
   }
   if (info->needs_control) {
     const std::string error = seat_.take();
@@ -360,7 +441,8 @@ void SandboxProcess::arm_watchdog() {
   watchdog_.async_wait([this, weak](const boost::system::error_code& ec) {
     auto self = weak.lock();
     if (ec || !self || session_.closed() || !in_flight_ || !child_) return;
-    if (const char* reason = budget_.overrun(child_->cpu_seconds(), seat_.call_running())) {
+    const double waited = child_->waited_seconds();
+    if (const char* reason = budget_.overrun(child_->cpu_seconds(), seat_.call_running(), waited)) {
       child_->kill_now(reason);
       return;
     }
@@ -372,6 +454,9 @@ void SandboxProcess::ended() {
   auto child = child_;
   if (!child || child->ended) return;
   child->ended = true;
+  start_ended(*child);
+  // A motion it asked for is still running on the robot thread: nobody waits for it any more, so the arm stops.
+  if (!session_.closed()) seat_.lose_motion();
   watchdog_.cancel();
   boost::system::error_code ignored;
   child->channel.close(ignored);
@@ -388,7 +473,9 @@ void SandboxProcess::exited(const std::shared_ptr<Child>& child, int status) {
   std::string reply;
   bool close_client = false;
   const std::string lost = "; this session's definitions are lost";
-  if (child->kill_reason == "time-limit") {
+  if (child->kill_reason == "out-of-memory" && !in_flight_) {
+    return pump();  // its reply said so already; the next request starts a fresh one
+  } else if (child->kill_reason == "time-limit") {
     reply = error_reply("time-limit", "the request ran past its CPU time in a single step and its sandbox was "
                                       "stopped" + lost);
   } else if (child->kill_reason == "client-time-limit" || (WIFSIGNALED(status) && WTERMSIG(status) == SIGXCPU)) {
@@ -415,6 +502,30 @@ void SandboxProcess::exited(const std::shared_ptr<Child>& child, int status) {
   }
   if (close_client) return session_.close_after_flush();
   pump();
+}
+
+// --- budgets: the sandboxes' memory, a sandbox out of memory ---
+
+bool SandboxProcess::reserve_memory() {
+  const std::size_t bytes = server_.options.sandbox.client_bytes;
+  if (server_.memory.reserve(bytes)) return true;
+  fail_first(error_reply("sandbox-budget",
+                         "the sandboxes' memory budget is spent (" + std::to_string(server_.memory.live()) +
+                             " sandboxes hold " + std::to_string(server_.memory.reserved() >> 20) + " of " +
+                             std::to_string(server_.memory.budget() >> 20) + " MiB; this one needs " +
+                             std::to_string(bytes >> 20) + "); try again when other clients have left"));
+  return false;
+}
+
+bool SandboxProcess::replace_if_out_of_memory(std::string& reply) {
+  if (reply.rfind("(error out-of-memory ", 0) != 0 || !child_) return false;
+  // Guile's heap stays full after an out-of-memory error: every later request would fail the same way.
+  child_->retiring = true;
+  child_->kill_now("out-of-memory");
+  reply = error_reply("out-of-memory", "the sandbox reached its memory limit (--client-mib " +
+                                           std::to_string(server_.options.sandbox.client_bytes >> 20) +
+                                           ") and was replaced by a fresh one; this session's definitions are lost");
+  return true;
 }
 
 }  // namespace armmon::daemon

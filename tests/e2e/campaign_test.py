@@ -78,13 +78,15 @@ def test_shards(armmon, d):
     summary = proc.stdout.strip().splitlines()[-1]
     lines = open(whole).read().splitlines()
     header = json.loads(lines[0])
-    if header["format"] != "armmon-campaign" or header["version"] != 1 or header["shard"] is not None:
+    if header["format"] != "armmon-campaign" or header["version"] != 2 or header["shard"] is not None:
         fail(f"header: {lines[0]}")
     for key in ("commit", "armmon_version", "host"):
         if not header.get(key):
             fail(f"header has no {key}: {lines[0]}")
     if header["campaign"] != {"peg": "triangle", "clearance_mm": None, "vision_error_mm": 6.35, "vision_error_deg": 5,
-                              "timings": ["ideal"], "perturb": "none", "trials": 3, "seed": 5}:
+                              "assumed_error_mm": 6.35, "assumed_error_deg": 5, "vision_model": "uniform",
+                              "start": "home", "block": "drawn", "timings": ["ideal"], "perturb": "none", "trials": 3,
+                              "seed": 5}:
         fail(f"campaign: {header['campaign']}")
     trials = [json.loads(x) for x in lines[1:]]
     if [t["trial"] for t in trials] != [0, 1, 2]:
@@ -106,12 +108,17 @@ def test_shards(armmon, d):
             fail(f"vision error not recorded: {world}")
         if (v["x_mm"] ** 2 + v["y_mm"] ** 2) ** 0.5 > 6.35 + 1e-3 or abs(v["yaw_deg"]) > 5 + 1e-3:
             fail(f"vision error outside its bound: {v}")
-        if world["perturbation"] != "none" or world["clocks"] != "nominal" or world["block_pose"]["drawn"]:
+        p, b = world["perturbation"], world["block_pose"]
+        if p["level"] != "none" or p["friction"] != 0.3 or p["converter_bits"] != 0 or not b["drawn"]:
             fail(f"world: {world}")
+        if abs(b["x_mm"] - 550) > 60 or abs(b["y_mm"] + 150) > 60 or world["clocks"] != {"sensor_ppm": 0, "controller_ppm": 0}:
+            fail(f"world (block region, ideal clocks): {world}")
         if len(run0["stages"]) != 4 or not all("stage" in s and "end" in s for s in run0["stages"]):
             fail(f"stages: {run0['stages']}")
     if len({json.dumps(t["runs"][0]["world"]["vision_error"]) for t in trials}) != 3:
         fail("every trial drew the same vision error")
+    if len({json.dumps(t["runs"][0]["world"]["block_pose"]) for t in trials}) != 3:
+        fail("every trial drew the same block pose")
     # The summary line's counts agree with the file, and `campaign summary` derives the same line from it.
     inserted = sum(t["inserted"] for t in trials)
     if not summary.startswith(f"triangle: inserted {inserted}/3 (ideal {inserted}/3)"):
@@ -148,6 +155,15 @@ def test_shards(armmon, d):
         if stripped(merged) != stripped(whole):
             fail("merged differs")
         run([armmon, "campaign", "compare", merged, whole], expect=0)
+    # `campaign rerun` spells out the command behind a file: run, it writes the same file again.
+    again = os.path.join(d, "again-3-of-3.jsonl")
+    cmd = run([armmon, "campaign", "rerun", os.path.join(d, "shard-3-of-3.jsonl"), "--results", again],
+              expect=0).stdout.strip()
+    if not cmd.startswith("armmon insert --peg triangle ") or " --shard 3/3 " not in cmd:
+        fail(f"campaign rerun: {cmd}")
+    run(["sh", "-c", f"{armmon} {cmd.split(' ', 1)[1]}"], expect=(0, 1))
+    if not same_bytes_apart_from_wall(again, os.path.join(d, "shard-3-of-3.jsonl")):
+        fail(f"the re-run of shard 3/3 differs:\n{open(again).read()}")
     # A shard that dies (killed after its first trial): the merge names it and prints the command that re-runs it
     # alone; that command's file completes the merge.
     died = os.path.join(d, "died-1-of-2.jsonl")
@@ -180,6 +196,7 @@ def test_shards(armmon, d):
 
 
 def header(k=None, n=None, seed=5, trials=3):
+    # Version 1 (before the drawn world): still read and merged.
     shard = None if k is None else {"k": k, "n": n, "split": "round-robin"}
     return json.dumps({"format": "armmon-campaign", "version": 1,
                        "campaign": {"peg": "triangle", "clearance_mm": None, "vision_error_mm": 6.35,
@@ -225,7 +242,7 @@ def test_refusals(armmon, d):
     refused(armmon, [cut, s2], "cut.jsonl:3: not a trial record")
     refused(armmon, [short, s2], "(shard 1/2) is incomplete: 1 of 2 trials, first missing 2 (re-run it alone: "
                                  "armmon insert --peg triangle --vision-error 6.35,5 --timing ideal --trials 3 --seed 5 "
-                                 "--shard 1/2 --results")
+                                 "--assumed-error 6.35,5 --start over-hole --block fixed --shard 1/2 --results")
     refused(armmon, [junk], "not an armmon campaign file")
     refused(armmon, [os.path.join(d, "absent.jsonl")], "absent.jsonl: cannot read")
     refused(armmon, [], "which files")

@@ -222,9 +222,17 @@ class Server:
 
 
 class Client:
-    def __init__(self, port, host="127.0.0.1", timeout=30):
-        self.sock = socket.create_connection((host, port), timeout=timeout)
-        self.sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
+    """A connection over TCP, from source (an address of this machine) if given, or to the Unix socket at unix."""
+
+    def __init__(self, port, host="127.0.0.1", timeout=30, source=None, unix=None):
+        if unix:
+            self.sock = socket.socket(socket.AF_UNIX, socket.SOCK_STREAM)
+            self.sock.settimeout(timeout)
+            self.sock.connect(unix)
+        else:
+            self.sock = socket.create_connection((host, port), timeout=timeout,
+                                                 source_address=(source, 0) if source else None)
+            self.sock.setsockopt(socket.IPPROTO_TCP, socket.TCP_NODELAY, 1)
         self.buffer = b""
         self.events = []
         self.timeout = timeout
@@ -276,6 +284,30 @@ class Client:
 
 failures = []
 passes = []
+
+
+def wait_for(predicate, timeout=20, poll=0.01):
+    """predicate()'s first true value, asked every POLL seconds for up to TIMEOUT; None if it never was."""
+    deadline = time.time() + timeout
+    while time.time() < deadline:
+        value = predicate()
+        if value:
+            return value
+        time.sleep(poll)
+    return None
+
+
+def lines_until_close(client, timeout=30):
+    """The lines the server sent until it closed the connection; None if it did not close within TIMEOUT."""
+    lines = []
+    try:
+        while True:
+            line = client.line(timeout=timeout)
+            if line is None:
+                return lines
+            lines.append(line)
+    except (TimeoutError, OSError):
+        return None
 
 
 def check(name, condition, detail=""):
