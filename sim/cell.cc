@@ -198,6 +198,13 @@ Cell::Cell(const CellSettings& given)
   settings_.arm.tool_load.mass = nominal_.payload_mass;
   settings_.arm.tool_load.com_F = Eigen::Vector3d(0, 0, 0.5 * (nominal_.gripper_length + nominal_.peg_length));
   settings_.arm.tool_load.inertia_F = nominal_.payload_inertia;
+  nominal_stiffness_ = nominal_.compliance.stiffness();
+  {
+    PumaArmSettings nominal_arm = settings_.arm;
+    nominal_arm.servo_natural_frequency = nominal_.arm.servo_natural_frequency;
+    JointVector kd;
+    puma_servo_gains(nominal_arm, &nominal_kp_, &kd);
+  }
   build_world();
 }
 
@@ -431,7 +438,7 @@ Matrix6 tip_compliance_T(const JointVector& q, const JointVector& kp, const Pose
 }
 
 Matrix6 Cell::tip_compliance_T() const {
-  return sim::tip_compliance_T(arm_->joint_positions(), arm_->servo_stiffness(), X_FT_, X_FE_, stiffness_);
+  return sim::tip_compliance_T(arm_->joint_positions(), nominal_kp_, X_FT_, X_FE_, nominal_stiffness_);
 }
 
 Vector6 Cell::nominal_tip_stiffness_T() const { return tip_compliance_T().diagonal().cwiseInverse(); }

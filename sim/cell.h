@@ -192,7 +192,8 @@ class Cell {
   /// The wrench the sensing element carries, in the sensor's convention (environment on the peg), at E in E.
   const Vector6& true_wrench_E() const { return true_wrench_E_; }
   /// The tip's nominal compliance at the present joint angles, at T in T's axes ((m, rad) per (N, N·m)): the
-  /// servo's joint stiffness through the tool Jacobian plus the grasp and the sensor (no friction, no contact).
+  /// servo's joint stiffness through the tool Jacobian plus the grasp and the sensor (no friction, no contact), all
+  /// three as the nominal cell has them (a perturbed world's are not what the controller knows).
   Matrix6 tip_compliance_T() const;
   /// Its per-axis stiffness, 1 / the compliance's diagonal (N/m, N·m/rad): what a force along one axis meets.
   Vector6 nominal_tip_stiffness_T() const;
@@ -228,6 +229,9 @@ class Cell {
   std::unique_ptr<PumaArm> arm_;
   std::unique_ptr<WristSensor> sensor_;
   Vector6 stiffness_;  // the grasp and sensor in series, N/m, N·m/rad
+  // What the nominal cell's tip compliance is built from (cell-info reports the nominal cell, never the drawn one).
+  Vector6 nominal_stiffness_;
+  JointVector nominal_kp_;
   Vector6 damping_;  // N s/m, N·m s/rad
   Vector6 true_wrench_E_ = Vector6::Zero();
   Eigen::Vector3d spring_force_W_ = Eigen::Vector3d::Zero();         // on the payload, N

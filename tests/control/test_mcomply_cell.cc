@@ -5,6 +5,7 @@
 
 #include "daemon/control/arm_monitor.h"
 #include "daemon/control/units.h"
+#include "sim/puma_dynamics.h"
 #include "sim/spatial.h"
 #include "tests/control/one_d_model.h"
 #include "tests/control/world_runner.h"
@@ -69,7 +70,12 @@ TEST_CASE("mcomply in free space: a rotational bias gives the exact angular spee
   CHECK(done.moved_C[5] == Approx(p.bias[5] * done.cycles * world.controller.period()).margin(1e-12));
   test::hold(world, 0.1);
   const Vector6 actual = sim::offset_from_pose(start.inverse() * world.cell.X_WT_arm());
-  CHECK(actual[5] == Approx(done.moved_C[5]).margin(2e-4));
+  // The servo arm ends within its stiction band of the set-point: joint 6 (the tool's z here) stops once its
+  // Coulomb friction holds against Kp times the error, |G| Tc / Kp (0.11 mrad at the nominal gains), not at zero.
+  const double stiction_band =
+      sim::joint_coulomb_friction(sim::puma560_dynamics()[5]) / world.cell.arm().servo_stiffness()[5];
+  INFO("joint 6 stiction band " << stiction_band << " rad");
+  CHECK(actual[5] == Approx(done.moved_C[5]).margin(2e-4 + stiction_band));
   CHECK(actual.head<3>().norm() < 1e-4);
 }
 

@@ -4,6 +4,7 @@
 // settings the clocks cannot run.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -82,12 +83,41 @@ TEST_CASE("timing: the same speed passes or trips the guard under every period",
   }
 }
 
+namespace {
+
+// The paper's command (gain 1 (mm/s)/N, bias 10 mm/s) with gain and bias scaled by the same factor, so that the
+// press still balances at 10 N, down to the loop bound gain * K * delay <= 0.5 (design 4a; the strategy's own
+// check). On the servo arm the delay is the servo's ramp lag 2 zeta / w_n (12.7 ms) plus the sensor's transport
+// delay and a cycle: at the tip's 174 N/mm the paper's gain gives 2.7, and the loop is at its phase limit (at
+// crossover the servo's two poles and the 3 ms of clocks take 180 degrees); measured, it chatters by 11 N. The
+// rigid arm of before had 3 ms of delay (0.5 at the paper's gain), so the paper's command was the bound itself.
+MComplyParameters press_within_loop_bound(const World& world, double threshold_N, double timeout, double* scale) {
+  const auto& arm = world.cell.arm().settings();
+  const double delay = 2 * arm.servo_damping_ratio / arm.servo_natural_frequency +
+                       world.cell.sensor().settings().transport_delay + world.controller.period();
+  const double stiffness = world.cell.nominal_tip_stiffness_T()[2];  // N/m along the press
+  MComplyParameters p = test::paper_command(threshold_N, timeout);
+  *scale = std::min(1.0, 0.5 / (p.accommodation(2, 2) * stiffness * delay));
+  p.accommodation *= *scale;
+  p.bias *= *scale;
+  return p;
+}
+
+}  // namespace
+
 TEST_CASE("timing: an MCOMPLY press under modern stops at its threshold, without chatter", "[sim][timing][mcomply]") {
-  // The paper's command (gain 1 (mm/s)/N, bias 10 mm/s) onto the block's top face, 2 mm above it: with a 1 ms loop
-  // and 2 ms of lag the press is a first-order approach to -10 N, so a 5 N threshold stops it on the way in.
+  // The paper's command within the loop bound (above) onto the block's top face, 2 mm above it: with a 1 ms loop
+  // the press is a first-order approach to -10 N, so a 5 N threshold stops it on the way in.
   RobotSettings settings;
   settings.timing = modern_timing();
   World world(settings);
+  double scale = 1;
+  const MComplyParameters command = press_within_loop_bound(world, 5, 10, &scale);
+  // The impact: the arm's effective mass at the tip (the motors' reflected inertia, ~10 kg) arriving at the bias
+  // speed through the tip's stiffness, v sqrt(K m). At the paper's 10 mm/s that is 13.4 N (measured 13.4 N):
+  // over the threshold at the touch. Scaled, it stays under it, and the loop's own approach sets the stop.
+  INFO("gain and bias scaled by " << scale << " to the loop bound");
+  CHECK(scale < 1);
   const Pose target = Pose(Eigen::Translation3d(0.035, 0, 0.002 - world.cell.settings().start_height)) *
                       world.controller.X_WT_command();
   test::run_motion(world, std::make_unique<StraightMove>(target, Vector6::Zero(), Pose::Identity()));
@@ -97,7 +127,7 @@ TEST_CASE("timing: an MCOMPLY press under modern stops at its threshold, without
   int crossings = 0;  // the z force crossing -2.5 N upwards again once pressed: a bounce
   bool pressed = false;
   const Completion done =
-      test::run_motion(world, std::make_unique<MComplyMotion>(test::paper_command(5, 10), Pose::Identity()), [&] {
+      test::run_motion(world, std::make_unique<MComplyMotion>(command, Pose::Identity()), [&] {
         const double fz = world.controller.report().sample_C[2];
         peak = std::max(peak, -fz);
         if (fz < -2.5) pressed = true;
@@ -111,10 +141,10 @@ TEST_CASE("timing: an MCOMPLY press under modern stops at its threshold, without
   CHECK(-done.wrench_C[2] > 5);
   CHECK(-done.wrench_C[2] < 7.5);  // stops within a couple of 1 ms cycles of the crossing
   CHECK(peak < 7.5);
-  // One rebound at the impact (measured: to 2.9 N and back to 0.7 N, then up to the threshold), none after it.
+  // At most one rebound at the impact, none after it.
   CHECK(crossings <= 1);
   // With no threshold the same press settles where the bias balances the gain, 10 N, and stays there: over its
-  // second second the monitor's samples keep within the sensor's noise of it (docs/timing.md).
+  // last second the monitor's samples keep within the sensor's noise of it (docs/timing.md).
   World settle(settings);
   test::run_motion(settle, std::make_unique<StraightMove>(target, Vector6::Zero(), Pose::Identity()));
   test::hold(settle, 0.25);
@@ -123,8 +153,8 @@ TEST_CASE("timing: an MCOMPLY press under modern stops at its threshold, without
   std::vector<double> samples;
   samples.reserve(1100);
   const Completion held = test::run_motion(
-      settle, std::make_unique<MComplyMotion>(test::paper_command(0, 2.0), Pose::Identity()), [&] {
-        if (settle.cell.time() - t0 < 1.0) return;
+      settle, std::make_unique<MComplyMotion>(press_within_loop_bound(settle, 0, 3.0, &scale), Pose::Identity()), [&] {
+        if (settle.cell.time() - t0 < 2.0) return;  // the 2 mm approach takes ~1.1 s
         samples.push_back(settle.controller.report().sample_C[2]);
       });
   CHECK(held.outcome == Outcome::timeout);
@@ -143,7 +173,7 @@ TEST_CASE("timing: an MCOMPLY press under modern stops at its threshold, without
     }
   }
   const double mean = sum / static_cast<double>(samples.size());
-  WARN("modern press, last second: mean " << mean << " N, samples " << low << ".." << high << ", 20 ms means "
+  WARN("modern press (gain and bias x " << scale << "), last second: mean " << mean << " N, samples " << low << ".." << high << ", 20 ms means "
                                           << mean_low << ".." << mean_high);
   CHECK(mean == Approx(-10).margin(0.2));
   CHECK(high - low < 1.5);             // 0.1 N noise: about +-5 sigma over 1000 samples
