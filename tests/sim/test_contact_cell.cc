@@ -85,7 +85,8 @@ TEST_CASE("exact contact: deepest penetration in a push within a tenth of the cl
     World world(settings);
     const Push push = push_into_hole(world, 4.0);
     INFO("clearance " << clearance << ": depth " << push.truth.depth << " deepest " << push.deepest << " on a wall "
-                      << push.deepest_wall << " outcome " << to_string(push.completion.outcome));
+                      << push.deepest_wall << " outcome " << to_string(push.completion.outcome) << " "
+                      << push.completion.detail << " after " << push.completion.elapsed << " s");
     CHECK(push.truth.depth > 0.0245);  // at the bottom
     // The clearance bounds the walls' penetration: a tenth of it is a tenth of the play gone (design §4, #11).
     // Since the sensor samples at its own times between physics steps (the world's clocks), the 0.05 mm push
