@@ -9,6 +9,7 @@
 #include <BulletDynamics/Featherstone/btMultiBodyConstraintSolver.h>
 #include <BulletDynamics/Featherstone/btMultiBodyDynamicsWorld.h>
 
+#include "sim/bullet_pose.h"
 #include "sim/contact/block_shape.h"
 #include "sim/contact/extruded_hole.h"
 #include "sim/contact/peg_block_algorithm.h"
@@ -30,21 +31,6 @@ constexpr int kBottomDebounceSteps = 5;
 void configure_bullet_once() {
   static std::once_flag once;
   std::call_once(once, [] { gContactBreakingThreshold = kContactBreakingThreshold; });
-}
-
-btVector3 to_bt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
-Eigen::Vector3d from_bt(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
-
-btTransform to_bt(const Pose& X) {
-  const Eigen::Quaterniond q(X.rotation());
-  return btTransform(btQuaternion(q.x(), q.y(), q.z(), q.w()), to_bt(X.translation()));
-}
-
-Pose from_bt(const btTransform& X) {
-  const btQuaternion r = X.getRotation();
-  Pose pose(Eigen::Quaterniond(r.w(), r.x(), r.y(), r.z()));
-  pose.translation() = from_bt(X.getOrigin());
-  return pose;
 }
 
 Eigen::Vector3d rotation_vector(const Eigen::Matrix3d& R) {
@@ -99,6 +85,18 @@ bool parse_contact_backend(const std::string& name, ContactBackend* backend) {
     *backend = ContactBackend::hull;
   } else if (name == "exact") {
     *backend = ContactBackend::exact;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+bool parse_contact_backends(const std::string& name, std::vector<ContactBackend>* backends) {
+  ContactBackend backend;
+  if (name == "both") {
+    *backends = {ContactBackend::hull, ContactBackend::exact};
+  } else if (parse_contact_backend(name, &backend)) {
+    *backends = {backend};
   } else {
     return false;
   }

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "sim/collision_geometry.h"
 #include "sim/puma_arm.h"
@@ -46,6 +47,8 @@ enum class ContactBackend {
 const char* to_string(ContactBackend backend);
 /// Parses "hull" or "exact"; false for anything else.
 bool parse_contact_backend(const std::string& name, ContactBackend* backend);
+/// Parses "hull", "exact" or "both" (hull, then exact) for commands that compare the backends; false otherwise.
+bool parse_contact_backends(const std::string& name, std::vector<ContactBackend>* backends);
 
 /// The sensor and gripper as one 6-axis spring-damper at the sensing element E (on the flange, flange axes).
 /// It carries all of the arm + sensor + workpiece compliance that the peg tip sees (design §4, §4a).

@@ -266,14 +266,8 @@ int run_bench(const std::vector<std::string>& args) {
       } else if (args[i] == "--contact") {
         if (i + 1 >= args.size()) usage_error("--contact needs a value");
         const std::string name = args[++i];
-        sim::ContactBackend backend;
-        if (name == "both") {
-          backends = {sim::ContactBackend::hull, sim::ContactBackend::exact};
-        } else if (sim::parse_contact_backend(name, &backend)) {
-          backends = {backend};
-        } else {
+        if (!sim::parse_contact_backends(name, &backends))
           usage_error("--contact: expected hull, exact or both, got '" + name + "'");
-        }
       } else if (args[i] == "--timing") {
         if (i + 1 >= args.size()) usage_error("--timing needs a value");
         const auto timing = timing_by_name(args[++i]);

@@ -27,6 +27,7 @@
 #include <thread>
 #include <vector>
 
+#include "daemon/cli/loopback_socket.h"
 #include "daemon/cli/command_line.h"
 #include "daemon/cli/view_probe.h"
 #include "daemon/control/realtime.h"
@@ -181,21 +182,9 @@ std::string self_exe() {
 class Connection {
  public:
   explicit Connection(int port) {
-    fd_ = ::socket(AF_INET, SOCK_STREAM, 0);
-    if (fd_ < 0) throw std::runtime_error("socket: " + std::string(std::strerror(errno)));
-    timeval timeout{120, 0};
-    ::setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &timeout, sizeof timeout);
+    fd_ = connect_loopback(port, 120, "daemon");
     int one = 1;
     ::setsockopt(fd_, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
-    sockaddr_in address{};
-    address.sin_family = AF_INET;
-    address.sin_port = htons(static_cast<std::uint16_t>(port));
-    address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    if (::connect(fd_, reinterpret_cast<sockaddr*>(&address), sizeof address) != 0) {
-      const std::string why = std::strerror(errno);
-      ::close(fd_);
-      throw std::runtime_error("cannot connect to the daemon on port " + std::to_string(port) + ": " + why);
-    }
   }
   ~Connection() { ::close(fd_); }
   Connection(const Connection&) = delete;

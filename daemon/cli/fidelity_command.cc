@@ -90,14 +90,8 @@ int run_fidelity(const std::vector<std::string>& args) {
         sweep_name = value();
       } else if (args[i] == "--contact") {
         const std::string name = value();
-        sim::ContactBackend backend;
-        if (name == "both") {
-          backends = {sim::ContactBackend::hull, sim::ContactBackend::exact};
-        } else if (sim::parse_contact_backend(name, &backend)) {
-          backends = {backend};
-        } else {
+        if (!sim::parse_contact_backends(name, &backends))
           throw std::invalid_argument("--contact: expected hull, exact or both, got '" + name + "'");
-        }
       } else if (args[i] == "--step") {
         const std::string v = value();
         char* end = nullptr;

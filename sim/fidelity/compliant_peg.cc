@@ -10,6 +10,7 @@
 #include <btBulletDynamicsCommon.h>
 
 #include "sim/collision_geometry.h"
+#include "sim/bullet_pose.h"
 #include "sim/contact/block_shape.h"
 #include "sim/contact/extruded_hole.h"
 #include "sim/contact/peg_block_algorithm.h"
@@ -28,18 +29,6 @@ constexpr int kTwoPointHold = 20;
 // A contact is lateral (a wall or a rim pressing the peg's side) when its normal is within 60° of horizontal.
 constexpr double kLateralNormalZ = 0.5;
 
-btVector3 to_bt(const Eigen::Vector3d& v) { return btVector3(v.x(), v.y(), v.z()); }
-Eigen::Vector3d from_bt(const btVector3& v) { return {v.x(), v.y(), v.z()}; }
-btTransform to_bt(const Pose& X) {
-  const Eigen::Quaterniond q(X.rotation());
-  return btTransform(btQuaternion(q.x(), q.y(), q.z(), q.w()), to_bt(X.translation()));
-}
-Pose from_bt(const btTransform& X) {
-  const btQuaternion r = X.getRotation();
-  Pose pose(Eigen::Quaterniond(r.w(), r.x(), r.y(), r.z()));
-  pose.translation() = from_bt(X.getOrigin());
-  return pose;
-}
 Eigen::Vector3d rotation_vector(const Eigen::Matrix3d& R) {
   const Eigen::AngleAxisd aa(R);
   return aa.angle() * aa.axis();
