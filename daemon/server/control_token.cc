@@ -20,15 +20,32 @@ std::string ControlToken::take(std::uint64_t session) {
   return "";
 }
 
+namespace {
+
+// A stage belongs to the strategy that set it: when control changes hands it would describe someone else's work.
+void clear_stage(World& world) {
+  if (world.stage.view().empty()) return;
+  world.stage.set("");
+  if (world.trace) world.trace->stage(world.cell.time(), world.stage.view());
+}
+
+}  // namespace
+
 std::string ControlSeat::take() {
   const bool held = holds();
   std::string error = token_.take(session_);
-  if (error.empty() && !held) loop_.post([](World& world) { world.controller.restore_start_speeds(); });
+  if (error.empty() && !held) {
+    loop_.post([](World& world) {
+      world.controller.restore_start_speeds();
+      clear_stage(world);
+    });
+  }
   return error;
 }
 
 void ControlSeat::release() {
   stop_motion();
+  if (holds()) loop_.post(clear_stage);
   token_.release();
 }
 
@@ -60,7 +77,10 @@ void ControlSeat::leave() {
     loop_.abort_through(motion_id_);
     token_.motion_abandoned();
   }
-  if (holds()) token_.release();
+  if (holds()) {
+    loop_.post(clear_stage);
+    token_.release();
+  }
 }
 
 double Heartbeat::set(double seconds) {

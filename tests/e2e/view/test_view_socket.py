@@ -100,7 +100,16 @@ def main(armmon):
         check("and the frames' stage is cleared", cleared is not None)
         check("a bad stage name is one line of error",
               press.request("(set-stage! \"two words\")").startswith("(error out-of-range"))
+        # A stage belongs to its controller: one that leaves takes its stage with it.
+        check("a stage is set again", press.request("(set-stage! 'search)") == "(ok #f)")
+        searching, _ = messages_until(a, lambda f: f["strategy"] == "search")
+        check("and the frames show it", searching is not None)
         press.close()
+        left, _ = messages_until(a, lambda f: f["strategy"] == "")
+        check("a controller that leaves clears its stage", left is not None)
+        successor = server.client(timeout=120)
+        check("the next controller starts with no stage", successor.request("(set-stage! #f)") == "(ok #f)")
+        successor.close()
 
         # Clients that vanish mid-message: the handshake, a few bytes of the scene, then a reset.
         for _ in range(5):
