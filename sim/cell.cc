@@ -270,7 +270,9 @@ void Cell::build_world() {
   }
   btRigidBody::btRigidBodyConstructionInfo block_info(0, nullptr, block_shape);
   block_info.m_startWorldTransform = to_bt(X_WK_);
-  block_info.m_friction = settings_.friction;
+  // Bullet combines two bodies' coefficients by their product (btManifoldResult::calculateCombinedFriction, which
+  // the exact engine calls too): the block carries 1 so that the pair's coefficient is the setting, not its square.
+  block_info.m_friction = 1.0;
   block_body_ = std::make_unique<btRigidBody>(block_info);
   block_body_->setActivationState(DISABLE_DEACTIVATION);
   world_->addRigidBody(block_body_.get());

@@ -64,6 +64,37 @@ TEST_CASE("static press: the sensor reads the contact force within 2% after tare
   CHECK(std::abs(sensed[5]) < 0.01);
 }
 
+TEST_CASE("sliding friction: a peg dragged over the top face meets the setting's coefficient, not its square",
+          "[sim][cell]") {
+  // Bullet combines two bodies' coefficients by their product; the cell must give the pair its setting.
+  const auto backend = GENERATE(sim::ContactBackend::hull, sim::ContactBackend::exact);
+  RobotSettings settings;
+  settings.cell.contact = backend;
+  settings.cell.friction = 0.3;
+  World world(settings);
+  move_by(world, {0.035, 0, 0});
+  test::hold(world, 0.3);
+  move_by(world, {0, 0, -0.029});
+  world.controller.settings().linear_speed = 0.001;
+  REQUIRE(move_by(world, {0, 0, -0.003}, (Vector6() << 0, 0, 3, 0, 0, 0).finished()).outcome == Outcome::force);
+  move_by(world, {0, 0, -0.0001});  // about 20 N through the axial compliance
+  test::hold(world, 0.3);
+  // Drag 10 mm along y (away from the hole): the lateral spring takes up the stick, then the tip slides, where
+  // the lateral force is the friction cone's edge, mu times the normal force (and never beyond it).
+  world.controller.settings().linear_speed = 0.005;
+  double most = 0, normal_then = 0;
+  const Pose target = Pose(Eigen::Translation3d(0, 0.010, 0)) * world.controller.X_WT_command();
+  test::run_motion(world, std::make_unique<StraightMove>(target, Vector6::Zero(), Pose::Identity()), [&] {
+    const Vector6& w = world.cell.contact().wrench_T;
+    if (std::abs(w[2]) < 10) return;
+    const double ratio = std::hypot(w[0], w[1]) / std::abs(w[2]);
+    if (ratio > most) most = ratio, normal_then = std::abs(w[2]);
+  });
+  INFO("backend " << (backend == sim::ContactBackend::exact ? "exact" : "hull") << ": most lateral/normal " << most
+                  << " at " << normal_then << " N");
+  CHECK(most == Approx(0.3).epsilon(0.08));
+}
+
 TEST_CASE("payload compensation: a tilted peg in free air reads near zero", "[sim][cell]") {
   RobotSettings settings;
   settings.cell.start_height = 0.080;
