@@ -275,27 +275,64 @@ that drop while it crosses one pitch: gain-z x press x pitch / drop, at most v-c
 ;;; --- geometry ---------------------------------------------------------------------------------------------
 
 (define (allowed-yaw outline clearance)
-  "The yaw (degrees) the clearance lets the seated peg turn about its centroid: turning by a small angle moves a
-boundary point p with unit normal n into the wall by the angle times |p x n|, p's distance along the boundary's
-tangent from the centroid's foot; the largest such lever bounds the angle. At a corner both edges' normals count;
-where the outline samples a curve (the edges turn by under 15 degrees: no polygon of fewer than 24 sides does) the
-curve's own normal does. From the outline alone, never the shape's name."
+  "The largest yaw (degrees) the clearance lets the peg take between the walls: the hole is the section grown by
+the clearance c, and a peg may turn about any point q, not only its centroid. Turning by a small angle theta
+about q moves a boundary point p with outward unit normal n into the wall by theta ((p - q) x n); it fits while
+that is at most c for every p, so the peg turns by c / L(q), L(q) the largest such lever, and by c / L at most,
+L the least L(q) over q (turning the other way, the least largest of -(p - q) x n: the larger angle of the two
+is the bound). About the centroid of a centrally symmetric section L(q) is least (a square's half side, a
+hexagon's half edge, an ellipse's a - b); a D turns farthest about a point between its arc's centre and its
+flat side, off the centroid. At a corner both edges' normals count; where the outline samples a curve (the
+edges turn by under 15 degrees: no polygon of fewer than 24 sides does) the curve's own normal does. From the
+outline alone, never the shape's name."
   (let* ((n (length outline))
          (pt (lambda (i) (list-ref outline (modulo i n))))
          (unit (lambda (a b) (let* ((ex (- (vx b) (vx a))) (ey (- (vy b) (vy a))) (len (sqrt (+ (* ex ex) (* ey ey)))))
                                (vector (/ ex len) (/ ey len)))))
-         (along (lambda (p t) (abs (+ (* (vx p) (vx t)) (* (vy p) (vy t))))))
-         (lever
-          (let loop ((i 0) (worst 0.0))
+         (outward (lambda (t) (vector (vy t) (- (vx t)))))   ; the outline is counter-clockwise
+         ;; Every (p, n) pair the walls constrain.
+         (pairs
+          (let loop ((i 0) (out '()))
             (if (= i n)
-                worst
+                out
                 (let* ((v (pt i)) (t-in (unit (pt (- i 1)) v)) (t-out (unit v (pt (+ i 1))))
-                       (turn (acos (max -1.0 (min 1.0 (+ (* (vx t-in) (vx t-out)) (* (vy t-in) (vy t-out)))))))
-                       (here (if (< turn (deg->rad 15))
-                                 (along v (unit #(0 0) (vector (+ (vx t-in) (vx t-out)) (+ (vy t-in) (vy t-out)))))
-                                 (max (along v t-in) (along v t-out)))))
-                  (loop (+ i 1) (max worst here)))))))
-    (if (< lever 1e-9) 90.0 (min 90.0 (rad->deg (atan clearance lever))))))
+                       (turn (acos (max -1.0 (min 1.0 (+ (* (vx t-in) (vx t-out)) (* (vy t-in) (vy t-out))))))))
+                  (loop (+ i 1)
+                        (if (< turn (deg->rad 15))
+                            (cons (cons v (outward (unit #(0 0) (vector (+ (vx t-in) (vx t-out))
+                                                                         (+ (vy t-in) (vy t-out))))))
+                                  out)
+                            (cons* (cons v (outward t-in)) (cons v (outward t-out)) out)))))))
+         (xs (map vx outline)) (ys (map vy outline))
+         (span (max (- (apply max xs) (apply min xs)) (- (apply max ys) (apply min ys))))
+         (lever (lambda (sign) (least-max-lever pairs sign (apply min xs) (apply max xs) (apply min ys) (apply max ys)
+                                               span)))
+         (least (min (lever 1) (lever -1))))
+    (if (< least (* 1e-6 span)) 90.0 (min 90.0 (rad->deg (atan clearance least))))))
+
+(define (least-max-lever pairs sign x0 x1 y0 y1 margin)
+  "min over q of max over PAIRS (p . n) of SIGN ((p - q) x n): a convex, piecewise linear function of q, minimised
+by nested golden-section searches over the box [x0, x1] x [y0, y1] grown by MARGIN (the least lies inside the
+section; the margin is room to spare). Each term is a + q . g with a = SIGN (p x n) and g = SIGN (-n_y, n_x)."
+  (let* ((m (length pairs))
+         (a (list->vector (map (lambda (pn) (* sign (- (* (vx (car pn)) (vy (cdr pn))) (* (vy (car pn)) (vx (cdr pn))))))
+                               pairs)))
+         (gx (list->vector (map (lambda (pn) (* sign (- (vy (cdr pn))))) pairs)))
+         (gy (list->vector (map (lambda (pn) (* sign (vx (cdr pn)))) pairs))))
+    (define (f qx qy)
+      (let loop ((i 0) (worst -1e300))
+        (if (= i m)
+            worst
+            (loop (+ i 1) (max worst (+ (vector-ref a i) (* qx (vector-ref gx i)) (* qy (vector-ref gy i))))))))
+    (define (golden g lo hi)
+      ;; The least of the convex G over [lo, hi]: 40 steps shrink the bracket to 1e-8 of its width.
+      (let* ((r 0.6180339887498949) (c0 (- hi (* r (- hi lo)))) (d0 (+ lo (* r (- hi lo)))))
+        (let loop ((a lo) (b hi) (c c0) (d d0) (gc (g c0)) (gd (g d0)) (k 0))
+          (cond ((= k 40) (min gc gd))
+                ((< gc gd) (let ((c2 (- d (* r (- d a))))) (loop a d c2 c (g c2) gc (+ k 1))))
+                (else (let ((d2 (+ c (* r (- b c))))) (loop c b d d2 gd (g d2) (+ k 1))))))))
+    (golden (lambda (qx) (golden (lambda (qy) (f qx qy)) (- y0 margin) (+ y1 margin)))
+            (- x0 margin) (+ x1 margin))))
 
 (define (transform-point X p)
   "X (4x4) applied to p #(x y z)."

@@ -41,13 +41,19 @@
 
 ;; The yaw the clearance allows, from the outline: a square turns until its corners (half a side along each edge
 ;; from the centroid's foot) meet the walls, a hexagon's corners are half an edge along, an ellipse's lever is a - b.
+;; A section that is not centrally symmetric turns farther about another point than about its centroid: a half
+;; disc of radius R turned about q on its flat side, x from the arc's centre, moves its arc into the wall by |x|
+;; and its flat side's far end by R + x, so it turns farthest about x = -R/2, on a lever of R/2 (about its
+;; centroid the flat side's end, R along, would allow half that).
 (let ((allowed (lambda (s c) (plan-ref (strategy-plan s #:clearance c) 'allowed-yaw)))
       (deg (lambda (c lever) (* (/ 180 3.141592653589793) (atan c lever)))))
   (check-close "allowed yaw: square 40 mm" (deg 0.25 20) (allowed 'square 0.25) 1e-6)
   (check-close "allowed yaw: hexagon of radius 25 mm" (deg 0.25 12.5) (allowed 'hexagon 0.25) 1e-6)
   (check-close "allowed yaw: ellipse 50 x 30 mm (lever a - b)" (deg 0.05 10) (allowed 'ellipse 0.05) 0.02)
   (check-close "allowed yaw: a kite (its long edges' far ends)" (deg 0.25 (/ 1600 (sqrt 2000)))
-               (allowed '(polygon (0 -40) (20 0) (0 40) (-20 0)) 0.25) 1e-6))
+               (allowed '(polygon (0 -40) (20 0) (0 40) (-20 0)) 0.25) 1e-6)
+  (check-close "allowed yaw: a half disc of radius 20 mm (lever R/2, about a point off its centroid)" (deg 0.25 10)
+               (plan-ref (strategy-plan '(d 40 20) #:clearance 0.25 #:vision-error '(1 1)) 'allowed-yaw) 1e-6))
 
 (define hole (locate-hole))
 (define (target-point-in-hole plan)
