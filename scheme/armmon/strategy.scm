@@ -150,7 +150,7 @@ period. Raises `bad-shape` for a non-convex or degenerate shape or one with no u
         ;; Recovery: the transfer height, the trial's attempts and the spiral search (docs/strategy.md, "Recovery").
         (transfer-height . ,(cell-ref 'peg-length))
         (attempts . ,attempts)
-        ,@(search-plan chamfer clearance e-target g-z v-corner)))))
+        ,@(search-plan chamfer clearance e-target g-z v-corner k-lateral)))))
 
 ;;; --- the plan, group by group -----------------------------------------------------------------------------
 
@@ -212,7 +212,8 @@ r-target away."
 (define (speeds delay lever k-axial k-lateral g-z)
   "The speeds, as five values: v-approach, v-corner and v-insert in mm/s, v-rotate and v-rotate-clear in deg/s.
 At an unforeseen contact the loop reacts one delay late; keep the force that overshoot builds (speed * delay * K)
-below the contact force aimed for. Part 2 turns the far side of the tip down, on a LEVER up to r-target +
+below the contact force aimed for (the push to the corner: half the corner force, since a contact that sticks on
+the way must not end it). Part 2 turns the far side of the tip down, on a LEVER up to r-target +
 circumradius; where it lands on the top face the press holds it at press + speed/gain-z, so that speed is kept to
 rotate-force; while it cannot land (v-rotate-clear) only the overshoot bound holds. Each MCOMPLY speed also keeps
 the ring of its start (start-speed) within its stop's force, and each is at most step-guard-share of the ALTER
@@ -227,7 +228,10 @@ with its delay. The approach's guarded move is VAL II's accelerated straight mov
          (w-start (rad->deg (/ (start-speed contact-force k-flange)
                                (+ (cell-ref 'gripper-length) (cell-ref 'peg-length))))))
     (values (min v-max (/ overshoot (* k-axial delay)))
-            (min v-max (/ (* 2 contact-force) (* k-lateral delay)) (start-speed corner-force k-lateral))
+            ;; The push to the corner: a contact on the way that sticks by friction (a side of the tip on the rim)
+            ;; builds speed x delay x K-lateral before the compliant axes react; keep that to ring-share of the
+            ;; corner force, so that only the corner ends the push.
+            (min v-max (/ (* ring-share corner-force) (* k-lateral delay)) (start-speed corner-force k-lateral))
             (min w-max w-start
                  (rad->deg (/ (min (/ overshoot (* k-axial delay)) (* g-z (- rotate-force press))) lever)))
             (min v-max (/ (* 1.5 insert-force) (* k-axial delay)) (start-speed insert-force k-axial))
@@ -258,19 +262,22 @@ error)."
     (values press-unjam (/ e-yaw (* g-yaw press-unjam (/ min-width 2))) 3)))
 
 ;; The spiral search's parameters (as an alist, spliced into the plan).
-(define (search-plan chamfer clearance e-target g-z v-corner)
+(define (search-plan chamfer clearance e-target g-z v-corner k-lateral)
   "The search for a missed hole: an Archimedean spiral of the target point about where the approach put it, under
 the press. Its pitch is the capture width, chamfer + clearance: a target point that passes within half of it of
 the hole's edge is over the chamfer and sinks. It covers a disc of the target error + the inside margin +
 clearance (another bound's worth: a world error up to about twice the assumed one). The drop that says the hole
 is found is a quarter of the chamfer (20 times the wrist's deflection under the press); a lateral force past the
 contact force (the target point fell in and meets a wall) says it too. The speed lets the free target point sink
-that drop while it crosses one pitch: gain-z x press x pitch / drop, at most v-corner."
+that drop while it crosses one pitch: gain-z x press x pitch / drop, at most v-corner. A segment drives the target
+point stiffly across the face under the press, so its start's ring (start-speed) adds to the drag's friction,
+which may take up to the press (a coefficient up to 1 for dry metal): the ring gets ring-share of the catch less
+the press."
   (let* ((pitch (+ chamfer clearance))
          (drop (/ chamfer 4)))
     `((search-pitch . ,pitch) (search-radius . ,(+ e-target inside-margin clearance))
       (search-drop . ,drop) (search-catch . ,contact-force) (search-press . ,press)
-      (search-speed . ,(min v-corner (/ (* g-z press pitch) drop))))))
+      (search-speed . ,(min v-corner (/ (* g-z press pitch) drop) (start-speed (- contact-force press) k-lateral))))))
 
 ;;; --- geometry ---------------------------------------------------------------------------------------------
 
@@ -481,6 +488,18 @@ point is dip + chamfer + 3 mm below the top face."
   "Hold the arm still for SECONDS (an MCOMPLY with no gain, bias or limit, ended by its timeout)."
   (mcomply #(0 0 0 0 0 0) #(0 0 0 0 0 0) #(0 0 0 0 0 0) #(0 0 0 0 0 0) #:timeout seconds))
 
+(define (relax plan gains frame)
+  "Bring the force into the hole to the press before a lateral drive: an MCOMPLY with GAINS (z: gain-z) and the
+press's bias along z, in FRAME (#f: the tool's), for 10 loop delays. A guarded stop leaves the contact at up to contact-force +
+overshoot (23 N), and a drive dragged over a surface at that force meets friction (0.3 of it in the nominal
+cell) that can pass the drive's own stop; the dashpot's time constant is 1 / (gain-z K) = 2 delays, so 10 delays
+bring the force to within 1% of the press."
+  (let ((bias (vector 0 0 (* (plan-ref plan 'gain-z) (plan-ref plan 'press)) 0 0 0))
+        (limit (vector 0 0 stop-force 0 0 0)) (time (* 10 (plan-ref plan 'delay))))
+    (if frame
+        (mcomply gains bias limit #(0 0 0 0 0 0) #:frame frame #:timeout time)
+        (mcomply gains bias limit #(0 0 0 0 0 0) #:timeout time))))
+
 (define (approach plan hole)
   "Approach: orient the peg to the hole estimate HOLE, shift it so the target point is surely over the hole,
 tilt it so the target point leads, and come down in a guarded move until contact. Self-check: the target point
@@ -513,6 +532,8 @@ below the chamfer."
   (set-stage! 'orient-1)
   (let* ((g (plan-ref plan 'gain-lateral)) (gz (plan-ref plan 'gain-z)) (gy (plan-ref plan 'gain-yaw))
          (gp (plan-ref plan 'gain-push)) (press (plan-ref plan 'press))
+         ;; From the approach's stop to the press first: the corner force is above press + friction.
+         (settled (relax plan (vector g g gz 0 0 gy) (corner-frame plan)))
          (c (mcomply (vector gp g gz 0 0 gy)
                      (vector (plan-ref plan 'v-corner) 0 (* gz press) 0 0 0)
                      (vector (plan-ref plan 'corner-force) 0 stop-force 0 0 0)
@@ -520,9 +541,9 @@ below the chamfer."
                      #:frame (corner-frame plan)
                      #:timeout (watchdog (/ (plan-ref plan 'corner-travel) (plan-ref plan 'v-corner)))))
          (r (estimate-readings plan hole)))
-    (stage-result 'orient-1 (and (eq? (completion-reason c) 'force) (eqv? (completion-ref c 'axis) 0)
-                                 (>= (reading r 'target-depth) (plan-ref plan 'approach-depth)))
-                  c (cons 'target-depth (reading r 'target-depth))
+    (stage-result/dwells 'orient-1 (and (eq? (completion-reason c) 'force) (eqv? (completion-ref c 'axis) 0)
+                                        (>= (reading r 'target-depth) (plan-ref plan 'approach-depth)))
+                  c (list settled) '() (cons 'target-depth (reading r 'target-depth))
                   ;; Pushed back at once with the target point still on the chamfer: it was never in the hole
                   ;; (the approach's contact-behind test let a target point hanging in the chamfer's corner by).
                   (cons 'missed (< (reading r 'target-depth) (plan-ref plan 'approach-depth))))))
@@ -687,10 +708,12 @@ the target point below the chamfer."
       (let-values (((ok r) (approach-check plan hole c)))
         (and ok (or (not strict) (eq? (completion-reason c) 'reached)
                     (>= (reading r 'target-depth) (plan-ref plan 'approach-depth))))))
-    (let ()
+    ;; Each drive over the face starts from the press, not from the landing's stop (relax): the catch is above
+    ;; the press's friction.
+    (let ((settle (lambda () (relax plan (vector 0 0 gz 0 0 0) #f))))
       (if (and (not strict) (found? land))
           (done #t (list land lift) 0)
-          (let loop ((points (spiral-points plan)) (cs (list land lift)) (n 0))
+          (let loop ((points (spiral-points plan)) (cs (list (settle) land lift)) (n 0))
             (if (null? points)
                 (done #f cs n)
                 (let* ((here (reading (estimate-readings plan hole) 'target))
@@ -712,7 +735,7 @@ the target point below the chamfer."
                                (let ((d (descend plan hole)))
                                  (if (found? d)
                                      (done #t (cons* d c cs) (+ n 1))
-                                     (loop (cdr points) (cons* d c cs) (+ n 1)))))
+                                     (loop (cdr points) (cons* (settle) d c cs) (+ n 1)))))
                               (else (loop (cdr points) (cons c cs) (+ n 1)))))))))))))
 
 ;;; --- the trial ------------------------------------------------------------------------------------------------
