@@ -107,7 +107,7 @@ period. Raises `bad-shape` for a non-convex or degenerate shape or one with no u
                   ((e-target shift) (target-shift r-target alpha min-width clearance e-pos e-yaw))
                   ((chamfer) (cell-ref 'hole-chamfer))
                   ((tilt) (approach-tilt r-target chamfer))
-                  ((g-z g-lat g-yaw g-tilt) (gains delay r-target k-axial k-lateral k-torsion k-tilt))
+                  ((g-z g-lat g-yaw g-tilt) (gains delay r-target circumradius k-axial k-lateral k-torsion k-tilt))
                   ((v-approach v-corner v-rotate v-insert v-rotate-clear)
                    (speeds delay (+ r-target circumradius) k-axial k-lateral g-z))
                   ((far-point far-reach) (far-side (assq-ref info 'outline) p d))
@@ -129,6 +129,9 @@ period. Raises `bad-shape` for a non-convex or degenerate shape or one with no u
         (press-unjam . ,press-unjam) (dwell-time . ,dwell-time) (unjam-tries . ,unjam-tries)
         ;; Past the shift and the target error, and the 3 mm of a peg tip's chamfer and more: no corner there.
         (corner-travel . ,(+ shift e-target 3.0))
+        ;; How far a centred section's target point is from the corner of the hole (the section grown by the
+        ;; clearance): c / sin(alpha/2) along the bisector (c on a smooth end).
+        (centre-back . ,(/ clearance (sin (deg->rad (/ (min alpha 180) 2)))))
         ;; The tip's depth at which the peg's full section is between the hole's walls: past both chamfers, and 0.5 mm.
         (hole-chamfer . ,chamfer)
         (in-line-depth . ,(+ chamfer (cell-ref 'peg-tip-chamfer) 0.5))
@@ -198,16 +201,25 @@ the boundary (s below twice the radius). Raises `bad-shape` when the section can
 when the tip rests on the rim about r-target behind it (the rim crosses the peg's outline near its centroid)."
   (rad->deg (atan (+ dip-depth chamfer) (max r-target 10))))
 
-(define (gains delay r-target k-axial k-lateral k-torsion k-tilt)
+(define (gains delay r-target circumradius k-axial k-lateral k-torsion k-tilt)
   "The gains, as four values: gain-z and gain-lateral in (mm/s)/N, gain-yaw and gain-tilt in (deg/s)/(N·mm). A
 dashpot loop x' = gain*K*(x0 - x) with a delay settles without overshoot for gain*K*delay < 1; take half of that
 bound on every pressed axis. Rotating about the target point also strains the lateral spring at the centre
-r-target away."
-  (let ((k-yaw (+ k-torsion (* k-lateral r-target r-target))))   ; N·mm/rad
-    (values (/ 0.5 (* k-axial delay))
-            (/ 0.5 (* k-lateral delay))
-            (/ (* 0.5 (/ 180 pi)) (* k-yaw delay))
-            (/ (* 0.5 (/ 180 pi)) (* k-tilt delay)))))
+r-target away. A force axis's compliant term (gain x force) shares the ALTER port's step guard with the bias
+(step-guard-share each): it must fit the other share for any force up to the stop force, or a contact's spike
+(a stick-slip against the walls, frequent at the nominal friction 0.3) trips the port's guard instead of ending
+on the stage's own stop; a fast loop (ideal, modern timing) meets this bound before the loop's. So must a torque
+axis's for that force on its lever: in tilt, the wrist's lever from the sensing element to the tip
+(gripper-length + peg-length: a force in the spring reads at the tip as that torque while the payload swings); in
+yaw, the section's circumradius."
+  (let* ((k-yaw (+ k-torsion (* k-lateral r-target r-target)))   ; N·mm/rad
+         (guard (cell-ref 'alter-step-limit))
+         (fits (lambda (axis lever) (/ (* (- 1 step-guard-share) (vector-ref guard axis)) (* stop-force lever))))
+         (wrist (+ (cell-ref 'gripper-length) (cell-ref 'peg-length))))
+    (values (min (fits 2 1) (/ 0.5 (* k-axial delay)))
+            (min (fits 0 1) (fits 1 1) (/ 0.5 (* k-lateral delay)))
+            (min (fits 5 circumradius) (/ (* 0.5 (/ 180 pi)) (* k-yaw delay)))
+            (min (fits 3 wrist) (fits 4 wrist) (/ (* 0.5 (/ 180 pi)) (* k-tilt delay))))))
 
 (define (speeds delay lever k-axial k-lateral g-z)
   "The speeds, as five values: v-approach, v-corner and v-insert in mm/s, v-rotate and v-rotate-clear in deg/s.
@@ -568,7 +580,19 @@ done, the tool upright (within upright-tilt) and its tip down off the top face (
          (c (if (and first (not (eq? (completion-reason first) 'constraint)))
                 first
                 (turn (plan-ref plan 'v-rotate) (max left 0.01))))
-         (earlier (if (and first (not (eq? c first))) (list first) '()))
+         ;; The turn ends with the target point pressed into its corner; a centred section's target point sits
+         ;; centre-back behind it along d. Back off by that (stiff along d, compliant otherwise), so that the section
+         ;; is centred between the walls: a corner sharper than the friction angle (tan(alpha/2) < mu: the
+         ;; triangle's 30.5 degrees at the nominal 0.3) locks the target point in it, and the descent then jams.
+         (centre (and (eq? (completion-reason c) 'constraint)
+                      (mcomply (vector 0 g gz 0 0 gy)
+                               (vector (- (plan-ref plan 'v-corner)) 0 (* gz press) 0 0 0)
+                               (vector 0 0 stop-force 0 0 0)
+                               (vector (plan-ref plan 'centre-back) 0 0 0 0 0)
+                               #:frame (corner-frame plan)
+                               #:timeout (watchdog (/ (plan-ref plan 'centre-back) (plan-ref plan 'v-corner))))))
+         (earlier (append (if (and first (not (eq? c first))) (list first) '()) (if centre (list centre) '())))
+         (c (if (and centre (stopped? centre)) centre c))
          (in-line (plan-ref plan 'in-line-depth)))
     ;; Upright but still on the chamfers (the walls not yet reached): the yaw may not be corrected yet, so dwell
     ;; pressing down, compliant in yaw, until the section is between the walls, as the insertion does on a jam.
