@@ -112,7 +112,8 @@ period. Raises `bad-shape` for a non-convex or degenerate shape or one with no u
                    (speeds delay (+ r-target circumradius) k-axial k-lateral g-z))
                   ((far-point far-reach) (far-side (assq-ref info 'outline) p d))
                   ((g-push) (push-gain g-lat v-corner))
-                  ((press-unjam dwell-time unjam-tries) (unjamming e-yaw min-width g-yaw)))
+                  ((allowed) (allowed-yaw (assq-ref info 'outline) clearance))
+                  ((press-unjam sweep-rate dwell-time unjam-tries) (unjamming e-yaw allowed chamfer g-z)))
       `((shape . ,shape) (clearance . ,clearance) (vision-error . ,vision-error)
         (target-point . ,p) (direction . ,d) (target-radius . ,r-target) (interior-angle . ,alpha)
         (radius-of-curvature . ,rho) (circumradius . ,circumradius) (min-width . ,min-width)
@@ -126,7 +127,7 @@ period. Raises `bad-shape` for a non-convex or degenerate shape or one with no u
         (v-rotate-clear . ,v-rotate-clear) (far-point . ,far-point) (far-reach . ,far-reach)
         (clear-margin . ,(/ (* 3 overshoot) k-axial))
         (insert-force . ,insert-force) (hole-depth . ,(cell-ref 'depth))
-        (press-unjam . ,press-unjam) (dwell-time . ,dwell-time) (unjam-tries . ,unjam-tries)
+        (press-unjam . ,press-unjam) (sweep-rate . ,sweep-rate) (dwell-time . ,dwell-time) (unjam-tries . ,unjam-tries)
         ;; Past the shift and the target error, and the 3 mm of a peg tip's chamfer and more: no corner there.
         (corner-travel . ,(+ shift e-target 3.0))
         ;; How far a centred section's target point is from the corner of the hole (the section grown by the
@@ -135,7 +136,7 @@ period. Raises `bad-shape` for a non-convex or degenerate shape or one with no u
         ;; The tip's depth at which the peg's full section is between the hole's walls: past both chamfers, and 0.5 mm.
         (hole-chamfer . ,chamfer)
         (in-line-depth . ,(+ chamfer (cell-ref 'peg-tip-chamfer) 0.5))
-        (allowed-yaw . ,(allowed-yaw (assq-ref info 'outline) clearance))
+        (allowed-yaw . ,allowed)
         (outline . ,(assq-ref info 'outline))
         ;; The self-checks (docs/strategy.md, "Self-checks"), from the arm's pose and the force sensor only.
         ;; After the approach the target point is past the chamfer, between the walls (on the top face it reads 0),
@@ -233,12 +234,8 @@ port's step guard (cell-info's alter-step-limit): the bounds a fast loop meets f
 with its delay. The approach's guarded move is VAL II's accelerated straight move: no step, so no start bound."
   (let* ((guard (cell-ref 'alter-step-limit))
          (v-max (* step-guard-share (min (vx guard) (vy guard) (vz guard))))
-         (w-max (* step-guard-share (min (vector-ref guard 3) (vector-ref guard 4) (vector-ref guard 5))))
-         ;; A turn about the tip sweeps the flange, gripper-length + peg-length above it, across the flange's own
-         ;; lateral spring (cell-info's stiffness: 100 N/mm, stiffer than the tip's 37, so the ring is larger).
-         (k-flange (let ((k (cell-ref 'stiffness))) (min (vx k) (vy k))))
-         (w-start (rad->deg (/ (start-speed contact-force k-flange)
-                               (+ (cell-ref 'gripper-length) (cell-ref 'peg-length))))))
+         (w-max (turn-guard-bound))
+         (w-start (turn-start-bound)))
     (values (min v-max (/ overshoot (* k-axial delay)))
             ;; The push to the corner: a contact on the way that sticks by friction (a side of the tip on the rim)
             ;; builds speed x delay x K-lateral before the compliant axes react; keep that to ring-share of the
@@ -248,6 +245,18 @@ with its delay. The approach's guarded move is VAL II's accelerated straight mov
                  (rad->deg (/ (min (/ overshoot (* k-axial delay)) (* g-z (- rotate-force press))) lever)))
             (min v-max (/ (* 1.5 insert-force) (* k-axial delay)) (start-speed insert-force k-axial))
             (min w-max w-start (rad->deg (/ (/ overshoot (* k-axial delay)) lever))))))
+
+(define (turn-guard-bound)
+  "The fastest turn (deg/s) a bias may take: step-guard-share of the ALTER port's step guard on rotation."
+  (let ((guard (cell-ref 'alter-step-limit)))
+    (* step-guard-share (min (vector-ref guard 3) (vector-ref guard 4) (vector-ref guard 5)))))
+
+(define (turn-start-bound)
+  "The fastest turn (deg/s) whose start keeps the payload's ring within ring-share of the contact force: a turn
+about the tip sweeps the flange, gripper-length + peg-length above it, across the flange's own lateral spring
+(cell-info's stiffness: 100 N/mm, stiffer than the tip's 37, so the ring is larger)."
+  (let ((k-flange (let ((k (cell-ref 'stiffness))) (min (vx k) (vy k)))))
+    (rad->deg (/ (start-speed contact-force k-flange) (+ (cell-ref 'gripper-length) (cell-ref 'peg-length))))))
 
 (define (far-side outline p d)
   "The outline's point farthest behind the target point P along its direction D (the first to come down in part 2)
@@ -265,13 +274,18 @@ and that distance (mm), as two values."
 so it is the smaller of the stability bound G-LAT and V-CORNER / (2 corner-force)."
   (min g-lat (/ v-corner (* 2 corner-force))))
 
-(define (unjamming e-yaw min-width g-yaw)
-  "Unjamming, as three values: the press (N), the dwell's time (s) and the tries. The press on the chamfer turns
-the peg at about gain-yaw x press x (min-width / 2); dwell long enough for that to undo the estimate's yaw error
-E-YAW, at most 3 times (a count, not a pace: a jam that three dwells of the whole error do not free is not a yaw
+(define (unjamming e-yaw allowed chamfer g-z)
+  "Unjamming, as four values: the press (N), the yaw sweep's rate (deg/s), the dwell's time (s) and the tries. A
+peg jammed on the chamfer by a yaw error is turned, pressed down, towards where the sensed torque says (unjam):
+the chamfer's own torque turns it too slowly at the nominal friction (0.3: 15 N mm under a 15 N press on a
+pentagon, 0.015 deg/s at the paper loop's yaw gain). Once in line (within ALLOWED of the hole's yaw) the peg sinks
+the CHAMFER at gain-z x press; the sweep must not cross the in-line window, 2 x ALLOWED wide, faster than that,
+and turns at most as fast as the turns' start and guard bounds. A dwell sweeps the estimate's yaw error E-YAW at
+most, at most 3 times (a count, not a pace: a jam that three sweeps of the whole error do not free is not a yaw
 error)."
-  (let ((press-unjam insert-force))
-    (values press-unjam (/ e-yaw (* g-yaw press-unjam (/ min-width 2))) 3)))
+  (let* ((press-unjam insert-force)
+         (rate (min (turn-guard-bound) (turn-start-bound) (/ (* 2 allowed g-z press-unjam) chamfer))))
+    (values press-unjam rate (/ e-yaw rate) 3)))
 
 ;; The spiral search's parameters (as an alist, spliced into the plan).
 (define (search-plan chamfer clearance e-target g-z v-corner k-lateral)
@@ -631,15 +645,19 @@ the estimate's top face is where the true one is."
 
 (define (unjam plan sink)
   "A yaw dwell on a jam: press down with the constant force `press-unjam`, compliant laterally, in tilt and in yaw,
-so that the chamfer's torques turn the peg into line at the rate the yaw gain allows. Ends when the peg has sunk
-SINK mm (it is in line) or after `dwell-time`."
+and turn at `sweep-rate` the way the sensed yaw torque says (the chamfer's torque on a yawed peg points towards
+its line), so that the peg comes into line and sinks. Ends when the peg has sunk SINK mm (it is in line), or has
+turned the estimate's whole yaw error, or after `dwell-time`."
   (let* ((g (plan-ref plan 'gain-lateral)) (gt (plan-ref plan 'gain-tilt)) (gy (plan-ref plan 'gain-yaw))
-         (gz (plan-ref plan 'gain-z)) (f (plan-ref plan 'press-unjam)))
+         (gz (plan-ref plan 'gain-z)) (f (plan-ref plan 'press-unjam))
+         (tz (vector-ref (read-force) 5))
+         (turn (cond ((> tz 0) (plan-ref plan 'sweep-rate)) ((< tz 0) (- (plan-ref plan 'sweep-rate))) (else 0)))
+         (e-yaw (cadr (plan-ref plan 'vision-error))))
     (mcomply (vector g g gz gt gt gy)
-             (vector 0 0 (* gz f) 0 0 0)
+             (vector 0 0 (* gz f) 0 0 turn)
              (vector 0 0 stop-force 0 0 0)
-             (vector 0 0 sink 0 0 0)
-             #:timeout (plan-ref plan 'dwell-time))))
+             (vector 0 0 sink 0 0 e-yaw)
+             #:timeout (watchdog (plan-ref plan 'dwell-time)))))
 
 (define (insert plan hole)
   "Insertion: as for the round peg, compliant laterally, in tilt and in yaw, down until the bottom pushes back.
