@@ -146,6 +146,9 @@ period. Raises `bad-shape` for a non-convex or degenerate shape or one with no u
         ;; After part 2 the peg is upright and its tip has left the top face (half the chamfer down).
         ;; Upright within the scorer's 1 degree (the seated check's bound before its spring margin).
         (upright-tilt . 1.0) (orient-depth . ,(/ chamfer 2))
+        ;; A tip resting on the top face reads at most the press's axial deflection deep (press-unjam / K-axial,
+        ;; 0.075 mm): twice that is below the face.
+        (face-depth . ,(* 2 (/ press-unjam k-axial)))
         ;; Seated: the arm's depth within the scorer's 1 mm of the nominal bottom, and its tilt within the scorer's
         ;; 1 degree, each less seat-margin times what the wrist's spring gives under the insert force (axially;
         ;; in tilt, that force on a lever of the circumradius): the arm's reading against the true one.
@@ -612,9 +615,12 @@ done, the tool upright (within upright-tilt) and its tip down off the top face (
     ;; pressing down, compliant in yaw, until the section is between the walls, as the insertion does on a jam.
     (let settle ((tries 0) (dwells '()))
       (let ((depth (depth-in-estimate hole)))
-        (if (and (eq? (completion-reason c) 'constraint) (< depth in-line) (< tries (plan-ref plan 'unjam-tries))
+        ;; Only with the tip below the top face (face-depth): on the face the peg is not at the hole's mouth, and a
+        ;; sweep there only turns it.
+        (if (and (eq? (completion-reason c) 'constraint) (> depth (plan-ref plan 'face-depth)) (< depth in-line)
+                 (< tries (plan-ref plan 'unjam-tries))
                  (not (and (pair? dwells) (stopped? (car dwells)))))
-            (settle (+ tries 1) (cons (unjam plan (- in-line depth)) dwells))
+            (settle (+ tries 1) (cons (unjam plan (- in-line depth) #:tilt #f) dwells))
             (let ((r (estimate-readings plan hole)))
               (stage-result/dwells 'orient-2 (and (eq? (completion-reason c) 'constraint)
                                                   (< (reading r 'tilt) (plan-ref plan 'upright-tilt))
@@ -643,12 +649,15 @@ turning to theta' lowers it by far-reach (sin theta - sin theta'). At most the p
 the estimate's top face is where the true one is."
   (vz (pose-position (pose* (pose-inverse hole) (tool-pose)))))
 
-(define (unjam plan sink)
+(define* (unjam plan sink #:key (tilt #t))
   "A yaw dwell on a jam: press down with the constant force `press-unjam`, compliant laterally, in tilt and in yaw,
 and turn at `sweep-rate` the way the sensed yaw torque says (the chamfer's torque on a yawed peg points towards
 its line), so that the peg comes into line and sinks. Ends when the peg has sunk SINK mm (it is in line), or has
-turned the estimate's whole yaw error, or after `dwell-time`."
-  (let* ((g (plan-ref plan 'gain-lateral)) (gt (plan-ref plan 'gain-tilt)) (gy (plan-ref plan 'gain-yaw))
+turned the estimate's whole yaw error, or after `dwell-time`. TILT #f: stiff in tilt (part 2's settle, right
+after its turn made the peg upright: compliant in tilt, the sweep's friction on the chamfer tilts it, 1.4 degrees
+in the search-triangle test, past the 1 degree its check allows)."
+  (let* ((g (plan-ref plan 'gain-lateral)) (gy (plan-ref plan 'gain-yaw))
+         (gt (if tilt (plan-ref plan 'gain-tilt) 0))
          (gz (plan-ref plan 'gain-z)) (f (plan-ref plan 'press-unjam))
          (tz (vector-ref (read-force) 5))
          (turn (cond ((> tz 0) (plan-ref plan 'sweep-rate)) ((< tz 0) (- (plan-ref plan 'sweep-rate))) (else 0)))
