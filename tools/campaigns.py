@@ -466,6 +466,12 @@ def rerun_command(armmon, path):
     return proc.stdout.strip()
 
 
+# The builds whose cell gave the peg-block pair the square of its friction setting (0.09 for the nominal 0.3): the
+# campaigns made with them were measured before the friction fix (docs/cell.md, "Perturbation").
+BEFORE_FRICTION_FIX = {"21bf72f97cd7b0740c6af0b8fc099e2249bd98e1", "4744fe3258fb65c8f87f5cd7242adf50c3e73a07",
+                       "9a866aac740394700dae5bae8289eccd6b17d6c6"}
+
+
 def provenance(args, rows):
     """Where the table comes from: each campaign's build (commit), seed and command, from its per-trial file's header."""
     if not rows:
@@ -473,6 +479,11 @@ def provenance(args, rows):
     commits = sorted({d["header"].get("commit", "unknown") for d, _, _ in rows if "header" in d})
     out = ["Made by the build at commit " + ", ".join(f"`{c}`" for c in commits) + " (each file's header names its "
            "own); every campaign below, its seed and the command that re-runs it:", ""]
+    before = [os.path.basename(d["path"]) for d, _, _ in rows
+              if "header" in d and d["header"].get("commit") in BEFORE_FRICTION_FIX]
+    if before:
+        which = "Every campaign here was" if len(before) == len(rows) else "These campaigns were: " + ", ".join(before) + ";"
+        out[0:0] = [which + " measured before the friction fix (pair coefficient 0.09; docs/cell.md).", ""]
     for data, clearance, _ in rows:
         h = data.get("header")
         if not h:
