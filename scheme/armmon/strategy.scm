@@ -107,12 +107,13 @@ period. Raises `bad-shape` for a non-convex or degenerate shape or one with no u
                   ((e-target shift) (target-shift r-target alpha min-width clearance e-pos e-yaw))
                   ((chamfer) (cell-ref 'hole-chamfer))
                   ((tilt) (approach-tilt r-target chamfer))
-                  ((g-z g-lat g-yaw g-tilt) (gains delay r-target k-axial k-lateral k-torsion k-tilt))
+                  ((g-z g-lat g-yaw g-tilt) (gains delay r-target circumradius k-axial k-lateral k-torsion k-tilt))
                   ((v-approach v-corner v-rotate v-insert v-rotate-clear)
                    (speeds delay (+ r-target circumradius) k-axial k-lateral g-z))
                   ((far-point far-reach) (far-side (assq-ref info 'outline) p d))
                   ((g-push) (push-gain g-lat v-corner))
-                  ((press-unjam dwell-time unjam-tries) (unjamming e-yaw min-width g-yaw)))
+                  ((allowed) (allowed-yaw (assq-ref info 'outline) clearance))
+                  ((press-unjam sweep-rate dwell-time unjam-tries) (unjamming e-yaw allowed chamfer g-z)))
       `((shape . ,shape) (clearance . ,clearance) (vision-error . ,vision-error)
         (target-point . ,p) (direction . ,d) (target-radius . ,r-target) (interior-angle . ,alpha)
         (radius-of-curvature . ,rho) (circumradius . ,circumradius) (min-width . ,min-width)
@@ -126,13 +127,16 @@ period. Raises `bad-shape` for a non-convex or degenerate shape or one with no u
         (v-rotate-clear . ,v-rotate-clear) (far-point . ,far-point) (far-reach . ,far-reach)
         (clear-margin . ,(/ (* 3 overshoot) k-axial))
         (insert-force . ,insert-force) (hole-depth . ,(cell-ref 'depth))
-        (press-unjam . ,press-unjam) (dwell-time . ,dwell-time) (unjam-tries . ,unjam-tries)
+        (press-unjam . ,press-unjam) (sweep-rate . ,sweep-rate) (dwell-time . ,dwell-time) (unjam-tries . ,unjam-tries)
         ;; Past the shift and the target error, and the 3 mm of a peg tip's chamfer and more: no corner there.
         (corner-travel . ,(+ shift e-target 3.0))
+        ;; How far a centred section's target point is from the corner of the hole (the section grown by the
+        ;; clearance): c / sin(alpha/2) along the bisector (c on a smooth end).
+        (centre-back . ,(/ clearance (sin (deg->rad (/ (min alpha 180) 2)))))
         ;; The tip's depth at which the peg's full section is between the hole's walls: past both chamfers, and 0.5 mm.
         (hole-chamfer . ,chamfer)
         (in-line-depth . ,(+ chamfer (cell-ref 'peg-tip-chamfer) 0.5))
-        (allowed-yaw . ,(allowed-yaw (assq-ref info 'outline) clearance))
+        (allowed-yaw . ,allowed)
         (outline . ,(assq-ref info 'outline))
         ;; The self-checks (docs/strategy.md, "Self-checks"), from the arm's pose and the force sensor only.
         ;; After the approach the target point is past the chamfer, between the walls (on the top face it reads 0),
@@ -142,6 +146,9 @@ period. Raises `bad-shape` for a non-convex or degenerate shape or one with no u
         ;; After part 2 the peg is upright and its tip has left the top face (half the chamfer down).
         ;; Upright within the scorer's 1 degree (the seated check's bound before its spring margin).
         (upright-tilt . 1.0) (orient-depth . ,(/ chamfer 2))
+        ;; A tip resting on the top face reads at most the press's axial deflection deep (press-unjam / K-axial,
+        ;; 0.075 mm): twice that is below the face.
+        (face-depth . ,(* 2 (/ press-unjam k-axial)))
         ;; Seated: the arm's depth within the scorer's 1 mm of the nominal bottom, and its tilt within the scorer's
         ;; 1 degree, each less seat-margin times what the wrist's spring gives under the insert force (axially;
         ;; in tilt, that force on a lever of the circumradius): the arm's reading against the true one.
@@ -150,7 +157,7 @@ period. Raises `bad-shape` for a non-convex or degenerate shape or one with no u
         ;; Recovery: the transfer height, the trial's attempts and the spiral search (docs/strategy.md, "Recovery").
         (transfer-height . ,(cell-ref 'peg-length))
         (attempts . ,attempts)
-        ,@(search-plan chamfer clearance e-target g-z v-corner)))))
+        ,@(search-plan chamfer clearance e-target g-z v-corner k-lateral)))))
 
 ;;; --- the plan, group by group -----------------------------------------------------------------------------
 
@@ -198,21 +205,31 @@ the boundary (s below twice the radius). Raises `bad-shape` when the section can
 when the tip rests on the rim about r-target behind it (the rim crosses the peg's outline near its centroid)."
   (rad->deg (atan (+ dip-depth chamfer) (max r-target 10))))
 
-(define (gains delay r-target k-axial k-lateral k-torsion k-tilt)
+(define (gains delay r-target circumradius k-axial k-lateral k-torsion k-tilt)
   "The gains, as four values: gain-z and gain-lateral in (mm/s)/N, gain-yaw and gain-tilt in (deg/s)/(N·mm). A
 dashpot loop x' = gain*K*(x0 - x) with a delay settles without overshoot for gain*K*delay < 1; take half of that
 bound on every pressed axis. Rotating about the target point also strains the lateral spring at the centre
-r-target away."
-  (let ((k-yaw (+ k-torsion (* k-lateral r-target r-target))))   ; N·mm/rad
-    (values (/ 0.5 (* k-axial delay))
-            (/ 0.5 (* k-lateral delay))
-            (/ (* 0.5 (/ 180 pi)) (* k-yaw delay))
-            (/ (* 0.5 (/ 180 pi)) (* k-tilt delay)))))
+r-target away. A force axis's compliant term (gain x force) shares the ALTER port's step guard with the bias
+(step-guard-share each): it must fit the other share for any force up to the stop force, or a contact's spike
+(a stick-slip against the walls, frequent at the nominal friction 0.3) trips the port's guard instead of ending
+on the stage's own stop; a fast loop (ideal, modern timing) meets this bound before the loop's. So must a torque
+axis's for that force on its lever: in tilt, the wrist's lever from the sensing element to the tip
+(gripper-length + peg-length: a force in the spring reads at the tip as that torque while the payload swings); in
+yaw, the section's circumradius."
+  (let* ((k-yaw (+ k-torsion (* k-lateral r-target r-target)))   ; N·mm/rad
+         (guard (cell-ref 'alter-step-limit))
+         (fits (lambda (axis lever) (/ (* (- 1 step-guard-share) (vector-ref guard axis)) (* stop-force lever))))
+         (wrist (+ (cell-ref 'gripper-length) (cell-ref 'peg-length))))
+    (values (min (fits 2 1) (/ 0.5 (* k-axial delay)))
+            (min (fits 0 1) (fits 1 1) (/ 0.5 (* k-lateral delay)))
+            (min (fits 5 circumradius) (/ (* 0.5 (/ 180 pi)) (* k-yaw delay)))
+            (min (fits 3 wrist) (fits 4 wrist) (/ (* 0.5 (/ 180 pi)) (* k-tilt delay))))))
 
 (define (speeds delay lever k-axial k-lateral g-z)
   "The speeds, as five values: v-approach, v-corner and v-insert in mm/s, v-rotate and v-rotate-clear in deg/s.
 At an unforeseen contact the loop reacts one delay late; keep the force that overshoot builds (speed * delay * K)
-below the contact force aimed for. Part 2 turns the far side of the tip down, on a LEVER up to r-target +
+below the contact force aimed for (the push to the corner: half the corner force, since a contact that sticks on
+the way must not end it). Part 2 turns the far side of the tip down, on a LEVER up to r-target +
 circumradius; where it lands on the top face the press holds it at press + speed/gain-z, so that speed is kept to
 rotate-force; while it cannot land (v-rotate-clear) only the overshoot bound holds. Each MCOMPLY speed also keeps
 the ring of its start (start-speed) within its stop's force, and each is at most step-guard-share of the ALTER
@@ -220,18 +237,29 @@ port's step guard (cell-info's alter-step-limit): the bounds a fast loop meets f
 with its delay. The approach's guarded move is VAL II's accelerated straight move: no step, so no start bound."
   (let* ((guard (cell-ref 'alter-step-limit))
          (v-max (* step-guard-share (min (vx guard) (vy guard) (vz guard))))
-         (w-max (* step-guard-share (min (vector-ref guard 3) (vector-ref guard 4) (vector-ref guard 5))))
-         ;; A turn about the tip sweeps the flange, gripper-length + peg-length above it, across the flange's own
-         ;; lateral spring (cell-info's stiffness: 100 N/mm, stiffer than the tip's 37, so the ring is larger).
-         (k-flange (let ((k (cell-ref 'stiffness))) (min (vx k) (vy k))))
-         (w-start (rad->deg (/ (start-speed contact-force k-flange)
-                               (+ (cell-ref 'gripper-length) (cell-ref 'peg-length))))))
+         (w-max (turn-guard-bound))
+         (w-start (turn-start-bound)))
     (values (min v-max (/ overshoot (* k-axial delay)))
-            (min v-max (/ (* 2 contact-force) (* k-lateral delay)) (start-speed corner-force k-lateral))
+            ;; The push to the corner: a contact on the way that sticks by friction (a side of the tip on the rim)
+            ;; builds speed x delay x K-lateral before the compliant axes react; keep that to ring-share of the
+            ;; corner force, so that only the corner ends the push.
+            (min v-max (/ (* ring-share corner-force) (* k-lateral delay)) (start-speed corner-force k-lateral))
             (min w-max w-start
                  (rad->deg (/ (min (/ overshoot (* k-axial delay)) (* g-z (- rotate-force press))) lever)))
             (min v-max (/ (* 1.5 insert-force) (* k-axial delay)) (start-speed insert-force k-axial))
             (min w-max w-start (rad->deg (/ (/ overshoot (* k-axial delay)) lever))))))
+
+(define (turn-guard-bound)
+  "The fastest turn (deg/s) a bias may take: step-guard-share of the ALTER port's step guard on rotation."
+  (let ((guard (cell-ref 'alter-step-limit)))
+    (* step-guard-share (min (vector-ref guard 3) (vector-ref guard 4) (vector-ref guard 5)))))
+
+(define (turn-start-bound)
+  "The fastest turn (deg/s) whose start keeps the payload's ring within ring-share of the contact force: a turn
+about the tip sweeps the flange, gripper-length + peg-length above it, across the flange's own lateral spring
+(cell-info's stiffness: 100 N/mm, stiffer than the tip's 37, so the ring is larger)."
+  (let ((k-flange (let ((k (cell-ref 'stiffness))) (min (vx k) (vy k)))))
+    (rad->deg (/ (start-speed contact-force k-flange) (+ (cell-ref 'gripper-length) (cell-ref 'peg-length))))))
 
 (define (far-side outline p d)
   "The outline's point farthest behind the target point P along its direction D (the first to come down in part 2)
@@ -249,53 +277,98 @@ and that distance (mm), as two values."
 so it is the smaller of the stability bound G-LAT and V-CORNER / (2 corner-force)."
   (min g-lat (/ v-corner (* 2 corner-force))))
 
-(define (unjamming e-yaw min-width g-yaw)
-  "Unjamming, as three values: the press (N), the dwell's time (s) and the tries. The press on the chamfer turns
-the peg at about gain-yaw x press x (min-width / 2); dwell long enough for that to undo the estimate's yaw error
-E-YAW, at most 3 times (a count, not a pace: a jam that three dwells of the whole error do not free is not a yaw
+(define (unjamming e-yaw allowed chamfer g-z)
+  "Unjamming, as four values: the press (N), the yaw sweep's rate (deg/s), the dwell's time (s) and the tries. A
+peg jammed on the chamfer by a yaw error is turned, pressed down, towards where the sensed torque says (unjam):
+the chamfer's own torque turns it too slowly at the nominal friction (0.3: 15 N mm under a 15 N press on a
+pentagon, 0.015 deg/s at the paper loop's yaw gain). Once in line (within ALLOWED of the hole's yaw) the peg sinks
+the CHAMFER at gain-z x press; the sweep must not cross the in-line window, 2 x ALLOWED wide, faster than that,
+and turns at most as fast as the turns' start and guard bounds. A dwell sweeps the estimate's yaw error E-YAW at
+most, at most 3 times (a count, not a pace: a jam that three sweeps of the whole error do not free is not a yaw
 error)."
-  (let ((press-unjam insert-force))
-    (values press-unjam (/ e-yaw (* g-yaw press-unjam (/ min-width 2))) 3)))
+  (let* ((press-unjam insert-force)
+         (rate (min (turn-guard-bound) (turn-start-bound) (/ (* 2 allowed g-z press-unjam) chamfer))))
+    (values press-unjam rate (/ e-yaw rate) 3)))
 
 ;; The spiral search's parameters (as an alist, spliced into the plan).
-(define (search-plan chamfer clearance e-target g-z v-corner)
+(define (search-plan chamfer clearance e-target g-z v-corner k-lateral)
   "The search for a missed hole: an Archimedean spiral of the target point about where the approach put it, under
 the press. Its pitch is the capture width, chamfer + clearance: a target point that passes within half of it of
 the hole's edge is over the chamfer and sinks. It covers a disc of the target error + the inside margin +
 clearance (another bound's worth: a world error up to about twice the assumed one). The drop that says the hole
 is found is a quarter of the chamfer (20 times the wrist's deflection under the press); a lateral force past the
 contact force (the target point fell in and meets a wall) says it too. The speed lets the free target point sink
-that drop while it crosses one pitch: gain-z x press x pitch / drop, at most v-corner."
+that drop while it crosses one pitch: gain-z x press x pitch / drop, at most v-corner. A segment drives the target
+point stiffly across the face under the press, so its start's ring (start-speed) adds to the drag's friction,
+which may take up to the press (a coefficient up to 1 for dry metal): the ring gets ring-share of the catch less
+the press."
   (let* ((pitch (+ chamfer clearance))
          (drop (/ chamfer 4)))
     `((search-pitch . ,pitch) (search-radius . ,(+ e-target inside-margin clearance))
       (search-drop . ,drop) (search-catch . ,contact-force) (search-press . ,press)
-      (search-speed . ,(min v-corner (/ (* g-z press pitch) drop))))))
+      (search-speed . ,(min v-corner (/ (* g-z press pitch) drop) (start-speed (- contact-force press) k-lateral))))))
 
 ;;; --- geometry ---------------------------------------------------------------------------------------------
 
 (define (allowed-yaw outline clearance)
-  "The yaw (degrees) the clearance lets the seated peg turn about its centroid: turning by a small angle moves a
-boundary point p with unit normal n into the wall by the angle times |p x n|, p's distance along the boundary's
-tangent from the centroid's foot; the largest such lever bounds the angle. At a corner both edges' normals count;
-where the outline samples a curve (the edges turn by under 15 degrees: no polygon of fewer than 24 sides does) the
-curve's own normal does. From the outline alone, never the shape's name."
+  "The largest yaw (degrees) the clearance lets the peg take between the walls: the hole is the section grown by
+the clearance c, and a peg may turn about any point q, not only its centroid. Turning by a small angle theta
+about q moves a boundary point p with outward unit normal n into the wall by theta ((p - q) x n); it fits while
+that is at most c for every p, so the peg turns by c / L(q), L(q) the largest such lever, and by c / L at most,
+L the least L(q) over q (turning the other way, the least largest of -(p - q) x n: the larger angle of the two
+is the bound). About the centroid of a centrally symmetric section L(q) is least (a square's half side, a
+hexagon's half edge, an ellipse's a - b); a D turns farthest about a point between its arc's centre and its
+flat side, off the centroid. At a corner both edges' normals count; where the outline samples a curve (the
+edges turn by under 15 degrees: no polygon of fewer than 24 sides does) the curve's own normal does. From the
+outline alone, never the shape's name."
   (let* ((n (length outline))
          (pt (lambda (i) (list-ref outline (modulo i n))))
          (unit (lambda (a b) (let* ((ex (- (vx b) (vx a))) (ey (- (vy b) (vy a))) (len (sqrt (+ (* ex ex) (* ey ey)))))
                                (vector (/ ex len) (/ ey len)))))
-         (along (lambda (p t) (abs (+ (* (vx p) (vx t)) (* (vy p) (vy t))))))
-         (lever
-          (let loop ((i 0) (worst 0.0))
+         (outward (lambda (t) (vector (vy t) (- (vx t)))))   ; the outline is counter-clockwise
+         ;; Every (p, n) pair the walls constrain.
+         (pairs
+          (let loop ((i 0) (out '()))
             (if (= i n)
-                worst
+                out
                 (let* ((v (pt i)) (t-in (unit (pt (- i 1)) v)) (t-out (unit v (pt (+ i 1))))
-                       (turn (acos (max -1.0 (min 1.0 (+ (* (vx t-in) (vx t-out)) (* (vy t-in) (vy t-out)))))))
-                       (here (if (< turn (deg->rad 15))
-                                 (along v (unit #(0 0) (vector (+ (vx t-in) (vx t-out)) (+ (vy t-in) (vy t-out)))))
-                                 (max (along v t-in) (along v t-out)))))
-                  (loop (+ i 1) (max worst here)))))))
-    (if (< lever 1e-9) 90.0 (min 90.0 (rad->deg (atan clearance lever))))))
+                       (turn (acos (max -1.0 (min 1.0 (+ (* (vx t-in) (vx t-out)) (* (vy t-in) (vy t-out))))))))
+                  (loop (+ i 1)
+                        (if (< turn (deg->rad 15))
+                            (cons (cons v (outward (unit #(0 0) (vector (+ (vx t-in) (vx t-out))
+                                                                         (+ (vy t-in) (vy t-out))))))
+                                  out)
+                            (cons* (cons v (outward t-in)) (cons v (outward t-out)) out)))))))
+         (xs (map vx outline)) (ys (map vy outline))
+         (span (max (- (apply max xs) (apply min xs)) (- (apply max ys) (apply min ys))))
+         (lever (lambda (sign) (least-max-lever pairs sign (apply min xs) (apply max xs) (apply min ys) (apply max ys)
+                                               span)))
+         (least (min (lever 1) (lever -1))))
+    (if (< least (* 1e-6 span)) 90.0 (min 90.0 (rad->deg (atan clearance least))))))
+
+(define (least-max-lever pairs sign x0 x1 y0 y1 margin)
+  "min over q of max over PAIRS (p . n) of SIGN ((p - q) x n): a convex, piecewise linear function of q, minimised
+by nested golden-section searches over the box [x0, x1] x [y0, y1] grown by MARGIN (the least lies inside the
+section; the margin is room to spare). Each term is a + q . g with a = SIGN (p x n) and g = SIGN (-n_y, n_x)."
+  (let* ((m (length pairs))
+         (a (list->vector (map (lambda (pn) (* sign (- (* (vx (car pn)) (vy (cdr pn))) (* (vy (car pn)) (vx (cdr pn))))))
+                               pairs)))
+         (gx (list->vector (map (lambda (pn) (* sign (- (vy (cdr pn))))) pairs)))
+         (gy (list->vector (map (lambda (pn) (* sign (vx (cdr pn)))) pairs))))
+    (define (f qx qy)
+      (let loop ((i 0) (worst -1e300))
+        (if (= i m)
+            worst
+            (loop (+ i 1) (max worst (+ (vector-ref a i) (* qx (vector-ref gx i)) (* qy (vector-ref gy i))))))))
+    (define (golden g lo hi)
+      ;; The least of the convex G over [lo, hi]: 40 steps shrink the bracket to 1e-8 of its width.
+      (let* ((r 0.6180339887498949) (c0 (- hi (* r (- hi lo)))) (d0 (+ lo (* r (- hi lo)))))
+        (let loop ((a lo) (b hi) (c c0) (d d0) (gc (g c0)) (gd (g d0)) (k 0))
+          (cond ((= k 40) (min gc gd))
+                ((< gc gd) (let ((c2 (- d (* r (- d a))))) (loop a d c2 c (g c2) gc (+ k 1))))
+                (else (let ((d2 (+ c (* r (- b c))))) (loop c b d d2 gd (g d2) (+ k 1))))))))
+    (golden (lambda (qx) (golden (lambda (qy) (f qx qy)) (- y0 margin) (+ y1 margin)))
+            (- x0 margin) (+ x1 margin))))
 
 (define (transform-point X p)
   "X (4x4) applied to p #(x y z)."
@@ -444,6 +517,18 @@ point is dip + chamfer + 3 mm below the top face."
   "Hold the arm still for SECONDS (an MCOMPLY with no gain, bias or limit, ended by its timeout)."
   (mcomply #(0 0 0 0 0 0) #(0 0 0 0 0 0) #(0 0 0 0 0 0) #(0 0 0 0 0 0) #:timeout seconds))
 
+(define (relax plan gains frame)
+  "Bring the force into the hole to the press before a lateral drive: an MCOMPLY with GAINS (z: gain-z) and the
+press's bias along z, in FRAME (#f: the tool's), for 10 loop delays. A guarded stop leaves the contact at up to contact-force +
+overshoot (23 N), and a drive dragged over a surface at that force meets friction (0.3 of it in the nominal
+cell) that can pass the drive's own stop; the dashpot's time constant is 1 / (gain-z K) = 2 delays, so 10 delays
+bring the force to within 1% of the press."
+  (let ((bias (vector 0 0 (* (plan-ref plan 'gain-z) (plan-ref plan 'press)) 0 0 0))
+        (limit (vector 0 0 stop-force 0 0 0)) (time (* 10 (plan-ref plan 'delay))))
+    (if frame
+        (mcomply gains bias limit #(0 0 0 0 0 0) #:frame frame #:timeout time)
+        (mcomply gains bias limit #(0 0 0 0 0 0) #:timeout time))))
+
 (define (approach plan hole)
   "Approach: orient the peg to the hole estimate HOLE, shift it so the target point is surely over the hole,
 tilt it so the target point leads, and come down in a guarded move until contact. Self-check: the target point
@@ -476,6 +561,8 @@ below the chamfer."
   (set-stage! 'orient-1)
   (let* ((g (plan-ref plan 'gain-lateral)) (gz (plan-ref plan 'gain-z)) (gy (plan-ref plan 'gain-yaw))
          (gp (plan-ref plan 'gain-push)) (press (plan-ref plan 'press))
+         ;; From the approach's stop to the press first: the corner force is above press + friction.
+         (settled (relax plan (vector g g gz 0 0 gy) (corner-frame plan)))
          (c (mcomply (vector gp g gz 0 0 gy)
                      (vector (plan-ref plan 'v-corner) 0 (* gz press) 0 0 0)
                      (vector (plan-ref plan 'corner-force) 0 stop-force 0 0 0)
@@ -483,9 +570,9 @@ below the chamfer."
                      #:frame (corner-frame plan)
                      #:timeout (watchdog (/ (plan-ref plan 'corner-travel) (plan-ref plan 'v-corner)))))
          (r (estimate-readings plan hole)))
-    (stage-result 'orient-1 (and (eq? (completion-reason c) 'force) (eqv? (completion-ref c 'axis) 0)
-                                 (>= (reading r 'target-depth) (plan-ref plan 'approach-depth)))
-                  c (cons 'target-depth (reading r 'target-depth))
+    (stage-result/dwells 'orient-1 (and (eq? (completion-reason c) 'force) (eqv? (completion-ref c 'axis) 0)
+                                        (>= (reading r 'target-depth) (plan-ref plan 'approach-depth)))
+                  c (list settled) '() (cons 'target-depth (reading r 'target-depth))
                   ;; Pushed back at once with the target point still on the chamfer: it was never in the hole
                   ;; (the approach's contact-behind test let a target point hanging in the chamfer's corner by).
                   (cons 'missed (< (reading r 'target-depth) (plan-ref plan 'approach-depth))))))
@@ -510,15 +597,30 @@ done, the tool upright (within upright-tilt) and its tip down off the top face (
          (c (if (and first (not (eq? (completion-reason first) 'constraint)))
                 first
                 (turn (plan-ref plan 'v-rotate) (max left 0.01))))
-         (earlier (if (and first (not (eq? c first))) (list first) '()))
+         ;; The turn ends with the target point pressed into its corner; a centred section's target point sits
+         ;; centre-back behind it along d. Back off by that (stiff along d, compliant otherwise), so that the section
+         ;; is centred between the walls: a corner sharper than the friction angle (tan(alpha/2) < mu: the
+         ;; triangle's 30.5 degrees at the nominal 0.3) locks the target point in it, and the descent then jams.
+         (centre (and (eq? (completion-reason c) 'constraint)
+                      (mcomply (vector 0 g gz 0 0 gy)
+                               (vector (- (plan-ref plan 'v-corner)) 0 (* gz press) 0 0 0)
+                               (vector 0 0 stop-force 0 0 0)
+                               (vector (plan-ref plan 'centre-back) 0 0 0 0 0)
+                               #:frame (corner-frame plan)
+                               #:timeout (watchdog (/ (plan-ref plan 'centre-back) (plan-ref plan 'v-corner))))))
+         (earlier (append (if (and first (not (eq? c first))) (list first) '()) (if centre (list centre) '())))
+         (c (if (and centre (stopped? centre)) centre c))
          (in-line (plan-ref plan 'in-line-depth)))
     ;; Upright but still on the chamfers (the walls not yet reached): the yaw may not be corrected yet, so dwell
     ;; pressing down, compliant in yaw, until the section is between the walls, as the insertion does on a jam.
     (let settle ((tries 0) (dwells '()))
       (let ((depth (depth-in-estimate hole)))
-        (if (and (eq? (completion-reason c) 'constraint) (< depth in-line) (< tries (plan-ref plan 'unjam-tries))
+        ;; Only with the tip below the top face (face-depth): on the face the peg is not at the hole's mouth, and a
+        ;; sweep there only turns it.
+        (if (and (eq? (completion-reason c) 'constraint) (> depth (plan-ref plan 'face-depth)) (< depth in-line)
+                 (< tries (plan-ref plan 'unjam-tries))
                  (not (and (pair? dwells) (stopped? (car dwells)))))
-            (settle (+ tries 1) (cons (unjam plan (- in-line depth)) dwells))
+            (settle (+ tries 1) (cons (unjam plan (- in-line depth) #:tilt #f) dwells))
             (let ((r (estimate-readings plan hole)))
               (stage-result/dwells 'orient-2 (and (eq? (completion-reason c) 'constraint)
                                                   (< (reading r 'tilt) (plan-ref plan 'upright-tilt))
@@ -547,17 +649,24 @@ turning to theta' lowers it by far-reach (sin theta - sin theta'). At most the p
 the estimate's top face is where the true one is."
   (vz (pose-position (pose* (pose-inverse hole) (tool-pose)))))
 
-(define (unjam plan sink)
+(define* (unjam plan sink #:key (tilt #t))
   "A yaw dwell on a jam: press down with the constant force `press-unjam`, compliant laterally, in tilt and in yaw,
-so that the chamfer's torques turn the peg into line at the rate the yaw gain allows. Ends when the peg has sunk
-SINK mm (it is in line) or after `dwell-time`."
-  (let* ((g (plan-ref plan 'gain-lateral)) (gt (plan-ref plan 'gain-tilt)) (gy (plan-ref plan 'gain-yaw))
-         (gz (plan-ref plan 'gain-z)) (f (plan-ref plan 'press-unjam)))
+and turn at `sweep-rate` the way the sensed yaw torque says (the chamfer's torque on a yawed peg points towards
+its line), so that the peg comes into line and sinks. Ends when the peg has sunk SINK mm (it is in line), or has
+turned the estimate's whole yaw error, or after `dwell-time`. TILT #f: stiff in tilt (part 2's settle, right
+after its turn made the peg upright: compliant in tilt, the sweep's friction on the chamfer tilts it, 1.4 degrees
+in the search-triangle test, past the 1 degree its check allows)."
+  (let* ((g (plan-ref plan 'gain-lateral)) (gy (plan-ref plan 'gain-yaw))
+         (gt (if tilt (plan-ref plan 'gain-tilt) 0))
+         (gz (plan-ref plan 'gain-z)) (f (plan-ref plan 'press-unjam))
+         (tz (vector-ref (read-force) 5))
+         (turn (cond ((> tz 0) (plan-ref plan 'sweep-rate)) ((< tz 0) (- (plan-ref plan 'sweep-rate))) (else 0)))
+         (e-yaw (cadr (plan-ref plan 'vision-error))))
     (mcomply (vector g g gz gt gt gy)
-             (vector 0 0 (* gz f) 0 0 0)
+             (vector 0 0 (* gz f) 0 0 turn)
              (vector 0 0 stop-force 0 0 0)
-             (vector 0 0 sink 0 0 0)
-             #:timeout (plan-ref plan 'dwell-time))))
+             (vector 0 0 sink 0 0 e-yaw)
+             #:timeout (watchdog (plan-ref plan 'dwell-time)))))
 
 (define (insert plan hole)
   "Insertion: as for the round peg, compliant laterally, in tilt and in yaw, down until the bottom pushes back.
@@ -650,10 +759,12 @@ the target point below the chamfer."
       (let-values (((ok r) (approach-check plan hole c)))
         (and ok (or (not strict) (eq? (completion-reason c) 'reached)
                     (>= (reading r 'target-depth) (plan-ref plan 'approach-depth))))))
-    (let ()
+    ;; Each drive over the face starts from the press, not from the landing's stop (relax): the catch is above
+    ;; the press's friction.
+    (let ((settle (lambda () (relax plan (vector 0 0 gz 0 0 0) #f))))
       (if (and (not strict) (found? land))
           (done #t (list land lift) 0)
-          (let loop ((points (spiral-points plan)) (cs (list land lift)) (n 0))
+          (let loop ((points (spiral-points plan)) (cs (list (settle) land lift)) (n 0))
             (if (null? points)
                 (done #f cs n)
                 (let* ((here (reading (estimate-readings plan hole) 'target))
@@ -675,7 +786,7 @@ the target point below the chamfer."
                                (let ((d (descend plan hole)))
                                  (if (found? d)
                                      (done #t (cons* d c cs) (+ n 1))
-                                     (loop (cdr points) (cons* d c cs) (+ n 1)))))
+                                     (loop (cdr points) (cons* (settle) d c cs) (+ n 1)))))
                               (else (loop (cdr points) (cons c cs) (+ n 1)))))))))))))
 
 ;;; --- the trial ------------------------------------------------------------------------------------------------
