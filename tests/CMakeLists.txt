@@ -18,6 +18,8 @@ add_executable(armmon_tests ${ARMMON_TEST_SOURCES} $<TARGET_OBJECTS:armmon_catch
 # Each room by name: they are OBJECT libraries (daemon/CMakeLists.txt).
 target_link_libraries(armmon_tests PRIVATE armmon::cli armmon::sandbox_worker armmon::server armmon::view armmon::guile
                       armmon::control Catch2::Catch2)
+# The drawings the readers are tested on (tests/data/drawings: DXF files written by ezdxf, tests/sim/test_drawing_dxf.cc).
+target_compile_definitions(armmon_tests PRIVATE ARMMON_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
 
 # armmon with a deliberate hole in the sandbox's allow-list, (%test-escape ...), for the second wall's test
 # (tests/e2e/serve/test_wall.py): the worker's twin compiled with ARMMON_TEST_ESCAPE, and the hook itself.

@@ -88,10 +88,6 @@ sim::Polygon outline_polygon(const Outline& outline, const std::string& where, d
     fail("flattened at a chord tolerance of " + num(tolerance) + " m it has " + std::to_string(n) +
          " vertices, more than a section takes (" + std::to_string(kMaxPolygonVertices) +
          "); draw it with fewer or flatter curves, or give a coarser tolerance");
-  double twice_area = 0;
-  for (std::size_t i = 0; i < n; ++i) twice_area += cross(kept[i], kept[(i + 1) % n]);
-  if (!(std::abs(twice_area) > kRelativeTol * size * size)) fail("it encloses no area");
-  if (twice_area < 0) std::reverse(kept.begin(), kept.end());
   // Edges that meet anywhere but at the vertex two neighbours share: a self-intersecting outline.
   const double eps = kRelativeTol * size;
   for (std::size_t i = 0; i < n; ++i) {
@@ -103,6 +99,10 @@ sim::Polygon outline_polygon(const Outline& outline, const std::string& where, d
              at(meeting(a, b, c, d)) + " (a section is one simple outline)");
     }
   }
+  double twice_area = 0;
+  for (std::size_t i = 0; i < n; ++i) twice_area += cross(kept[i], kept[(i + 1) % n]);
+  if (!(std::abs(twice_area) > kRelativeTol * size * size)) fail("it encloses no area");
+  if (twice_area < 0) std::reverse(kept.begin(), kept.end());
   return sim::Polygon{kept};
 }
 
