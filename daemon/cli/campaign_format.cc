@@ -442,7 +442,11 @@ std::string rerun_command(const Json& header, const Shard& shard, const std::str
   std::string timing = "both";
   const Json& timings = member(c, "timings");
   if (timings.items.size() == 1) timing = timings.items[0].as_string();
-  std::string cmd = "armmon insert --peg " + quoted(member(c, "peg").as_string());
+  // A drawn peg re-runs from its file (the header's peg is the polygon the file gave; the two agree while the
+  // file does not change).
+  const Json& peg_file = member(c, "peg_file");
+  std::string cmd = peg_file.is_null() ? "armmon insert --peg " + quoted(member(c, "peg").as_string())
+                                       : "armmon insert --peg-file " + quoted(peg_file.as_string());
   if (!member(c, "clearance_mm").is_null()) cmd += " --clearance " + member(c, "clearance_mm").dump();
   cmd += " --vision-error " + member(c, "vision_error_mm").dump() + "," + member(c, "vision_error_deg").dump() +
          " --timing " + timing + " --trials " + member(c, "trials").dump() + " --seed " + member(c, "seed").dump();
@@ -614,7 +618,8 @@ std::string summary_line(const Json& header, const Summary& s) {
     by_timing += (i ? ", " : "") + s.timings[i] + " " + std::to_string(s.per_timing[i]) + "/" + std::to_string(s.trials);
   }
   const Json& clearance = member(c, "clearance_mm");
-  std::string line = member(c, "peg").as_string() + ": inserted " + std::to_string(s.inserted) + "/" +
+  const Json& peg_file = member(c, "peg_file");  // a drawn peg by its file: its polygon is long
+  std::string line = (peg_file.is_null() ? member(c, "peg") : peg_file).as_string() + ": inserted " + std::to_string(s.inserted) + "/" +
                      std::to_string(s.trials) + " (" + by_timing + ")  time median " + fixed(median(s.times), 2) +
                      " s worst " + fixed(worst(s.times), 2) + " s  peak force median " + fixed(median(s.peaks), 1) +
                      " N worst " + fixed(worst(s.peaks), 1) + " N  (" + (s.timings.empty() ? "-" : s.timings.front()) +

@@ -29,6 +29,8 @@
 #include "daemon/cli/command_line.h"
 #include "daemon/control/shape_syntax.h"
 #include "daemon/control/timing_options.h"
+#include "daemon/control/units.h"
+#include "sim/drawing/drawing.h"
 #include "sim/rng.h"
 #include "sim/shape.h"
 #include "sim/target_point.h"
@@ -39,7 +41,7 @@ namespace {
 using campaign::Json;
 
 const char* kInsertUsage =
-    "usage: armmon insert --peg SHAPE [--clearance MM] [--contact hull|exact] [--trials N] [--seed S] [--jobs J]\n"
+    "usage: armmon insert --peg SHAPE|--peg-file FILE [--clearance MM] [--contact hull|exact] [--trials N] [--seed S] [--jobs J]\n"
     "                     [--vision-error MM,DEG] [--assumed-error MM,DEG] [--vision-model uniform|gaussian]\n"
     "                     [--perturb none|nominal|wide] [--start home|over-hole] [--block drawn|fixed]\n"
     "                     [--timing paper|ideal|modern|both|A,B] [--json FILE] [--trace-dir DIR]\n"
@@ -54,6 +56,8 @@ const char* kInsertUsage =
     "  the bottom with a tilt under 1 degree. Self-judged inserted and not seated is a false success, the reverse a\n"
     "  false alarm; the summary counts both. Prints a line per trial and a summary `inserted K/N`; exit 0 when all\n"
     "  inserted, 1 when some failed, 2 on a usage error.\n"
+    "  --peg-file FILE takes the peg's section from a drawing, an SVG path or a DXF polyline (docs/drawing.md),\n"
+    "  flattened within 0.01 mm; the trials run it as the polygon it gives (the campaign file keeps both).\n"
     "  --only K re-runs trial K alone and writes its traces (to --trace-dir, default insert-traces).\n"
     "  --shard K/N runs only the trials k with k mod N = K-1 (round-robin); --trials and --seed stay the whole\n"
     "  campaign's, and so do the trials' seeds: `armmon campaign merge` of shards 1..N equals the unsharded run.\n"
@@ -103,6 +107,7 @@ struct Trial {
 
 struct Options {
   std::string peg;
+  std::string peg_file;  // --peg-file as given; peg is then the drawing's polygon
   std::string clearance;  // as given (mm), empty: the cell's default
   std::string contact;    // the contact backend as given, empty: the cell's default
   int trials = 10;
@@ -175,6 +180,9 @@ Options parse(const std::vector<std::string>& args) {
     };
     if (a == "--peg") {
       o.peg = value();
+    } else if (a == "--peg-file") {
+      o.peg_file = value();
+      if (o.peg_file.empty()) throw UsageError{"--peg-file: expected a file name"};
     } else if (a == "--clearance") {
       o.clearance = value();
       if (number_option(a, o.clearance) < 0) throw UsageError{"--clearance: must not be negative"};
@@ -259,7 +267,19 @@ Options parse(const std::vector<std::string>& args) {
       throw UsageError{"insert: unknown option or argument '" + a + "'"};
     }
   }
-  if (o.peg.empty()) throw UsageError{"insert: which peg? (--peg SHAPE)"};
+  if (!o.peg.empty() && !o.peg_file.empty()) throw UsageError{"--peg and --peg-file: choose one"};
+  if (!o.peg_file.empty()) {
+    try {
+      const sim::drawing::Drawing drawing = sim::drawing::read_drawing(o.peg_file);
+      sim::CellSettings cell;  // the cell the trials build: its defaults, and the clearance given
+      if (!o.clearance.empty()) cell.clearance = from_mm(number_option("--clearance", o.clearance));
+      sim::drawing::check_fits_cell(drawing, cell);
+      o.peg = describe_shape(drawing.polygon);
+    } catch (const sim::ShapeError& e) {
+      throw UsageError{std::string("--peg-file: ") + e.what()};
+    }
+  }
+  if (o.peg.empty()) throw UsageError{"insert: which peg? (--peg SHAPE or --peg-file FILE)"};
   for (const std::string& name : o.timings) {  // every profile with the free settings must run
     TimingOverrides overrides;
     for (const auto& [option, text] : o.timing_settings) {
@@ -513,6 +533,7 @@ Json trial_record(const Options& o, const Trial& t) {
 Json header_record(const Options& o) {
   Json c = Json::object();
   c.set("peg", Json::of(o.peg));
+  if (!o.peg_file.empty()) c.set("peg_file", Json::of(o.peg_file));  // only then, so other campaigns keep their header
   c.set("clearance_mm", o.clearance.empty() ? Json{} : Json::number(o.clearance));
   c.set("vision_error_mm", Json::number(o.vision_mm));
   c.set("vision_error_deg", Json::number(o.vision_deg));

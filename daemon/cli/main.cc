@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,7 @@
 #include "daemon/control/shape_syntax.h"
 #include "daemon/control/timing_options.h"
 #include "daemon/guile/shell.h"
+#include "sim/drawing/drawing.h"
 
 using namespace armmon;
 using namespace armmon::daemon;
@@ -33,6 +35,8 @@ const char* kCellHelp =
     "  --peg SHAPE          library name (round, square, rectangle, triangle, equilateral, pentagon, hexagon,\n"
     "                       ellipse, d) or a shape in mm: '(circle 25)' '(ellipse 50 30)' '(rectangle 40 20)'\n"
     "                       '(regular 6 50)' '(polygon (0 0) (50 0) (25 40))' '(d 40 50)'   [round]\n"
+    "  --peg-file FILE      the peg's section from a drawing: an SVG path or a DXF polyline, flattened\n"
+    "                       within 0.01 mm (docs/drawing.md); instead of --peg\n"
     "  --clearance MM       radial clearance between peg and hole                [0.25]\n"
     "  --depth MM           hole depth                                           [25]\n"
     "  --contact NAME       the block's collision model: hull (Bullet's GJK on convex pieces) or exact\n"
@@ -88,7 +92,7 @@ const char* kUsage =
     "armmon --version the version. A mistake on the command line exits 2.\n";
 
 // The cell options (repl, run, eval, serve), each taking a value.
-const std::vector<std::string> kCellOptions = {"--peg",   "--clearance", "--depth",        "--contact",      "--seed",
+const std::vector<std::string> kCellOptions = {"--peg",   "--peg-file", "--clearance", "--depth",        "--contact",      "--seed",
                                                "--timing", "--alter-period", "--sensor-period", "--sensor-delay",
                                                "--pace",  "--rt-priority", "--trace",       "--start",        "--block",
                                                "--vision-error", "--vision-model", "--perturb",
@@ -114,6 +118,8 @@ double parse_number(const std::string& option, const char* text) { return number
 std::vector<std::string> parse_cell_options(const std::vector<std::string>& args, ShellOptions& options, bool stop_at_positional) {
   std::vector<std::string> rest;
   TimingOverrides overrides;  // laid over the profile once every option is read, whatever their order
+  std::optional<sim::drawing::Drawing> drawing;  // --peg-file's, checked against the cell once it is all read
+  bool peg_given = false;
   for (std::size_t i = 0; i < args.size(); ++i) {
     const std::string& a = args[i];
     auto value = [&]() -> const char* {
@@ -122,7 +128,16 @@ std::vector<std::string> parse_cell_options(const std::vector<std::string>& args
     };
     if (!rest.empty() && stop_at_positional) {
       rest.push_back(a);
+    } else if (a == "--peg-file") {
+      const char* file = value();
+      try {
+        drawing = sim::drawing::read_drawing(file);
+      } catch (const std::exception& e) {
+        throw UsageError{std::string("--peg-file: ") + e.what(), 1};
+      }
+      options.robot.cell.peg_shape = drawing->polygon;
     } else if (a == "--peg") {
+      peg_given = true;
       try {
         options.robot.cell.peg_shape = parse_shape(value());
       } catch (const std::exception& e) {
@@ -200,6 +215,14 @@ std::vector<std::string> parse_cell_options(const std::vector<std::string>& args
       throw UsageError{"unknown option " + a + did_you_mean(a, with(kCellOptions, {}))};
     } else {
       rest.push_back(a);
+    }
+  }
+  if (drawing && peg_given) throw UsageError{"--peg and --peg-file: choose one"};
+  if (drawing) {
+    try {
+      sim::drawing::check_fits_cell(*drawing, options.robot.cell);
+    } catch (const std::exception& e) {
+      throw UsageError{std::string("--peg-file: ") + e.what(), 1};
     }
   }
   if (overrides.any()) options.robot.timing = with_overrides(options.robot.timing, overrides);

@@ -2,7 +2,7 @@
 // Peg cross-sections for scripts: the target point (paper, section V) and a section's properties, in the paper's
 // units (mm, degrees). A shape is a library name (a symbol or a string: 'triangle, "d"), a shape expression as a
 // Scheme list ('(polygon (0 0) (50 0) (25 40)), vertices as lists or vectors, any real numbers), or the same
-// expression as a string. The list is written out in the text syntax of daemon/control/shape_syntax.h and parsed there,
+// expression as a string; (peg-from-file FILE) makes such an expression from a drawing. The list is written out in the text syntax of daemon/control/shape_syntax.h and parsed there,
 // so scripts, --peg and traces share one syntax and one set of messages. Every bad shape raises `bad-shape`.
 #include <cmath>
 #include <cstdio>
@@ -12,6 +12,7 @@
 #include "daemon/control/shape_syntax.h"
 #include "daemon/control/units.h"
 #include "daemon/guile/scheme_support.h"
+#include "sim/drawing/drawing.h"
 #include "sim/shape.h"
 #include "sim/target_point.h"
 
@@ -146,6 +147,31 @@ ARMMON_DEFINE(scm_armmon_shape_info, "shape-info", kSandbox, 1, 0, 0, (SCM shape
                 {"smooth?", scm_from_bool(section.smooth())},
                 {"centroid", vector2_mm(section.centroid_offset())},
                 {"outline", outline}});
+}
+
+ARMMON_DEFINE(scm_armmon_peg_from_file, "peg-from-file", kLocal, 1, 1, 0, (SCM file, SCM tolerance),
+              "FILE [TOLERANCE]",
+              "the peg cross-section drawn in FILE, an SVG path or a DXF polyline (chosen by the extension, .svg "
+              "or .dxf), as a shape expression '(polygon (X Y) ...) in mm that target-point, shape-info and the "
+              "strategy take like any other. Curves (arcs, bulges, Beziers) are flattened to chords within "
+              "TOLERANCE mm of them (default 0.01); the drawing holds one closed outline, counter-clockwise or "
+              "not, of at most 512 vertices at that tolerance. Units: SVG's width over its viewBox, DXF's "
+              "$INSUNITS, mm when the file does not say; an SVG's y axis points down the page, so the section is "
+              "the drawing as seen (docs/drawing.md). Reads a file, so it is not offered to sandboxed clients: "
+              "they give the expression. A drawing that cannot be a section (no closed outline, several, one "
+              "that crosses itself or is non-convex, unknown units, too small for the default cell's tip chamfer "
+              "and clearance, a file that is not there) raises `bad-shape` in one line naming the file and the "
+              "place.") {
+  const std::string path = string_arg(file, 1, "file");
+  const double tol = SCM_UNBNDP(tolerance) ? sim::drawing::kDefaultChordTolerance
+                                           : from_mm(positive_arg(tolerance, 2, "tolerance in mm"));
+  const sim::drawing::Drawing drawing = sim::drawing::read_drawing(path, tol);
+  sim::drawing::check_fits_cell(drawing, sim::CellSettings{});
+  SCM vertices = SCM_EOL;
+  const auto& v = drawing.polygon.vertices;
+  for (auto it = v.rbegin(); it != v.rend(); ++it)
+    vertices = scm_cons(scm_list_2(scm_from_double(to_mm(it->x())), scm_from_double(to_mm(it->y()))), vertices);
+  return scm_cons(scm_from_utf8_symbol("polygon"), vertices);
 }
 
 }  // namespace armmon::daemon
