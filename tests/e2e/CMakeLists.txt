@@ -12,6 +12,7 @@ endfunction()
 armmon_scheme_test(primitives test-primitives.scm quick)
 armmon_scheme_test(motion test-motion.scm sim)
 armmon_scheme_test(shapes test-shapes.scm quick)
+armmon_scheme_test(drawing test-drawing.scm quick)
 armmon_scheme_test(help test-help.scm quick)
 armmon_scheme_test(truth test-truth.scm quick)
 armmon_scheme_test(recovery test-recovery.scm sim --pace fast)
@@ -144,6 +145,17 @@ armmon_usage_test(insert-bad-fourth 2 "the fourth argument can only be `check`"
   run --peg hexagon ${EXAMPLES}/oriented-insert.scm hexagon 1 2 go)
 armmon_usage_test(insert-shape-not-the-cells 2 "not the cell's peg" run ${EXAMPLES}/oriented-insert.scm hexagon 1 2 check)
 armmon_usage_test(insert-check-takes-the-cells-shape 0 "^$" run --peg hexagon ${EXAMPLES}/oriented-insert.scm - 1 2 check)
+# Pegs from drawings: the bad ones name the file and the place in one line (insert/drawn-* in insert.cmake).
+armmon_usage_test(drawn-peg-not-the-cells 2 "drawn-peg.scm: .*hex.svg is not the cell's peg"
+  run --peg-file ${CMAKE_SOURCE_DIR}/scheme/examples/parts/d-part.dxf ${EXAMPLES}/drawn-peg.scm ${CMAKE_SOURCE_DIR}/scheme/examples/parts/hex.svg check)
+armmon_usage_test(peg-file-missing 2 "--peg-file: no-such-part.svg: cannot open it" insert --peg-file no-such-part.svg)
+armmon_usage_test(peg-file-no-closed-polyline 2 "open-polyline.dxf: no closed polyline"
+  insert --peg-file ${CMAKE_SOURCE_DIR}/tests/data/drawings/open-polyline.dxf)
+armmon_usage_test(peg-file-crosses-itself 1 "bow-tie.dxf: LWPOLYLINE \\(handle [0-9A-F]+\\) at line [0-9]+: the outline crosses itself"
+  run --peg-file ${CMAKE_SOURCE_DIR}/tests/data/drawings/bow-tie.dxf ${EXAMPLES}/drawn-peg.scm x)
+# NONCONVEX: refused until the nonconvex branch merges (then flip this test to an insertion).
+armmon_usage_test(peg-file-non-convex 2 "l-shape.dxf: LWPOLYLINE .*non-convex" insert --peg-file ${CMAKE_SOURCE_DIR}/tests/data/drawings/l-shape.dxf)
+armmon_usage_test(peg-file-and-peg 2 "--peg and --peg-file: choose one" insert --peg hexagon --peg-file ${CMAKE_SOURCE_DIR}/scheme/examples/parts/hex.svg)
 armmon_usage_test(failed-demonstration-exits-1 1 "example-fails.scm: failed: the demonstration did not work"
   run ${SCHEME_TESTS}/example-fails.scm)
 

@@ -109,3 +109,16 @@ foreach(case square:paper:1 triangle:ideal:3)
   set_tests_properties(scheme/search-${peg}-${timing} PROPERTIES LABELS sim PASS_REGULAR_EXPRESSION " 0 failed"
                        FAIL_REGULAR_EXPRESSION "FAIL:" ENVIRONMENT "GUILE_AUTO_COMPILE=0" TIMEOUT 600)
 endforeach()
+
+# Pegs from drawings (docs/drawing.md): the example's SVG hexagon, one trial under both timings, as the library's
+# pegs; the worked example's DXF D derives its plan (check) and refuses a file that is not the cell's peg; and the
+# bad drawings' one-line errors, which name the file (usage errors: exit 2 for insert, 1 for the cell's commands).
+set(PARTS ${CMAKE_SOURCE_DIR}/scheme/examples/parts)
+set(DRAWINGS ${CMAKE_SOURCE_DIR}/tests/data/drawings)
+add_test(NAME insert/drawn-hex-svg COMMAND ${ARMMON} insert --peg-file ${PARTS}/hex.svg --trials 1 --seed 7)
+set_tests_properties(insert/drawn-hex-svg PROPERTIES LABELS sim TIMEOUT 600
+                     PASS_REGULAR_EXPRESSION "hex.svg: inserted 1/1 \\(paper 1/1, ideal 1/1\\)")
+add_test(NAME insert/drawn-d-dxf-plan COMMAND ${ARMMON} run --peg-file ${PARTS}/d-part.dxf
+         ${CMAKE_SOURCE_DIR}/scheme/examples/drawn-peg.scm ${PARTS}/d-part.dxf check)
+set_tests_properties(insert/drawn-d-dxf-plan PROPERTIES LABELS quick ENVIRONMENT GUILE_AUTO_COMPILE=0
+                     PASS_REGULAR_EXPRESSION "53 vertices.*vertex 0 has the smallest interior angle \\(90 deg\\).*plan: shift")

@@ -11,6 +11,7 @@ import sys
 import ezdxf
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+EXAMPLES = os.path.join(HERE, "..", "..", "..", "scheme", "examples", "parts")
 
 
 def new(units):
@@ -18,8 +19,8 @@ def new(units):
     return doc, doc.modelspace()
 
 
-def save(doc, name):
-    doc.saveas(os.path.join(HERE, name))
+def save(doc, name, folder=HERE):
+    doc.saveas(os.path.join(folder, name))
 
 
 def hexagon(d):
@@ -89,6 +90,12 @@ def main():
     msp.add_lwpolyline(hexagon(50), close=True)
     msp.add_circle((100, 0), 10)
     save(doc, "two-outlines.dxf")
+    # The worked example's part (scheme/examples/drawn-peg.scm): the library's D (a half disc of diameter 40 mm on
+    # a 40 x 30 mm rectangle) as one closed LWPOLYLINE whose top edge is a bulge of 1 (a half circle).
+    doc, msp = new(4)
+    msp.add_lwpolyline([(-20, 0, 0, 0, 0), (20, 0, 0, 0, 0), (20, 30, 0, 0, 1), (-20, 30, 0, 0, 0)], format="xyseb",
+                       close=True)
+    save(doc, "d-part.dxf", EXAMPLES)
     print("wrote the drawings in", HERE, "with ezdxf", ezdxf.__version__)
     return 0
 
