@@ -82,11 +82,24 @@ TEST_CASE("SVG curves: relative commands, arcs, quadratic and cubic Beziers", "[
   CHECK(ellipse.polygon.vertices.size() > 40);
   CHECK(ellipse.polygon.vertices.size() <= 512);
   CHECK(Section::make(ellipse.polygon).area() == Approx(Section::make(Ellipse{0.050, 0.030}).area()).epsilon(1e-3));
+  // The same with the shorthand S (each control point reflected from the one before): the same vertices.
+  const std::string e_short = "M 25 0 C 25 " + std::to_string(15 * k) + " " + std::to_string(25 * k) + " 15 0 15 S -25 " +
+                              std::to_string(15 * k) + " -25 0 S " + std::to_string(-25 * k) + " -15 0 -15 S 25 " +
+                              std::to_string(-15 * k) + " 25 0 Z";
+  const Drawing ellipse_short = read(svg("<path d=\"" + e_short + "\"/>"));
+  REQUIRE(ellipse_short.polygon.vertices.size() == ellipse.polygon.vertices.size());
+  for (std::size_t i = 0; i < ellipse.polygon.vertices.size(); ++i)
+    CHECK((ellipse_short.polygon.vertices[i] - ellipse.polygon.vertices[i]).norm() < 1e-9);
   // A coarser tolerance, fewer vertices.
   CHECK(read(svg("<path d=\"" + e + "\"/>"), 0.1e-3).polygon.vertices.size() < ellipse.polygon.vertices.size());
 
   // A lens of two quadratics.
   const Section lens = section(svg(R"~(<path d="M -20 0 Q 0 -15 20 0 Q 0 15 -20 0 Z"/>)~"));
+  // Quadratics with the shorthand T: a rounded diamond, the same as with every control point written out.
+  const Drawing t_short = read(svg(R"~(<path d="M 0 -10 Q 10 -10 10 0 T 0 10 T -10 0 T 0 -10 Z"/>)~"));
+  const Drawing t_long = read(svg(R"~(<path d="M 0 -10 Q 10 -10 10 0 Q 10 10 0 10 Q -10 10 -10 0 Q -10 -10 0 -10 Z"/>)~"));
+  REQUIRE(t_short.polygon.vertices.size() == t_long.polygon.vertices.size());
+  CHECK(Section::make(t_short.polygon).area() == Approx(Section::make(t_long.polygon).area()).epsilon(1e-12));
   const double lens_area = 2 * (2.0 / 3) * 0.040 * 0.0075;  // each half: 2/3 of chord x height
   CHECK(lens.area() < lens_area);
   CHECK(lens.area() > lens_area - kDefaultChordTolerance * 2 * 0.045);  // each arc under 45 mm long
