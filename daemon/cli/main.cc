@@ -263,7 +263,7 @@ int main(int argc, char** argv) {
   } else if (command == "view") {
     args = split_option_values(args, {"--port", "--snapshot", "--out", "--size", "--camera"}, false);
   } else if (command == "insert") {
-    args = split_option_values(args, {"--peg", "--clearance", "--trials", "--seed", "--jobs", "--vision-error",
+    args = split_option_values(args, {"--peg", "--peg-file", "--clearance", "--trials", "--seed", "--jobs", "--vision-error",
                                       "--timing", "--json", "--trace-dir", "--only", "--alter-period", "--sensor-period",
                                       "--sensor-delay", "--assumed-error", "--vision-model", "--perturb", "--start",
                                       "--block"}, false);
