@@ -169,6 +169,9 @@ class DxfReader {
   }
 
   void add(Piece piece, double sign) {
+    total_ += piece.points.size();
+    if (total_ > kMaxFlattenedPoints)
+      fail(piece.place, "over " + std::to_string(kMaxFlattenedPoints) + " points at this tolerance (a section takes 512)");
     for (Point& p : piece.points) p.x() *= sign;
     if (piece.points.size() >= 2) pieces_.push_back(std::move(piece));
   }
@@ -318,6 +321,7 @@ class DxfReader {
   double unit_ = 1e-3;    // m per drawing unit
   std::vector<Group> groups_;
   std::vector<Piece> pieces_;
+  std::size_t total_ = 0;  // points of every piece so far (the cap)
   DxfOutlines result_;
 };
 

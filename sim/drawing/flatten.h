@@ -4,6 +4,7 @@
 // the caller appends exactly); each chord lies within `tolerance` of the curve. Any consistent length unit.
 #pragma once
 
+#include <cstddef>
 #include <vector>
 
 #include <Eigen/Core>
@@ -15,6 +16,9 @@ using Point = Eigen::Vector2d;
 /// A cap on the chords of one curve, far above the section's vertex cap (sim/shape.h): a tolerance too fine for a
 /// drawing stops here and the outline's count reports it, instead of filling memory.
 inline constexpr int kMaxChordsPerCurve = 100000;
+/// A cap on the points of one drawing's outlines before they are cleaned: a file of many curves at a fine
+/// tolerance is refused at this count rather than filling memory (the section takes 512).
+inline constexpr std::size_t kMaxFlattenedPoints = 1000000;
 
 /// Chords for an arc of `radius` turning through |sweep| rad, each chord's sagitta at most tolerance: the
 /// smallest n with radius * (1 - cos(sweep / 2n)) <= tolerance, at least 1 (capped at kMaxChordsPerCurve).

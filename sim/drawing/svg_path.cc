@@ -7,6 +7,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <sstream>
+#include <stdexcept>
 
 #include <boost/array.hpp>
 #include <boost/range/iterator_range.hpp>
@@ -72,10 +73,12 @@ struct PathContext {
   std::vector<Subpath> subpaths;
   Point current{0, 0}, start{0, 0};
   bool open = false;  // a subpath takes the drawing commands
+  std::size_t total = 0, counted = 0;  // points so far (the cap), and those of the current subpath counted
 
   void begin_if_needed() {
     if (!open) {
       subpaths.push_back({{current}, false});
+      counted = 0;
       start = current;
       open = true;
     }
@@ -83,6 +86,10 @@ struct PathContext {
   void end_point(const Point& p) {
     subpaths.back().points.push_back(p);
     current = p;
+    total += subpaths.back().points.size() - counted;
+    counted = subpaths.back().points.size();
+    if (total > kMaxFlattenedPoints) throw std::length_error("over " + std::to_string(kMaxFlattenedPoints) +
+                                                             " points at this tolerance (a section takes 512)");
   }
   template <class Tag>
   void path_move_to(double x, double y, Tag) {
@@ -294,13 +301,17 @@ class SvgReader {
     if (!(std::abs(det) > 0) || !std::isfinite(det)) fail(place + ", " + line, "its transform is degenerate (it flattens the path)");
     PathContext context;
     context.tolerance = tolerance_ / to_metres.stretch();
+    context.total = points_;
     try {
       svgpp::value_parser<svgpp::tag::type::path_data>::parse(svgpp::tag::attribute::d(), context,
                                                              Range(d->value(), d->value() + d->value_size()),
                                                              svgpp::tag::source::attribute());
+    } catch (const std::length_error& e) {  // the cap on points
+      fail(place + ", " + line, e.what());
     } catch (const std::exception& e) {
       fail(place + ", " + line, std::string("bad path data: ") + e.what());
     }
+    points_ = context.total;
     int index = 0;
     for (auto& sub : context.subpaths) {
       ++index;
@@ -323,6 +334,7 @@ class SvgReader {
   std::vector<char> buffer_;
   SvgOutlines result_;
   int paths_ = 0;
+  std::size_t points_ = 0;  // flattened points of every path so far (the cap)
 };
 
 }  // namespace

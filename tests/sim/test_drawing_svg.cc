@@ -150,6 +150,13 @@ TEST_CASE("bad SVG drawings: one line naming the file and the place", "[quick][d
   CHECK_THAT(message(svg(R"~(<path d="M 20 0 A 20 20 0 0 1 -20 0 A 20 20 0 0 1 20 0 Z"/>)~"), 1e-9),
              Contains("more than a section takes (512)"));
   CHECK_THAT(message(svg(R"~(<path d="M 0 0 H 40 V 40 H 0 Z"/>)~"), 0), Contains("tolerance must be positive"));
+  // Far too fine: refused at the cap on flattened points, before memory fills (12 arcs of 30 degrees, each
+  // capped at kMaxChordsPerCurve chords).
+  std::string twelve = "M 20 0";
+  for (int k = 1; k <= 12; ++k)
+    twelve += " A 20 20 0 0 1 " + std::to_string(20 * std::cos(k * kPi / 6)) + " " + std::to_string(20 * std::sin(k * kPi / 6));
+  CHECK_THAT(message(svg("<path d=\"" + twelve + " Z\"/>"), 1e-15),
+             StartsWith("part.svg: path 1, line 3: over 1000000 points at this tolerance"));
   // NONCONVEX: an L is a simple outline but Section::make takes convex ones only today; when the nonconvex
   // branch merges, this drawing is accepted (flip this check to CHECK_NOTHROW).
   CHECK_THAT(message(svg(R"~(<path id="L" d="M 0 0 H 40 V -15 H 15 V -50 H 0 Z"/>)~")),
