@@ -196,4 +196,15 @@ TEST_CASE("the re-run command names every parameter of the campaign", "[quick][c
   CHECK(rerun_command(swept, Shard{}, "") ==
         "armmon insert --peg round --vision-error 6.35,5 --timing modern --trials 4 --seed 1 --assumed-error 6.35,5 "
         "--vision-model uniform --perturb none --start home --block drawn --alter-period 8 --sensor-delay 2.5");
+  // A drawn peg (--peg-file): its polygon is the peg, the file re-runs it and names it in the summary.
+  const Json drawn = Json::parse(
+      "{\"format\":\"armmon-campaign\",\"version\":2,\"campaign\":{\"peg\":\"(polygon (0 0) (40 0) (20 30))\","
+      "\"peg_file\":\"parts/tri.svg\",\"clearance_mm\":null,\"vision_error_mm\":6.35,\"vision_error_deg\":5,"
+      "\"assumed_error_mm\":6.35,\"assumed_error_deg\":5,\"vision_model\":\"gaussian\",\"start\":\"home\","
+      "\"block\":\"drawn\",\"timings\":[\"paper\",\"ideal\"],\"perturb\":\"nominal\",\"trials\":200,\"seed\":1},"
+      "\"shard\":null}");
+  CHECK(rerun_command(drawn, Shard{}, "") ==
+        "armmon insert --peg-file parts/tri.svg --vision-error 6.35,5 --timing both --trials 200 --seed 1 "
+        "--assumed-error 6.35,5 --vision-model gaussian --perturb nominal --start home --block drawn");
+  CHECK(summary_line(drawn, Summary{}).rfind("parts/tri.svg: inserted 0/0", 0) == 0);
 }
