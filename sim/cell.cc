@@ -2,6 +2,7 @@
 #include "sim/cell.h"
 
 #include <cmath>
+#include <cstdio>
 #include <mutex>
 #include <stdexcept>
 
@@ -103,6 +104,14 @@ bool parse_contact_backends(const std::string& name, std::vector<ContactBackend>
   return true;
 }
 
+namespace {
+std::string millimetres(double metres) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g mm", metres * 1e3);
+  return text;
+}
+}  // namespace
+
 Cell::Cell(const CellSettings& given)
     : nominal_(given),
       drawn_(draw_world(given)),
@@ -148,6 +157,13 @@ Cell::Cell(const CellSettings& given)
     if (!(settings.compliance.stiffness[i] > 0)) throw std::invalid_argument("stiffness: must be positive");
     if (!(settings.compliance.damping_ratio[i] >= 0)) throw std::invalid_argument("damping-ratio: must not be negative");
   }
+  if (!(peg_.section.min_width() >= kGripperSmallestGrasp))
+    throw std::invalid_argument("peg: the section is " + millimetres(peg_.section.min_width()) +
+                                " across at its narrowest, too small for the gripper (its jaws close to " +
+                                millimetres(kGripperSmallestGrasp) + ")");
+  if (!peg_.section.convex() && settings.contact == ContactBackend::hull)
+    throw std::invalid_argument(
+        "contact: a non-convex peg needs --contact exact (the hull backend builds the peg as one convex hull)");
   validate(peg_);
   validate(hole_);
   configure_bullet_once();

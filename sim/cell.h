@@ -59,6 +59,10 @@ struct ComplianceSettings {
   Vector6 damping_ratio = (Vector6() << 0.3, 0.3, 0.3, 0.3, 0.3, 0.3).finished();
 };
 
+/// The narrowest peg the gripper holds (m): its jaws close to 10 mm, and a section whose narrowest caliper width is
+/// below that cannot be grasped (Cell throws "peg: ... too small for the gripper").
+inline constexpr double kGripperSmallestGrasp = 0.010;
+
 struct CellSettings {
   ShapeSpec peg_shape = Circle{0.025};
   double peg_length = 0.080;        ///< m

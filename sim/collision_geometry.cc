@@ -196,6 +196,8 @@ BlockPlan plan_block(const HoleGeometry& g) {
   // A wall of at least 5 mm (or half what is left) round the chamfer before the outer frame.
   plan.core_half = reach + std::min(5e-3, (g.block_half_width - reach) / 2);
   const double top_of_wall = g.chamfer > 0 ? -g.chamfer : 0;
+  // The per-edge boxes fit round a convex hole only; a non-convex one is the exact engine's (build_block_shape says so).
+  if (!hole.convex()) return plan;
   plan_edge_boxes(plan.inner, plan.core_half, -g.depth, top_of_wall, &plan.boxes);
   if (g.chamfer > 0) plan_edge_boxes(plan.outer, plan.core_half, -g.chamfer, 0, &plan.boxes);
   for (const BoxPiece& b : plan.boxes)
@@ -357,6 +359,9 @@ btCompoundShape* build_peg_shape(const PegGeometry& peg, const btTransform& X_BP
 
 btCompoundShape* build_block_shape(const HoleGeometry& hole, double margin, ShapeStore& store) {
   const BlockPlan plan = plan_block(hole);
+  if (!hole.peg_section.convex())
+    fail("contact: a non-convex peg needs --contact exact (the hull backend's block is convex pieces round a convex "
+         "hole, its peg one convex hull)");
   check_margin(margin);
   if (margin > hole.clearance / 10)
     fail("margin (" + num(margin) + " m) must be at most a tenth of hole.clearance (" + num(hole.clearance) + " m)");

@@ -2,10 +2,12 @@
 #include "sim/shape.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <string>
 
 #include <Eigen/Geometry>
+#include <Eigen/LU>
 #include "sim/geometry_support.h"
 #include "sim/polygon_clip.h"
 
@@ -38,7 +40,23 @@ double polygon_size(const std::vector<Vec2>& v) {
   return (hi - lo).norm();
 }
 
-// Throws unless v is a strictly convex, counter-clockwise, simple polygon. `who` prefixes the message.
+// True when the closed segments a-b and c-d share a point (touching counts: a simple outline may not touch itself).
+bool segments_meet(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d, double tolerance) {
+  const Vec2 e = b - a, f = d - c;
+  const double denominator = cross(e, f);
+  auto point_on = [&](const Vec2& p, const Vec2& s0, const Vec2& s1) {
+    const Vec2 g = s1 - s0;
+    const double t = std::clamp((p - s0).dot(g) / g.squaredNorm(), 0.0, 1.0);
+    return (p - s0 - t * g).norm() <= tolerance;
+  };
+  if (point_on(a, c, d) || point_on(b, c, d) || point_on(c, a, b) || point_on(d, a, b)) return true;
+  if (denominator == 0) return false;  // parallel and apart
+  const double t = cross(c - a, f) / denominator, u = cross(c - a, e) / denominator;
+  return t > 0 && t < 1 && u > 0 && u < 1;
+}
+
+// Throws unless v is a simple (not self-intersecting), counter-clockwise polygon, convex or not, with no repeated
+// or collinear vertices. `who` prefixes the message.
 void check_polygon(const std::vector<Vec2>& v, const std::string& who) {
   const int n = static_cast<int>(v.size());
   if (n < 3) fail(who + ": needs at least 3 vertices (got " + std::to_string(n) + ")");
@@ -53,25 +71,64 @@ void check_polygon(const std::vector<Vec2>& v, const std::string& who) {
     if ((v[j] - v[i]).norm() <= kRepeatTol * size)
       fail(who + ": vertex " + std::to_string(j) + " repeats vertex " + std::to_string(i));
   }
-  std::vector<double> sines(n);
-  double turning = 0;
-  int negative = 0;
   for (int i = 0; i < n; ++i) {
     const Vec2 in = v[i] - v[(i + n - 1) % n], out = v[(i + 1) % n] - v[i];
-    sines[i] = cross(in, out) / (in.norm() * out.norm());
-    if (std::abs(sines[i]) <= kCollinearSinTol)
+    if (std::abs(cross(in, out) / (in.norm() * out.norm())) <= kCollinearSinTol)
       fail(who + ": vertex " + std::to_string(i) + " is collinear with its neighbours (a straight or folded corner)");
-    if (sines[i] < 0) ++negative;
-    turning += std::atan2(cross(in, out), in.dot(out));
   }
-  if (negative == n) fail(who + ": vertices run clockwise; give them counter-clockwise");
-  if (negative > 0) {
-    // Blame the first corner that turns against the majority.
-    const bool blame_negative = negative <= n / 2;
-    for (int i = 0; i < n; ++i)
-      if ((sines[i] < 0) == blame_negative) fail(who + ": vertex " + std::to_string(i) + " makes it non-convex");
+  // Edge i runs from vertex i to vertex i + 1. Neighbours share a vertex and, with no folded corner, nothing else.
+  const double touch = kRepeatTol * size;
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 2; j < n; ++j) {
+      if (i == 0 && j == n - 1) continue;
+      if (segments_meet(v[i], v[(i + 1) % n], v[j], v[(j + 1) % n], touch))
+        fail(who + ": edges " + std::to_string(i) + " and " + std::to_string(j) + " cross");
+    }
+  double area = 0;
+  for (int i = 0; i < n; ++i) area += cross(v[i], v[(i + 1) % n]) / 2;
+  if (area < 0) fail(who + ": vertices run clockwise; give them counter-clockwise");
+}
+
+// True when every corner of the counter-clockwise simple polygon v turns left.
+bool polygon_is_convex(const std::vector<Vec2>& v) {
+  const std::size_t n = v.size();
+  for (std::size_t i = 0; i < n; ++i)
+    if (cross(v[i] - v[(i + n - 1) % n], v[(i + 1) % n] - v[i]) < 0) return false;
+  return true;
+}
+
+// The convex hull's vertices (counter-clockwise, Andrew's monotone chain), collinear points dropped.
+std::vector<Vec2> convex_hull(std::vector<Vec2> p) {
+  std::sort(p.begin(), p.end(), [](const Vec2& a, const Vec2& b) { return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y()); });
+  std::vector<Vec2> h(2 * p.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && cross(h[k - 1] - h[k - 2], p[i] - h[k - 2]) <= 0) --k;
+    h[k++] = p[i];
   }
-  if (std::abs(turning - 2 * kPi) > 1e-6) fail(who + ": it winds around more than once (self-intersecting)");
+  for (std::size_t i = p.size() - 1, lower = k + 1; i-- > 0;) {
+    while (k >= lower && cross(h[k - 1] - h[k - 2], p[i] - h[k - 2]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
+// Distance from p to a simple polygon's boundary (unsigned) and whether p is inside (crossing number).
+double polygon_boundary_distance(const std::vector<Vec2>& v, const Vec2& p, bool* inside) {
+  const std::size_t n = v.size();
+  double best = INFINITY;
+  bool in = false;
+  for (std::size_t i = 0, j = n - 1; i < n; j = i++) {
+    const Vec2& a = v[j];
+    const Vec2& b = v[i];
+    const Vec2 e = b - a;
+    const double t = std::clamp((p - a).dot(e) / e.squaredNorm(), 0.0, 1.0);
+    best = std::min(best, (p - a - t * e).norm());
+    if ((a.y() > p.y()) != (b.y() > p.y()) && p.x() < a.x() + (p.y() - a.y()) * e.x() / e.y()) in = !in;
+  }
+  *inside = in;
+  return best;
 }
 
 // Integrals over a counter-clockwise polygon about the origin: area, first and second moments.
@@ -190,6 +247,129 @@ Vec2 intersect_lines(const Vec2& na, double ha, const Vec2& nb, double hb) {
   return {(ha * nb.y() - hb * na.y()) / det, (na.x() * hb - nb.x() * ha) / det};
 }
 
+// The largest circle inside a simple non-convex polygon. Its centre is equidistant from three features (edge lines
+// and reflex vertices; a convex vertex is never the nearest boundary point of an inside point) or lies on a
+// family of such points with the same radius (parallel walls). A grid finds the basins (the distance is
+// 1-Lipschitz, so the global maximum lies within a cell of a grid point that is within a cell diagonal of the best
+// sample), then every triple of the features nearest each candidate is solved exactly and the solutions are
+// checked against the true distance: the result is always a radius that fits, exact when the triple is found.
+double nonconvex_inscribed_radius(const std::vector<Vec2>& v) {
+  const int n = static_cast<int>(v.size());
+  struct Feature {
+    bool point;
+    Vec2 a;       // the point, or a point on the line
+    Vec2 normal;  // the line's inward unit normal
+  };
+  std::vector<Feature> features;
+  for (int i = 0; i < n; ++i) {
+    const Vec2 &a = v[i], &b = v[(i + 1) % n];
+    const Vec2 t = (b - a).normalized();
+    features.push_back({false, a, Vec2(-t.y(), t.x()), });
+    if (cross(a - v[(i + n - 1) % n], b - a) < 0) features.push_back({true, a, Vec2::Zero()});
+  }
+  auto depth = [&](const Vec2& p) {
+    bool inside = false;
+    const double d = polygon_boundary_distance(v, p, &inside);
+    return inside ? d : -d;
+  };
+  auto feature_distance = [&](const Feature& f, const Vec2& p) {
+    return f.point ? (p - f.a).norm() : std::abs(f.normal.dot(p - f.a));
+  };
+  Vec2 lo = v[0], hi = v[0];
+  for (const Vec2& p : v) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  constexpr int kGrid = 48;
+  const Vec2 step = (hi - lo) / kGrid;
+  struct Sample {
+    Vec2 p;
+    double r;
+  };
+  std::vector<Sample> samples;
+  double best = 0;
+  for (int ix = 0; ix < kGrid; ++ix)
+    for (int iy = 0; iy < kGrid; ++iy) {
+      const Vec2 p = lo + Vec2((ix + 0.5) * step.x(), (iy + 0.5) * step.y());
+      const double r = depth(p);
+      if (r > 0) samples.push_back({p, r});
+      best = std::max(best, r);
+    }
+  const double cell = step.norm();
+  std::sort(samples.begin(), samples.end(), [](const Sample& a, const Sample& b) { return a.r > b.r; });
+  double answer = best;
+  auto consider = [&](const Vec2& p) {
+    if (p.allFinite()) answer = std::max(answer, depth(p));
+  };
+  const std::size_t kCandidates = 24, kNearest = 9;
+  std::vector<std::pair<double, int>> near(features.size());
+  for (std::size_t c = 0; c < samples.size() && c < kCandidates && samples[c].r >= best - cell; ++c) {
+    const Vec2 q = samples[c].p;
+    for (std::size_t k = 0; k < features.size(); ++k) near[k] = {feature_distance(features[k], q), static_cast<int>(k)};
+    const std::size_t m = std::min(kNearest, near.size());
+    std::partial_sort(near.begin(), near.begin() + static_cast<long>(m), near.end());
+    for (std::size_t i = 0; i < m; ++i)
+      for (std::size_t j = i + 1; j < m; ++j)
+        for (std::size_t k = j + 1; k < m; ++k) {
+          std::array<const Feature*, 3> f = {&features[near[i].second], &features[near[j].second],
+                                             &features[near[k].second]};
+          std::sort(f.begin(), f.end(), [](const Feature* x, const Feature* y) { return x->point < y->point; });
+          const int points = f[0]->point + f[1]->point + f[2]->point;
+          if (points == 0) {
+            // n_i.(p - a_i) = r for the three lines.
+            Eigen::Matrix3d A;
+            Eigen::Vector3d rhs;
+            for (int r = 0; r < 3; ++r) {
+              A.row(r) << f[r]->normal.x(), f[r]->normal.y(), -1;
+              rhs[r] = f[r]->normal.dot(f[r]->a);
+            }
+            if (std::abs(A.determinant()) < 1e-12) continue;
+            const Eigen::Vector3d x = A.partialPivLu().solve(rhs);
+            consider(x.head<2>());
+          } else if (points == 1) {
+            // Two lines give p(r) = base + r dir; then |p(r) - v| = r.
+            Eigen::Matrix2d N;
+            N << f[0]->normal.x(), f[0]->normal.y(), f[1]->normal.x(), f[1]->normal.y();
+            if (std::abs(N.determinant()) < 1e-12) continue;
+            const Eigen::Matrix2d Ni = N.inverse();
+            const Vec2 base = Ni * Vec2(f[0]->normal.dot(f[0]->a), f[1]->normal.dot(f[1]->a)), dir = Ni * Vec2(1, 1);
+            const Vec2 w = base - f[2]->a;
+            const double qa = dir.squaredNorm() - 1, qb = 2 * w.dot(dir), qc = w.squaredNorm();
+            if (std::abs(qa) < 1e-12) {
+              if (qb != 0) consider(base - qc / qb * dir);
+              continue;
+            }
+            const double disc = qb * qb - 4 * qa * qc;
+            if (disc < 0) continue;
+            for (double sign : {-1.0, 1.0}) consider(base + (-qb + sign * std::sqrt(disc)) / (2 * qa) * dir);
+          } else if (points == 2) {
+            // On the two points' bisector m + t u, at distance r from both and from the line.
+            const Vec2 m = (f[1]->a + f[2]->a) / 2, e = f[2]->a - f[1]->a;
+            const Vec2 u = Vec2(-e.y(), e.x()).normalized();
+            const double half = e.norm() / 2;
+            // r = n.(m - a) + t n.u =: r0 + t k; r^2 = half^2 + t^2.
+            const double r0 = f[0]->normal.dot(m - f[0]->a), k = f[0]->normal.dot(u);
+            const double qa = k * k - 1, qb = 2 * r0 * k, qc = r0 * r0 - half * half;
+            if (std::abs(qa) < 1e-12) {
+              if (qb != 0) consider(m - qc / qb * u);
+              continue;
+            }
+            const double disc = qb * qb - 4 * qa * qc;
+            if (disc < 0) continue;
+            for (double sign : {-1.0, 1.0}) consider(m + (-qb + sign * std::sqrt(disc)) / (2 * qa) * u);
+          } else {
+            // The circumcentre of three reflex vertices.
+            const Vec2 b = f[1]->a - f[0]->a, c = f[2]->a - f[0]->a;
+            const double d = 2 * cross(b, c);
+            if (std::abs(d) < 1e-18) continue;
+            consider(f[0]->a + Vec2(c.y() * b.squaredNorm() - b.y() * c.squaredNorm(),
+                                    b.x() * c.squaredNorm() - c.x() * b.squaredNorm()) / d);
+          }
+        }
+  }
+  return answer;
+}
+
 }  // namespace
 
 Section Section::make(const ShapeSpec& spec) {
@@ -243,6 +423,7 @@ Section Section::make(const ShapeSpec& spec) {
   } else {
     const auto& poly = std::get<Polygon>(spec);
     check_polygon(poly.vertices, "polygon");
+    s.convex_ = polygon_is_convex(poly.vertices);
     s.centroid_ = polygon_centroid(poly.vertices);
     for (const Vec2& v : poly.vertices) s.vertices_.push_back(v - s.centroid_);
   }
@@ -391,14 +572,22 @@ Section Section::offset(double distance) const {
     for (std::size_t i = 0; i < n; ++i) {
       const Vec2 along = (vertices_[(i + 1) % n] - vertices_[i]).normalized();
       if (!((moved[(i + 1) % n] - moved[i]).dot(along) > kRepeatTol * size))
-        fail("offset: shrinking by " + num(-distance) + " m removes edge " + std::to_string(i) +
+        fail(std::string("offset: ") + (distance < 0 ? "shrinking by " : "growing by ") + num(std::abs(distance)) +
+             " m removes edge " + std::to_string(i) +
              " (the section is too small for it)");
     }
-    check_polygon(moved, "offset");
+    // A mitered offset keeps each corner's turn; growing a non-convex outline can still close a gap (a U's slot)
+    // and shrinking one can cut an arm through.
+    try {
+      check_polygon(moved, "offset");
+    } catch (const ShapeError& e) {
+      fail("offset: by " + num(distance) + " m the outline would cross itself (" + e.what() + ")");
+    }
     const Vec2 c = polygon_centroid(moved);
     s.centroid_ = centroid_ + c;
     for (Vec2& v : moved) v -= c;
     s.vertices_ = std::move(moved);
+    s.convex_ = polygon_is_convex(s.vertices_);
   }
   return s;
 }
@@ -409,6 +598,7 @@ double Section::inscribed_radius() const {
   // A D: the arc's full circle when the straight sides are at least the radius, else the circle touching
   // the flat side and the arc (half the height).
   if (kind_ == Kind::kD) return straight_ >= radius_ ? radius_ : (radius_ + straight_) / 2;
+  if (!convex_) return nonconvex_inscribed_radius(vertices_);
   // Bisection on d: the edges moved in by d still enclose something iff d < inscribed radius.
   const std::size_t n = vertices_.size();
   std::vector<Vec2> normals(n);
@@ -485,13 +675,14 @@ double Section::min_width() const {
   if (kind_ == Kind::kEllipse) return 2 * (semi_minor_ + offset_);
   // A D's width at angle phi from +x is r + r |cos phi| + h |sin phi|: least across (2r) or up (r + h).
   if (kind_ == Kind::kD) return std::min(2 * radius_, radius_ + straight_);
-  // A convex polygon's narrowest caliper has one jaw flush with an edge.
-  const std::size_t n = vertices_.size();
+  // A convex polygon's narrowest caliper has one jaw flush with an edge; a non-convex one's is its hull's.
+  const std::vector<Vec2> hull = convex_ ? vertices_ : convex_hull(vertices_);
+  const std::size_t n = hull.size();
   double width = INFINITY;
   for (std::size_t i = 0; i < n; ++i) {
-    const Vec2 normal = outward_normal(vertices_[i], vertices_[(i + 1) % n]);
+    const Vec2 normal = outward_normal(hull[i], hull[(i + 1) % n]);
     double depth = 0;
-    for (const Vec2& v : vertices_) depth = std::max(depth, normal.dot(vertices_[i] - v));
+    for (const Vec2& v : hull) depth = std::max(depth, normal.dot(hull[i] - v));
     width = std::min(width, depth);
   }
   return width;
@@ -537,6 +728,11 @@ double Section::boundary_distance(const Eigen::Vector2d& p) const {
     d = std::min(d, q.y() >= 0 ? std::abs(q.norm() - r) : std::min((q - tr).norm(), (q - tl).norm()));
     return inside ? -d : d;
   }
+  if (!convex_) {
+    bool inside = false;
+    const double d = polygon_boundary_distance(vertices_, p, &inside);
+    return inside ? -d : d;
+  }
   const std::size_t n = vertices_.size();
   double worst = -INFINITY;
   for (std::size_t i = 0; i < n; ++i) {
@@ -552,6 +748,15 @@ double Section::boundary_distance(const Eigen::Vector2d& p) const {
     best = std::min(best, (p - a - t * e).norm());
   }
   return best;
+}
+
+}  // namespace armmon::sim
+
+namespace armmon::sim {
+
+std::vector<Eigen::Vector2d> Section::hull_outline(int curve_segments) const {
+  if (kind_ == Kind::kPolygon && !convex_) return convex_hull(vertices_);
+  return outline(curve_segments);
 }
 
 }  // namespace armmon::sim

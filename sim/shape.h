@@ -1,5 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
-// Peg and hole cross-sections: a shape description, validated once, as a convex 2-D section.
+// Peg and hole cross-sections: a shape description, validated once, as a 2-D section (convex, or a simple
+// non-convex polygon).
 // SI units (m, rad). A section lives in its own 2-D frame: x, y in the plane perpendicular to the peg axis,
 // origin at the section's area centroid.
 #pragma once
@@ -30,8 +31,8 @@ struct RegularPolygon {
   int sides;
   double circumscribed_diameter;
 };
-/// A convex polygon, vertices counter-clockwise (m), at most kMaxPolygonVertices of them, in any position:
-/// the section is re-centred on its area centroid.
+/// A simple polygon (convex or not: an L, a cross, a star), vertices counter-clockwise (m), at most
+/// kMaxPolygonVertices of them, in any position: the section is re-centred on its area centroid.
 struct Polygon {
   std::vector<Eigen::Vector2d> vertices;
 };
@@ -47,8 +48,7 @@ using ShapeSpec = std::variant<Circle, Ellipse, Rectangle, RegularPolygon, Polyg
 /// Bound on polygon vertex counts (the inscribed-circle search is cubic in it).
 inline constexpr int kMaxPolygonVertices = 512;
 
-/// Thrown for bad input; what() names the parameter and the reason, e.g. "polygon: vertex 3 makes it
-/// non-convex". Vertex numbers are indices into Polygon::vertices (from 0). Its key is always bad-shape.
+/// Thrown for bad input; what() names the parameter and the reason, e.g. "polygon: edges 2 and 5 cross". Vertex numbers are indices into Polygon::vertices (from 0). Its key is always bad-shape.
 class ShapeError : public Error {
  public:
   explicit ShapeError(const std::string& message) : Error("bad-shape", message) {}
@@ -65,11 +65,11 @@ struct AreaMoments {
 /// A corner of a section's boundary: a point where its tangent turns through a finite angle.
 struct Corner {
   Eigen::Vector2d point;  ///< in the section's (centred) frame, m
-  double interior_angle;  ///< rad, in (0, pi)
+  double interior_angle;  ///< rad, in (0, 2 pi): above pi at a re-entrant (reflex) corner of a non-convex polygon
   int vertex;             ///< its index in Section::outline()
 };
 
-/// A validated convex cross-section, re-centred so its area centroid is the origin. Immutable; every
+/// A validated cross-section (convex, or a simple non-convex polygon), re-centred so its area centroid is the origin. Immutable; every
 /// instance is valid (there is no empty section), so it has no default constructor.
 ///
 /// A section is the shape of spec() grown outward by offset_distance(): make() gives offset 0, offset()
@@ -78,8 +78,9 @@ struct Corner {
 class Section {
  public:
   /// Validates spec; throws ShapeError for a non-positive or non-finite size, sides < 3, minor > major,
-  /// a D with height < width/2, or a polygon that has < 3 vertices or is non-convex, clockwise,
-  /// self-intersecting or degenerate (collinear or repeated vertices, zero area).
+  /// a D with height < width/2, or a polygon that has < 3 vertices or is clockwise, self-intersecting
+  /// ("polygon: edges 2 and 5 cross", edge i running from vertex i to i + 1; touching counts) or degenerate
+  /// (collinear or repeated vertices, zero area).
   static Section make(const ShapeSpec& spec);
 
   /// The description this section came from, as given: not re-centred and not offset.
@@ -98,6 +99,8 @@ class Section {
   bool is_circle() const { return kind_ == Kind::kCircle; }
   /// True for a D (DShape) and its offsets: straight sides and a circular arc.
   bool is_d() const { return kind_ == Kind::kD; }
+  /// False for a polygon with a re-entrant corner (interior angle above pi); true for everything else.
+  bool convex() const { return convex_; }
 
   /// The boundary, counter-clockwise, in this section's (centred) frame (m). Polygons: their exact
   /// vertices, curve_segments ignored. Smooth sections: curve_segments points on the true curve, the
@@ -112,7 +115,10 @@ class Section {
   /// ceil(curve_segments / 2) - 1 tangent edges between the side lines (which are tangent to the arc
   /// too); every edge touches the D. Polygons: their exact vertices.
   std::vector<Eigen::Vector2d> circumscribed_outline(int curve_segments = 64) const;
-  /// The boundary's corners, counter-clockwise: every vertex of a polygon; the two ends of a D's flat side
+  /// The convex hull of outline(curve_segments), counter-clockwise: outline() itself for convex sections; for a
+  /// non-convex polygon the hull's vertices, each one of the section's (convex) corners.
+  std::vector<Eigen::Vector2d> hull_outline(int curve_segments = 64) const;
+  /// The boundary's corners, counter-clockwise: every vertex of a polygon (re-entrant ones included); the two ends of a D's flat side
   /// (pi/2 each: the straight sides meet the arc tangentially, so only these two are corners); none for
   /// smooth sections.
   std::vector<Corner> corners() const;
@@ -122,16 +128,18 @@ class Section {
   double min_curvature_radius() const;
 
   /// The section grown outward by distance (m; negative shrinks). Polygons keep sharp (mitered) corners,
-  /// each edge line moved by distance; a circle's diameter grows by 2*distance; an ellipse becomes its
-  /// true parallel curve (still smooth); a D's arc radius grows by distance about the same centre, its flat
-  /// side and straight sides move out by distance and its corners stay mitered (still a D, width + 2d,
-  /// height + 2d). The result is re-centred (see centroid_offset()). Throws ShapeError when shrinking
-  /// removes an edge (for a D: its straight sides, which are height - width/2 long), empties the circle,
-  /// or reaches an ellipse's smallest radius of curvature minor^2/(2*major) (the parallel curve would
-  /// grow cusps).
+  /// each edge line moved by distance (at a re-entrant corner that is the exact grown outline's corner); a
+  /// circle's diameter grows by 2*distance; an ellipse becomes its true parallel curve (still smooth); a D's
+  /// arc radius grows by distance about the same centre, its flat side and straight sides move out by
+  /// distance and its corners stay mitered (still a D, width + 2d, height + 2d). The result is re-centred
+  /// (see centroid_offset()). Throws ShapeError when the offset removes an edge (for a D: its straight sides,
+  /// which are height - width/2 long), makes a polygon cross itself (a U grown until its slot closes),
+  /// empties the circle, or reaches an ellipse's smallest radius of curvature minor^2/(2*major) (the
+  /// parallel curve would grow cusps).
   Section offset(double distance) const;
 
-  /// Radius (m) of the largest circle inside the section (its centre need not be the centroid).
+  /// Radius (m) of the largest circle inside the section (its centre need not be the centroid). Non-convex
+  /// polygons: found among the points equidistant from three edge lines or re-entrant corners (see shape.cc).
   double inscribed_radius() const;
   /// Largest distance (m) from the centroid to the boundary: the smallest circle about the centroid
   /// holding the section (for asymmetric polygons it can exceed the smallest enclosing circle).
@@ -140,7 +148,8 @@ class Section {
   double area() const;
   /// Second moments of area about the centroid (m^4).
   AreaMoments area_moments() const;
-  /// Smallest caliper width (m): the narrowest slot the section passes through.
+  /// Smallest caliper width (m): the narrowest slot the section passes through (a non-convex polygon's is its
+  /// convex hull's).
   double min_width() const;
   /// Smallest rotation (rad) about the centroid mapping the section onto itself: 0 for a circle
   /// (continuous symmetry), pi for an ellipse or rectangle, pi/2 for a square, 2*pi/n for a regular
@@ -165,6 +174,7 @@ class Section {
   double semi_major_ = 0, semi_minor_ = 0;    // ellipse: spec's semi-axes (m); the curve is offset_ outside
   double straight_ = 0;                       // D: length of its straight sides (m), >= 0
   Eigen::Vector2d arc_centre_ = Eigen::Vector2d::Zero();  // D: the arc's centre in this (centred) frame (m)
+  bool convex_ = true;                        // polygon: no re-entrant corner
   std::vector<Eigen::Vector2d> vertices_;     // polygon: centred, counter-clockwise (m)
 };
 

@@ -147,7 +147,22 @@ TargetPoint corner_point(const Section& s, const std::vector<Corner>& corners) {
 
 TargetPoint target_point(const Section& section) {
   if (section.is_circle()) return round_point(section);
-  const std::vector<Corner> corners = section.corners();
+  std::vector<Corner> corners = section.corners();
+  if (!section.convex()) {
+    // Rule 6: only a corner of the convex hull can lead: it is the part of the tip that reaches past every other
+    // over the hole's matching corner. A re-entrant corner (interior angle above pi) never is one; a convex corner
+    // on a hull edge (a U's at the mouth of its slot) cannot lead either.
+    const std::vector<Eigen::Vector2d> hull = section.hull_outline();
+    const double tolerance = 1e-9 * section.circumradius();
+    std::vector<Corner> on_hull;
+    for (const Corner& c : corners)
+      for (const Eigen::Vector2d& h : hull)
+        if (c.interior_angle < kPi && (c.point - h).norm() <= tolerance) {
+          on_hull.push_back(c);
+          break;
+        }
+    corners = std::move(on_hull);
+  }
   if (!corners.empty()) return corner_point(section, corners);
   if (!std::holds_alternative<Ellipse>(section.spec()))
     throw TargetPointError("target point: no rule for this smooth section (only circles and ellipses are smooth)");

@@ -26,8 +26,12 @@
 //      left are images of one another under its symmetry and equally good (symmetric_tie).
 //   5. No usable target point: a polygon whose sharpest corner turns by less than kMinCornerTurn (interior
 //      angle above 179 deg) is round for every practical purpose (only polygons of more than 360 vertices
-//      can be); target_point() throws TargetPointError saying so and suggesting a circle. A non-convex or
-//      degenerate polygon never becomes a Section: Section::make throws ShapeError.
+//      can be); target_point() throws TargetPointError saying so and suggesting a circle. A self-intersecting
+//      or degenerate polygon never becomes a Section: Section::make throws ShapeError.
+//   6. A non-convex polygon (an L, a T, a cross, a star, a U): the candidates are the corners of its convex
+//      hull that are corners of the section (the hull's vertices); rules 3 to 5 choose among them. A re-entrant
+//      corner, or a convex corner on a hull edge (a U's at the mouth of its slot), cannot reach the hole's matching
+//      corner first.
 #pragma once
 
 #include <string>

@@ -31,8 +31,10 @@ namespace {
 const char* kCellHelp =
     "cell options:\n"
     "  --peg SHAPE          library name (round, square, rectangle, triangle, equilateral, pentagon, hexagon,\n"
-    "                       ellipse, d) or a shape in mm: '(circle 25)' '(ellipse 50 30)' '(rectangle 40 20)'\n"
-    "                       '(regular 6 50)' '(polygon (0 0) (50 0) (25 40))' '(d 40 50)'   [round]\n"
+    "                       ellipse, d; non-convex, with --contact exact: l-shape, t-shape, cross, star,\n"
+    "                       u-shape) or a shape in mm: '(circle 25)' '(ellipse 50 30)' '(rectangle 40 20)'\n"
+    "                       '(regular 6 50)' '(polygon (0 0) (50 0) (25 40))' '(d 40 50)' (a polygon:\n"
+    "                       counter-clockwise, convex or not, not crossing itself)            [round]\n"
     "  --clearance MM       radial clearance between peg and hole                [0.25]\n"
     "  --depth MM           hole depth                                           [25]\n"
     "  --contact NAME       the block's collision model: hull (Bullet's GJK on convex pieces) or exact\n"

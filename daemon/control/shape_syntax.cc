@@ -31,6 +31,13 @@ struct LibraryPeg {
 //   hexagon       50.0     43.3     a 120 deg corner
 //   ellipse       50.0     30.0     an end of the major axis (radius of curvature 9 mm)
 //   d             56.1     40.0     a 90 deg corner of the flat side (a half disc of diameter 40 on a 40 x 30 rectangle)
+// The non-convex pegs (their narrowest is their convex hull's; every arm at least 14 mm wide, so the 1.5 mm tip
+// chamfer and a gripper's jaws fit):
+//   l-shape       56.6     39.6     the 90 deg outer corner (40 x 40, arms 16 wide)
+//   t-shape       58.8     41.9     a 90 deg end of the bar (bar 50 x 16 on a stem 18 wide, 48 tall in all)
+//   cross         52.5     46.7     an arm's 90 deg corner (arms 16 wide, 50 from tip to tip)
+//   star          56.0     39.6     a 42.3 deg point (four points at 28 mm, the notches at 11 mm)
+//   u-shape       59.5     40.0     a 90 deg outer corner (44 x 40, arms and base 14 thick, a 16 mm slot)
 constexpr LibraryPeg kLibrary[] = {
     {"round", "(circle 25)"},
     {"square", "(rectangle 40 40)"},
@@ -41,6 +48,11 @@ constexpr LibraryPeg kLibrary[] = {
     {"hexagon", "(regular 6 50)"},
     {"ellipse", "(ellipse 50 30)"},
     {"d", "(d 40 50)"},
+    {"l-shape", "(polygon (0 0) (40 0) (40 16) (16 16) (16 40) (0 40))"},
+    {"t-shape", "(polygon (-9 0) (9 0) (9 32) (25 32) (25 48) (-25 48) (-25 32) (-9 32))"},
+    {"cross", "(polygon (8 -8) (25 -8) (25 8) (8 8) (8 25) (-8 25) (-8 8) (-25 8) (-25 -8) (-8 -8) (-8 -25) (8 -25))"},
+    {"star", "(polygon (28 0) (7.7782 7.7782) (0 28) (-7.7782 7.7782) (-28 0) (-7.7782 -7.7782) (0 -28) (7.7782 -7.7782))"},
+    {"u-shape", "(polygon (-22 0) (22 0) (22 40) (8 40) (8 14) (-8 14) (-8 40) (-22 40))"},
 };
 
 class Parser {

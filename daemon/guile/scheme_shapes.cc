@@ -100,17 +100,19 @@ SCM vector2(const Eigen::Vector2d& v) { return scm_vector(scm_list_2(scm_from_do
 ARMMON_DEFINE(scm_armmon_target_point, "target-point", kSandbox, 1, 0, 0, (SCM shape), "SHAPE",
               "the point of the peg's cross-section SHAPE that the oriented insertion leads with (the paper's "
               "target point), and why. SHAPE is a library name, 'round 'square 'rectangle 'triangle "
-              "'equilateral 'pentagon 'hexagon 'ellipse 'd (a symbol or a string), or a shape in mm, '(circle "
-              "D) '(ellipse A B) '(rectangle W H) '(regular N D) '(d W H) '(polygon (X Y) ...). The rules: a "
+              "'equilateral 'pentagon 'hexagon 'ellipse 'd 'l-shape 't-shape 'cross 'star 'u-shape (a symbol or a "
+              "string), or a shape in mm, '(circle D) '(ellipse A B) '(rectangle W H) '(regular N D) '(d W H) "
+              "'(polygon (X Y) ...) (counter-clockwise, convex or not). The rules: a "
               "circle needs no orientation (its +x point); otherwise the smallest radius of curvature, a corner "
               "counting as 0 (so a corner beats a curve, and an ellipse takes an end of its major axis); among "
-              "corners the smallest interior angle; ties to the point farthest from the centroid, then the "
+              "corners the smallest interior angle (for a non-convex polygon only the corners of its convex "
+              "hull); ties to the point farthest from the centroid, then the "
               "first counter-clockwise from +x. Returns an alist, in the section's centroid frame: point (#(x "
               "y) mm), direction (unit #(dx dy) from the centroid toward the point), interior-angle (deg; 180 "
               "at a smooth point), radius-of-curvature (mm; 0 at a corner), reason (a sentence), "
               "needs-orientation (#f for a circle), candidates (points that tied; 0 for a circle), "
               "symmetric-tie (the polar angle chose among equals), vertex (index in shape-info's outline, from "
-              "0; #f at a smooth point). A bad shape, a non-convex or degenerate polygon, or a shape with no "
+              "0; #f at a smooth point). A bad shape, a self-intersecting or degenerate polygon, or a shape with no "
               "usable target point raises `bad-shape` saying why.") {
   const sim::Section section = section_arg(shape);
   const sim::TargetPoint t = sim::target_point(section);

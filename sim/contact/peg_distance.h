@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 // A straight peg's exact signed distance: its outline extruded over z in [-length, 0] of its frame P (tip face at
 // z = 0, +z out of the tip), the tip's edge cut by a 45° chamfer (the outline shrunk by z + chamfer above
-// z = -chamfer). SI units (m). Pegs are convex sections (sim::Section), so the shrunk outline (an erosion) is the
-// mitered one the hull backend builds: the two backends share the peg's geometry exactly.
+// z = -chamfer). SI units (m). For a convex section the shrunk outline (an erosion) is the mitered one the hull
+// backend builds: the two backends share the peg's geometry exactly. A non-convex peg (exact backend only) keeps
+// the erosion: its chamfer is rounded (a cone about the corner) at each re-entrant corner.
 //
 // Exact inside the peg (the depth of a block's rim in it, with the normal); outside, exact beside its faces and a
 // lower bound near its corners and edges (where the nearest outline point is a vertex); 1-Lipschitz everywhere.

@@ -8,6 +8,10 @@
 // convex, so a face of the peg touches a face of the block first along these edges, and touches a rim of the
 // block where the block's own edge chains (HoleDistance::convex_edges) meet the peg's exact distance.
 //
+// A non-convex (polygonal) peg: its tip's rim is its outline eroded by the chamfer (an arc round each re-entrant
+// corner, as the exact distance has it), and only its convex corners carry vertical and slanted chains; a
+// re-entrant corner's edges are concave, met only by the block's convex edges (sampled on the block).
+//
 // What can fall between two samples: on a straight edge against a flat face, nothing (the distance to a plane is
 // linear along a line); on a curved rim of radius R against a face, the sagitta, at most spacing^2 / (8 R)
 // (12.5 µm for 1 mm on a 10 mm radius; far less against the concave wall of a round hole, where the gap grows

@@ -388,16 +388,15 @@ TEST_CASE("bad shape specs throw ShapeError naming the parameter", "[quick][shap
   expect_rejected(RegularPolygon{2, 0.02}, {"regular_polygon.sides", "at least 3"});
   expect_rejected(RegularPolygon{6, -0.02}, {"regular_polygon.circumscribed_diameter"});
   expect_rejected(Polygon{{{0, 0}, {0.01, 0}}}, {"polygon", "at least 3"});
-  expect_rejected(Polygon{{{0, 0}, {0.01, 0}, {0.01, 0.01}, {0.005, 0.002}, {0, 0.01}}}, {"polygon", "vertex 3", "non-convex"});
   expect_rejected(Polygon{{{0, 0}, {0, 0.01}, {0.01, 0.01}, {0.01, 0}}}, {"polygon", "clockwise"});
   expect_rejected(Polygon{{{0, 0}, {0.005, 0}, {0.01, 0}, {0, 0.01}}}, {"polygon", "vertex 1", "collinear"});
   expect_rejected(Polygon{{{0, 0}, {0.01, 0}, {0.01, 0}, {0, 0.01}}}, {"polygon", "vertex 2", "repeats"});
   expect_rejected(Polygon{{{0, 0}, {0.01, 0}, {0.02, 0}}}, {"polygon", "collinear"});  // zero area
   expect_rejected(Polygon{{{0, 0}, {0, 0}, {0, 0}}}, {"polygon", "zero area"});
   expect_rejected(Polygon{{{0, 0}, {NAN, 0}, {0, 0.01}}}, {"polygon", "vertex 1", "finite"});
-  // A pentagram turns left at every vertex but winds twice.
+  // A pentagram turns left at every vertex but winds twice: its edges cross.
   std::vector<Vec2> star;
   for (int k = 0; k < 5; ++k) star.emplace_back(0.01 * std::cos(4 * kPi * k / 5), 0.01 * std::sin(4 * kPi * k / 5));
-  expect_rejected(Polygon{star}, {"polygon", "self-intersecting"});
+  expect_rejected(Polygon{star}, {"polygon", "edges 0 and 2 cross"});
   CHECK_THROWS_AS(Section::make(Circle{0.01}).outline(2), ShapeError);
 }

@@ -199,7 +199,8 @@ TEST_CASE("target points of the peg library", "[quick][target]") {
 TEST_CASE("every library peg is about 40 to 60 mm across and no narrower than 25 mm", "[quick][target]") {
   const std::vector<std::string> names = peg_library_names();
   const std::vector<std::string> expected = {"round", "square", "rectangle", "triangle", "equilateral",
-                                             "pentagon", "hexagon", "ellipse", "d"};
+                                             "pentagon", "hexagon", "ellipse", "d", "l-shape",
+                                             "t-shape", "cross", "star", "u-shape"};
   CHECK(names == expected);
   for (const std::string& name : names) {
     const Section s = library(name);
@@ -394,8 +395,8 @@ TEST_CASE("errors: non-convex, degenerate, no usable target point", "[quick][tar
     return "no error";
   };
   // Never a Section, so never a target point: Section::make says what is wrong.
-  CHECK_THAT(message([] { return Section::make(parse_shape("(polygon (0 0) (40 0) (20 5) (40 40) (0 40))")); }),
-             Contains("vertex 2 makes it non-convex"));
+  CHECK_THAT(message([] { return Section::make(parse_shape("(polygon (0 0) (40 0) (0 40) (40 40))")); }),
+             Contains("polygon: edges 1 and 3 cross"));
   CHECK_THAT(message([] { return Section::make(Polygon{{{0, 0}, {0.01, 0}, {0.02, 0}}}); }), Contains("collinear"));
   CHECK_THAT(message([] { return Section::make(Polygon{{{0, 0}, {0, 0}, {0, 0}}}); }), Contains("zero area"));
   CHECK_THAT(message([] { return Section::make(Polygon{{{0, 0}, {0.01, 0}}}); }), Contains("at least 3 vertices"));
