@@ -3,12 +3,14 @@
 """Drawings of the oriented insertion's stages for docs/strategy.md, made from the simulation's ground truth.
 
     tools/strategy_figures.py [--armmon build/armmon] [--peg triangle] [--seed 2] [--timing paper]
-                              [--out docs/figures] [--data FILE]
+                              [--contact hull|exact] [--prefix strategy-stage] [--out docs/figures] [--data FILE]
 
 Runs scheme/examples/strategy-stages.scm (which prints the peg's true pose in the hole frame after each stage)
 and draws, for each stage, a top view (the hole's outline, the vision system's estimate of it, the peg's tip
 and the target point) and a side view cut through the hole's centre along the target point's direction (the
-block with its chamfer, the peg's silhouette), with gnuplot, as docs/figures/strategy-stage-NAME.png.
+block with its chamfer, the peg's silhouette), with gnuplot, as docs/figures/PREFIX-NAME.png (a non-convex peg
+needs --contact exact: docs/nonconvex.md's drawings are --peg l-shape --seed 3 --contact exact --prefix
+strategy-nonconvex-stage).
 --data reads a saved output of the script instead of running it.
 """
 import argparse
@@ -78,27 +80,31 @@ def hull(points):
 
 
 def line_through_outline(outline, d):
-    """The interval of t for which t*d lies inside the convex outline (the hole's section along d)."""
-    lo, hi = -math.inf, math.inf
+    """The interval of t for which t*d lies inside the outline (the hole's section along d), convex or not: the
+    crossings of the line with the edges, paired in order; of a non-convex outline's pieces, the one holding the
+    centre (t = 0), else the first."""
+    ts = []
     n = len(outline)
     for i in range(n):
         (ax, ay), (bx, by) = outline[i], outline[(i + 1) % n]
         ex, ey = bx - ax, by - ay
-        # inside: cross(e, t d - a) >= 0, linear in t
-        c0 = -(ex * ay - ey * ax)
-        c1 = ex * d[1] - ey * d[0]
-        if abs(c1) < 1e-12:
+        den = d[0] * ey - d[1] * ex
+        if abs(den) < 1e-12:
             continue
-        t = -c0 / c1
-        if c1 > 0:
-            lo = max(lo, t)
-        else:
-            hi = min(hi, t)
-    return lo, hi
+        # t d = a + u e: solve for t and u (u in [0, 1) so a vertex counts once)
+        t = (ax * ey - ay * ex) / den
+        u = (ax * d[1] - ay * d[0]) / den
+        if 0 <= u < 1:
+            ts.append(t)
+    ts.sort()
+    pieces = [(ts[k], ts[k + 1]) for k in range(0, len(ts) - 1, 2)]
+    if not pieces:
+        return 0.0, 0.0
+    return next((p for p in pieces if p[0] <= 0 <= p[1]), pieces[0])
 
 
 def grown(outline, c):
-    """The hole's outline: the peg's convex section with every edge moved out by the clearance c."""
+    """The hole's outline: the peg's section with every edge moved out by the clearance c (mitered, as Section)."""
     n, out = len(outline), []
     for i in range(n):
         (px, py), (x, y), (nx, ny) = outline[i - 1], outline[i], outline[(i + 1) % n]
@@ -199,14 +205,17 @@ def main():
     p.add_argument("--seed", default="2")
     p.add_argument("--timing", default="paper")
     p.add_argument("--out", default=os.path.join(ROOT, "docs", "figures"))
+    p.add_argument("--contact", help="the block's collision model (default: the cell's)")
+    p.add_argument("--prefix", default="strategy-stage")
     p.add_argument("--data")
     args = p.parse_args()
     if args.data:
         with open(args.data) as f:
             text = f.read()
     else:
-        cmd = [args.armmon, "run", "--peg", args.peg, "--seed", args.seed, "--timing", args.timing,
-               os.path.join(ROOT, "scheme", "examples", "strategy-stages.scm"), args.peg]
+        cmd = [args.armmon, "run", "--peg", args.peg, "--seed", args.seed, "--timing", args.timing]
+        cmd += ["--contact", args.contact] if args.contact else []
+        cmd += [os.path.join(ROOT, "scheme", "examples", "strategy-stages.scm"), args.peg]
         proc = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         # Exit 1: a stage failed (the script says which on stderr); the stages up to it are still drawn.
         if proc.returncode not in (0, 1) or "stage " not in proc.stdout:
@@ -218,7 +227,7 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         previous = None
         for stage in data["stages"]:
-            png = os.path.join(args.out, f"strategy-stage-{stage['name']}.png")
+            png = os.path.join(args.out, f"{args.prefix}-{stage['name']}.png")
             print(draw(data, stage, previous, png, tmp), "->", png)
             previous = stage
     return 0

@@ -193,3 +193,28 @@ set_tests_properties(cli/bench-realtime-smoke PROPERTIES LABELS sim PASS_REGULAR
 add_test(NAME insert/square-modern COMMAND ${ARMMON} insert --peg square --trials 2 --jobs 2 --seed 7 --timing modern)
 set_tests_properties(insert/square-modern PROPERTIES LABELS sim PASS_REGULAR_EXPRESSION "square: inserted 2/2 \\(modern 2/2\\)"
                      ENVIRONMENT "GUILE_AUTO_COMPILE=0" TIMEOUT 600)
+# Issue #15: one short trial of each non-convex peg (the library's five and two given only by their outline) under
+# both timings, on the exact contact engine (the hull backend refuses them). The strategy is not yet at the goal on
+# them (docs/nonconvex.md has the campaigns), so what must hold is that it runs through both timings and never
+# judges itself inserted when it is not: a false success fails the test.
+foreach(peg l-shape t-shape cross star u-shape)
+  add_test(NAME insert/${peg}-both COMMAND ${ARMMON} insert --peg ${peg} --contact exact --trials 1 --seed 1 --timing both)
+  set_tests_properties(insert/${peg}-both PROPERTIES LABELS sim
+                       PASS_REGULAR_EXPRESSION "${peg}: inserted [01]/1 .*self-judged inserted [0-2]/2 runs, false successes 0"
+                       ENVIRONMENT "GUILE_AUTO_COMPILE=0" TIMEOUT 600)
+endforeach()
+set(ARMMON_OUTLINE_chevron "(polygon (0 0) (50 20) (0 40) (14 20))")
+set(ARMMON_OUTLINE_staircase "(polygon (0 0) (42 0) (42 14) (28 14) (28 28) (14 28) (14 42) (0 42))")
+foreach(name chevron staircase)
+  add_test(NAME insert/${name}-both COMMAND ${ARMMON} insert --peg "${ARMMON_OUTLINE_${name}}" --contact exact --trials 1
+           --seed 1 --timing both)
+  set_tests_properties(insert/${name}-both PROPERTIES LABELS sim
+                       PASS_REGULAR_EXPRESSION "inserted [01]/1 .*self-judged inserted [0-2]/2 runs, false successes 0"
+                       ENVIRONMENT "GUILE_AUTO_COMPILE=0" TIMEOUT 600)
+endforeach()
+# The worked example on the L (scheme/examples/nonconvex-insert.scm): its derivation printed, one trial inserted.
+add_test(NAME insert/nonconvex-example COMMAND ${ARMMON} run --contact exact --peg l-shape --seed 3
+         ${CMAKE_SOURCE_DIR}/scheme/examples/nonconvex-insert.scm)
+set_tests_properties(insert/nonconvex-example PROPERTIES LABELS sim
+                     PASS_REGULAR_EXPRESSION "1 re-entrant, 5 on the convex hull.*outcome=inserted self_judged=inserted"
+                     ENVIRONMENT "GUILE_AUTO_COMPILE=0" TIMEOUT 600)
