@@ -31,12 +31,12 @@ struct LibraryPeg {
 //   hexagon       50.0     43.3     a 120 deg corner
 //   ellipse       50.0     30.0     an end of the major axis (radius of curvature 9 mm)
 //   d             56.1     40.0     a 90 deg corner of the flat side (a half disc of diameter 40 on a 40 x 30 rectangle)
-// The non-convex pegs (their narrowest is their convex hull's; every arm at least 14 mm wide, so the 1.5 mm tip
-// chamfer and a gripper's jaws fit):
+// The non-convex pegs (docs/nonconvex.md; their narrowest is their convex hull's; every arm at least 14 mm wide and
+// the star's notches 11 mm out, so the 1.5 mm tip chamfer and the gripper's jaws fit):
 //   l-shape       56.6     39.6     the 90 deg outer corner (40 x 40, arms 16 wide)
-//   t-shape       58.8     41.9     a 90 deg end of the bar (bar 50 x 16 on a stem 18 wide, 48 tall in all)
+//   t-shape       58.8     48.0     a 90 deg foot of the stem (bar 50 x 16 on a stem 18 wide, 48 tall in all)
 //   cross         52.5     46.7     an arm's 90 deg corner (arms 16 wide, 50 from tip to tip)
-//   star          56.0     39.6     a 42.3 deg point (four points at 28 mm, the notches at 11 mm)
+//   star          56.0     39.6     a 42.1 deg point (four points at 28 mm, the notches at 11 mm)
 //   u-shape       59.5     40.0     a 90 deg outer corner (44 x 40, arms and base 14 thick, a 16 mm slot)
 constexpr LibraryPeg kLibrary[] = {
     {"round", "(circle 25)"},
