@@ -84,7 +84,7 @@
 (define* (strategy-plan shape #:key (clearance #f) (vision-error '(6.35 5)))
   "(strategy-plan SHAPE [#:clearance MM] [#:vision-error (MM DEG)]): every parameter of the oriented insertion of
 SHAPE, derived from its section, the clearance (default: the cell's), the vision error and the cell's loop
-period. Raises `bad-shape` for a non-convex or degenerate shape or one with no usable target point, and
+period. Raises `bad-shape` for a self-intersecting or degenerate shape or one with no usable target point, and
 `bad-clearance` when the clearance is below what the contact margins allow."
   (let* ((tp (target-point shape))              ; raises bad-shape with the reason
          (info (shape-info shape))

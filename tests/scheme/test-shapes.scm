@@ -87,8 +87,12 @@
   (check-close "polygon: inscribed radius" 10 (assq-ref i 'inscribed-radius) 1e-6))
 
 ;; Bad shapes: key bad-shape and a message that says what is wrong.
-(check-error "non-convex" 'bad-shape
-             (lambda () (target-point '(polygon (0 0) (40 0) (20 5) (40 40) (0 40)))) "target-point" "non-convex")
+(check-error "self-intersecting" 'bad-shape
+             (lambda () (target-point '(polygon (0 0) (40 0) (0 40) (40 40)))) "target-point" "edges 1 and 3 cross")
+;; A non-convex polygon is a shape; its target point is a corner of its convex hull, never the re-entrant one.
+(let ((t (target-point '(polygon (0 0) (40 0) (20 5) (40 40) (0 40)))))
+  (check-true "non-convex: the target point is not the re-entrant vertex 2" (not (eqv? (assq-ref t 'vertex) 2)))
+  (check-true "non-convex: its interior angle is under 180 deg" (< (assq-ref t 'interior-angle) 180)))
 (check-error "collinear" 'bad-shape (lambda () (target-point '(polygon (0 0) (10 0) (20 0)))) "collinear")
 (check-error "clockwise" 'bad-shape (lambda () (shape-info '(polygon (0 0) (0 10) (10 0)))) "shape-info" "clockwise")
 (check-error "unknown name" 'bad-shape (lambda () (target-point 'banana)) "unknown peg 'banana'")

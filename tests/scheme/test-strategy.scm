@@ -110,8 +110,8 @@
              (map (lambda (r) (assq-ref r 'stage)) (list a o1 o2 i)))
 
 ;; Errors: each a clear message, and nothing moves.
-(check-error "non-convex polygon" 'bad-shape
-             (lambda () (strategy-plan '(polygon (0 0) (40 0) (20 5) (40 40) (0 40)))) "non-convex")
+(check-error "self-intersecting polygon" 'bad-shape
+             (lambda () (strategy-plan '(polygon (0 0) (40 0) (0 40) (40 40)))) "edges 1 and 3 cross")
 (check-error "degenerate polygon" 'bad-shape (lambda () (strategy-plan '(polygon (0 0) (10 0) (20 0)))) "collinear")
 (check-error "no usable target point" 'bad-shape (lambda () (strategy-plan '(regular 400 50))) "no usable target point")
 (check-error "clearance too small for the contact margins" 'bad-clearance
