@@ -55,8 +55,13 @@ set_tests_properties(insert/stage-drawings PROPERTIES LABELS sim TIMEOUT 300
 # Usage errors: exit 2 and a message that says what is wrong.
 add_test(NAME insert/no-peg COMMAND ${CMAKE_COMMAND} -DARMMON=${ARMMON} -DEXPECT_STATUS=2
          "-DEXPECT_STDERR=which peg" "-DARGS=insert" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect.cmake)
+# A non-convex peg on the default (hull) backend: refused in one line (issue #15: the exact engine takes it).
 add_test(NAME insert/non-convex COMMAND ${CMAKE_COMMAND} -DARMMON=${ARMMON} -DEXPECT_STATUS=2
-         "-DEXPECT_STDERR=non-convex" "-DARGS=insert;--peg;(polygon (0 0) (40 0) (20 5) (40 40) (0 40))"
+         "-DEXPECT_STDERR=a non-convex peg needs --contact exact"
+         "-DARGS=insert;--peg;(polygon (0 0) (40 0) (20 5) (40 40) (0 40))" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect.cmake)
+add_test(NAME insert/self-intersecting COMMAND ${CMAKE_COMMAND} -DARMMON=${ARMMON} -DEXPECT_STATUS=2
+         "-DEXPECT_STDERR=polygon: edges 1 and 3 cross"
+         "-DARGS=insert;--contact;exact;--peg;(polygon (0 0) (40 0) (0 40) (40 40))"
          -P ${CMAKE_CURRENT_SOURCE_DIR}/expect.cmake)
 add_test(NAME insert/no-target-point COMMAND ${CMAKE_COMMAND} -DARMMON=${ARMMON} -DEXPECT_STATUS=2
          "-DEXPECT_STDERR=no usable target point" "-DARGS=insert;--peg;(regular 400 50)"
@@ -73,7 +78,7 @@ add_test(NAME insert/bad-assumed-error COMMAND ${CMAKE_COMMAND} -DARMMON=${ARMMO
 add_test(NAME insert/bad-perturb COMMAND ${CMAKE_COMMAND} -DARMMON=${ARMMON} -DEXPECT_STATUS=2
          "-DEXPECT_STDERR=--perturb: expected none, nominal or wide" "-DARGS=insert;--peg;square;--perturb;some"
          -P ${CMAKE_CURRENT_SOURCE_DIR}/expect.cmake)
-set_tests_properties(insert/no-peg insert/non-convex insert/no-target-point insert/clearance-too-small insert/bad-jobs
+set_tests_properties(insert/no-peg insert/non-convex insert/self-intersecting insert/no-target-point insert/clearance-too-small insert/bad-jobs
                      insert/bad-assumed-error insert/bad-perturb PROPERTIES LABELS quick)
 
 # The world's vision error apart from the strategy's assumption (issue #13.6): both in the header, the world's
