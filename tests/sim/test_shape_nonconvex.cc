@@ -133,8 +133,7 @@ TEST_CASE("non-convex library pegs: L, T, cross, star and U", "[quick][shape]") 
     const Section s = library("u-shape");
     // Base 14 thick, arms 14 wide: as the L's corner with w = 14.
     CHECK(s.inscribed_radius() == Approx(0.014 * (2 - std::sqrt(2.0))).epsilon(1e-9));
-    // The slot (16 mm) is outside: the point between its walls, 20 mm up, is 2 mm out of the U... no, 8 mm
-    // from either wall and 6 mm above the base: outside, 6 mm from the base's top.
+    // The slot (16 mm wide) is outside: its middle 20 mm up is 8 mm from either wall and 6 mm above the base's top.
     const Vec2 slot = Vec2(0, 0.020) - s.centroid_offset();
     CHECK(s.boundary_distance(slot) == Approx(0.006).epsilon(1e-12));
     CHECK_FALSE(s.contains(slot));
