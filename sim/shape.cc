@@ -264,7 +264,7 @@ double nonconvex_inscribed_radius(const std::vector<Vec2>& v) {
   for (int i = 0; i < n; ++i) {
     const Vec2 &a = v[i], &b = v[(i + 1) % n];
     const Vec2 t = (b - a).normalized();
-    features.push_back({false, a, Vec2(-t.y(), t.x()), });
+    features.push_back({false, a, Vec2(-t.y(), t.x())});
     if (cross(a - v[(i + n - 1) % n], b - a) < 0) features.push_back({true, a, Vec2::Zero()});
   }
   auto depth = [&](const Vec2& p) {
