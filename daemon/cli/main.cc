@@ -33,8 +33,10 @@ namespace {
 const char* kCellHelp =
     "cell options:\n"
     "  --peg SHAPE          library name (round, square, rectangle, triangle, equilateral, pentagon, hexagon,\n"
-    "                       ellipse, d) or a shape in mm: '(circle 25)' '(ellipse 50 30)' '(rectangle 40 20)'\n"
-    "                       '(regular 6 50)' '(polygon (0 0) (50 0) (25 40))' '(d 40 50)'   [round]\n"
+    "                       ellipse, d; non-convex, with --contact exact: l-shape, t-shape, cross, star,\n"
+    "                       u-shape) or a shape in mm: '(circle 25)' '(ellipse 50 30)' '(rectangle 40 20)'\n"
+    "                       '(regular 6 50)' '(polygon (0 0) (50 0) (25 40))' '(d 40 50)' (a polygon:\n"
+    "                       counter-clockwise, convex or not, not crossing itself)            [round]\n"
     "  --peg-file FILE      the peg's section from a drawing: an SVG path or a DXF polyline, flattened\n"
     "                       within 0.01 mm (docs/drawing.md); instead of --peg\n"
     "  --clearance MM       radial clearance between peg and hole                [0.25]\n"

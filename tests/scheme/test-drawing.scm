@@ -33,8 +33,8 @@
 (check-error "no closed polyline" 'bad-shape (lambda () (peg-from-file (drawing "open-polyline.dxf")))
              "open-polyline.dxf: no closed polyline")
 (check-error "crosses itself" 'bad-shape (lambda () (peg-from-file (drawing "bow-tie.dxf"))) "crosses itself")
-;; NONCONVEX: the L is refused until the nonconvex branch merges; then it is accepted (flip this check).
-(check-error "non-convex" 'bad-shape (lambda () (peg-from-file (drawing "l-shape.dxf"))) "l-shape.dxf" "non-convex")
+;; A non-convex L is a peg like any other: 40 x 15 + 15 x 35 mm^2.
+(check-close "l-shape.dxf: the L's area" 1125 (assq-ref (shape-info (peg-from-file (drawing "l-shape.dxf"))) 'area) 1e-6)
 (check-error "not a drawing" 'bad-shape (lambda () (peg-from-file "part.step")) "not a drawing")
 (check-error "tolerance" 'wrong-type-arg (lambda () (peg-from-file hex-svg -1)) "tolerance")
 

@@ -100,9 +100,9 @@ TEST_CASE("bad DXF drawings: one line naming the file and the place", "[quick][d
              Contains("open-polyline.dxf: no closed polyline (or lines and arcs that close) in the drawing (1 open one)"));
   CHECK_THAT(message(file("bow-tie.dxf")), Contains("bow-tie.dxf: LWPOLYLINE (handle") && Contains("the outline crosses itself"));
   CHECK_THAT(message(file("two-outlines.dxf")), Contains("two-outlines.dxf: 2 closed outlines (LWPOLYLINE"));
-  // NONCONVEX: an L is simple but not convex; Section::make refuses it until the nonconvex branch merges (then
-  // this drawing is accepted: flip this check to CHECK_NOTHROW and compare its area, 40 x 15 + 15 x 35 mm^2).
-  CHECK_THAT(message(file("l-shape.dxf")), Contains("l-shape.dxf: LWPOLYLINE") && Contains("non-convex"));
+  // An L is simple but not convex: a section like any other (40 x 15 + 15 x 35 mm^2).
+  CHECK(section("l-shape.dxf").area() == Approx(40e-3 * 15e-3 + 15e-3 * 35e-3).epsilon(1e-9));
+  CHECK_FALSE(section("l-shape.dxf").convex());
   CHECK_THAT(message(file("no-such-part.dxf")), Contains("no-such-part.dxf: cannot open it"));
 
   const std::string header_units = "0\nSECTION\n2\nHEADER\n9\n$INSUNITS\n70\n99\n0\nENDSEC\n0\nEOF\n";

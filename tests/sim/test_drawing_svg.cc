@@ -157,10 +157,10 @@ TEST_CASE("bad SVG drawings: one line naming the file and the place", "[quick][d
     twelve += " A 20 20 0 0 1 " + std::to_string(20 * std::cos(k * kPi / 6)) + " " + std::to_string(20 * std::sin(k * kPi / 6));
   CHECK_THAT(message(svg("<path d=\"" + twelve + " Z\"/>"), 1e-15),
              StartsWith("part.svg: path 1, line 3: over 1000000 points at this tolerance"));
-  // NONCONVEX: an L is a simple outline but Section::make takes convex ones only today; when the nonconvex
-  // branch merges, this drawing is accepted (flip this check to CHECK_NOTHROW).
-  CHECK_THAT(message(svg(R"~(<path id="L" d="M 0 0 H 40 V -15 H 15 V -50 H 0 Z"/>)~")),
-             StartsWith("part.svg: path 1 (id \"L\"), subpath 1, line 3: polygon: vertex") && Contains("non-convex"));
+  // An L is a simple outline, not convex: a section like any other (40 x 15 + 15 x 35 mm^2).
+  const Section l = section(svg(R"~(<path id="L" d="M 0 0 H 40 V -15 H 15 V -50 H 0 Z"/>)~"));
+  CHECK(l.area() == Approx(40e-3 * 15e-3 + 15e-3 * 35e-3).epsilon(1e-9));
+  CHECK_FALSE(l.convex());
 }
 
 TEST_CASE("a drawn section too small for the cell, a file that is not there", "[quick][drawing]") {
