@@ -162,7 +162,10 @@ def main(armmon):
         seen = []
         def pressed_with_points(f):
             seen.append((round(f["t"], 3), len(f.get("points", [])), round(f["wrench"][2], 1), f.get("stage")))
-            return len(f.get("points", [])) >= 3 and abs(f["wrench"][2]) > 5
+            # A flat tip meets the bottom at one point or several: the arm holds it tilted by a few hundredths of a
+            # degree (0.05 measured), which lifts the far rim 0.02 mm, and at the true friction of 0.3 the walls keep
+            # it from levelling. So the check is that a frame carries every contact point there is, up to 16.
+            return len(f.get("points", [])) >= 1 and abs(f["wrench"][2]) > 5
         touching, types = messages_until(ws, pressed_with_points)
         check("with --scoring yes frames carry the contact points", touching is not None,
               "last frames (t, points, fz, stage): %s" % seen[-8:])
@@ -170,7 +173,7 @@ def main(armmon):
             pts = touching["points"]
             tip_z = touching["X_WT_peg"][11]
             check("at most 16 points of 6 numbers each (%d)" % len(pts),
-                  len(pts) <= 16 and all(len(p) == 6 for p in pts) and touching["contacts"] >= len(pts))
+                  len(pts) == min(touching["contacts"], 16) and all(len(p) == 6 for p in pts))
             check("each normal is a unit vector", all(abs(math.sqrt(sum(c * c for c in p[3:])) - 1) < 1e-3 for p in pts))
             check("the bottom's normals push the peg up", any(p[5] > 0.9 for p in pts), [p[3:] for p in pts])
             check("the points are at the peg's tip (%s mm)" % [round(p[2] - tip_z, 2) for p in pts],
