@@ -54,7 +54,9 @@ def campaign_name(shape, clearance):
 def run_campaign(args, shape, clearance):
     out = os.path.join(args.out, campaign_name(shape, clearance) + ".json")
     cmd = [args.armmon, "insert", "--peg", shape, "--trials", str(args.trials), "--jobs", str(args.jobs),
-           "--seed", str(args.seed), "--json", out, "--results", out + "l"]
+           "--seed", str(args.seed), "--json", out, "--results", out + "l",
+           # The world results.md describes (insert's defaults are the uniform error and the unperturbed cell).
+           "--vision-model", "gaussian", "--perturb", "nominal"]
     if clearance != "default":
         cmd += ["--clearance", clearance]
     print("$", " ".join(cmd), flush=True)
@@ -289,9 +291,14 @@ def report(args):
             got = failure_trace(args, data, clearance, rerun=not args.check)
             if got:
                 trial, stage, timing, png = got
-                lines.append(f"  - re-run of trial {trial}: `armmon insert --peg {data['peg']} --trials {data['trials']} "
-                             f"--seed {data['seed']} --only {trial} --timing {timing}"
-                             + (f" --clearance {clearance}" if clearance != "default" else "") + "`")
+                if "path" in data:  # the campaign's own settings, as armmon spells them from the file
+                    again = rerun_command(args.armmon, data["path"]).replace("--timing both", f"--timing {timing}")
+                    again += f" --only {trial}"
+                else:
+                    again = (f"armmon insert --peg {data['peg']} --trials {data['trials']} --seed {data['seed']} "
+                             f"--only {trial} --timing {timing}"
+                             + (f" --clearance {clearance}" if clearance != "default" else ""))
+                lines.append(f"  - re-run of trial {trial}: `{again}`")
                 if png:
                     lines.append(f"\n  ![trace](figures/{os.path.basename(png)})\n")
         lines.append("")
