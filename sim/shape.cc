@@ -10,6 +10,7 @@
 #include <Eigen/LU>
 #include "sim/geometry_support.h"
 #include "sim/polygon_clip.h"
+#include "sim/polygon_crossing.h"
 
 namespace armmon::sim {
 namespace {
@@ -40,21 +41,6 @@ double polygon_size(const std::vector<Vec2>& v) {
   return (hi - lo).norm();
 }
 
-// True when the closed segments a-b and c-d share a point (touching counts: a simple outline may not touch itself).
-bool segments_meet(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& d, double tolerance) {
-  const Vec2 e = b - a, f = d - c;
-  const double denominator = cross(e, f);
-  auto point_on = [&](const Vec2& p, const Vec2& s0, const Vec2& s1) {
-    const Vec2 g = s1 - s0;
-    const double t = std::clamp((p - s0).dot(g) / g.squaredNorm(), 0.0, 1.0);
-    return (p - s0 - t * g).norm() <= tolerance;
-  };
-  if (point_on(a, c, d) || point_on(b, c, d) || point_on(c, a, b) || point_on(d, a, b)) return true;
-  if (denominator == 0) return false;  // parallel and apart
-  const double t = cross(c - a, f) / denominator, u = cross(c - a, e) / denominator;
-  return t > 0 && t < 1 && u > 0 && u < 1;
-}
-
 // Throws unless v is a simple (not self-intersecting), counter-clockwise polygon, convex or not, with no repeated
 // or collinear vertices. `who` prefixes the message.
 void check_polygon(const std::vector<Vec2>& v, const std::string& who) {
@@ -77,13 +63,8 @@ void check_polygon(const std::vector<Vec2>& v, const std::string& who) {
       fail(who + ": vertex " + std::to_string(i) + " is collinear with its neighbours (a straight or folded corner)");
   }
   // Edge i runs from vertex i to vertex i + 1. Neighbours share a vertex and, with no folded corner, nothing else.
-  const double touch = kRepeatTol * size;
-  for (int i = 0; i < n; ++i)
-    for (int j = i + 2; j < n; ++j) {
-      if (i == 0 && j == n - 1) continue;
-      if (segments_meet(v[i], v[(i + 1) % n], v[j], v[(j + 1) % n], touch))
-        fail(who + ": edges " + std::to_string(i) + " and " + std::to_string(j) + " cross");
-    }
+  if (const auto crossing = first_crossing(v, kRepeatTol * size))
+    fail(who + ": edges " + std::to_string(crossing->first) + " and " + std::to_string(crossing->second) + " cross");
   double area = 0;
   for (int i = 0; i < n; ++i) area += cross(v[i], v[(i + 1) % n]) / 2;
   if (area < 0) fail(who + ": vertices run clockwise; give them counter-clockwise");

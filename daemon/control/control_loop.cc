@@ -166,12 +166,6 @@ void ControlLoop::step_once() {
   if (cycled) behind_ = false;
   world.cell.step();
   if (cycled && world.trace) world.trace->record(world.cell, world.controller);
-  if (motion_promise_ && !world.controller.busy()) {
-    if (world.trace) world.trace->end_command(world.controller.last_completion());
-    motion_promise_->set_value(world.controller.last_completion());
-    motion_promise_.reset();
-    running_id_ = 0;
-  }
   std::chrono::steady_clock::time_point due{};
   if (pace_ == Pace::realtime) {
     // The next step's absolute deadline; a late wake-up does not move the ones after it.
@@ -197,6 +191,14 @@ void ControlLoop::step_once() {
   }
   if (StepObserver* observer = observer_.load(std::memory_order_acquire)) {
     observer->after_step(world, pace_ == Pace::realtime ? &due : nullptr);
+  }
+  // The completion only after the observers have seen the step that ended it: a client told "done" that asks for
+  // (status) at once must not read the motion as still running (real time sleeps between the two).
+  if (motion_promise_ && !world.controller.busy()) {
+    if (world.trace) world.trace->end_command(world.controller.last_completion());
+    motion_promise_->set_value(world.controller.last_completion());
+    motion_promise_.reset();
+    running_id_ = 0;
   }
 }
 

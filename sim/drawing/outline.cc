@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "sim/drawing/outline.h"
 
+#include "sim/polygon_crossing.h"
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -28,23 +30,6 @@ Point meeting(const Point& a, const Point& b, const Point& c, const Point& d) {
   const double den = cross(r, s);
   if (std::abs(den) > 0) return a + r * (cross(c - a, s) / den);
   return c;
-}
-
-// True when segments a-b and c-d share a point (within eps: the outline's rounding).
-bool segments_meet(const Point& a, const Point& b, const Point& c, const Point& d, double eps) {
-  auto side = [](const Point& p, const Point& q, const Point& x) { return cross(q - p, x - p); };
-  auto near_segment = [eps](const Point& p, const Point& q, const Point& x) {
-    const Point e = q - p;
-    const double len2 = e.squaredNorm();
-    const double t = len2 > 0 ? std::clamp((x - p).dot(e) / len2, 0.0, 1.0) : 0.0;
-    return (p + t * e - x).norm() <= eps;
-  };
-  const double d1 = side(a, b, c), d2 = side(a, b, d), d3 = side(c, d, a), d4 = side(c, d, b);
-  const double la = (b - a).norm(), lc = (d - c).norm();
-  if (((d1 > eps * la && d2 < -eps * la) || (d1 < -eps * la && d2 > eps * la)) &&
-      ((d3 > eps * lc && d4 < -eps * lc) || (d3 < -eps * lc && d4 > eps * lc)))
-    return true;  // a proper crossing
-  return near_segment(a, b, c) || near_segment(a, b, d) || near_segment(c, d, a) || near_segment(c, d, b);
 }
 
 }  // namespace
@@ -89,15 +74,11 @@ sim::Polygon outline_polygon(const Outline& outline, const std::string& where, d
          " vertices, more than a section takes (" + std::to_string(kMaxPolygonVertices) +
          "); draw it with fewer or flatter curves, or give a coarser tolerance");
   // Edges that meet anywhere but at the vertex two neighbours share: a self-intersecting outline.
-  const double eps = kRelativeTol * size;
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t j = i + 2; j < n; ++j) {
-      if (i == 0 && j == n - 1) continue;  // neighbours across the closing vertex
-      const Point &a = kept[i], &b = kept[(i + 1) % n], &c = kept[j], &d = kept[(j + 1) % n];
-      if (segments_meet(a, b, c, d, eps))
-        fail("the outline crosses itself: edges " + std::to_string(i) + " and " + std::to_string(j) + " meet near " +
-             at(meeting(a, b, c, d)) + " (a section is one simple outline)");
-    }
+  if (const auto crossing = first_crossing(kept, kRelativeTol * size)) {
+    const auto [i, j] = *crossing;
+    const Point &a = kept[i], &b = kept[(i + 1) % n], &c = kept[j], &d = kept[(j + 1) % n];
+    fail("the outline crosses itself: edges " + std::to_string(i) + " and " + std::to_string(j) + " meet near " +
+         at(meeting(a, b, c, d)) + " (a section is one simple outline)");
   }
   double twice_area = 0;
   for (std::size_t i = 0; i < n; ++i) twice_area += cross(kept[i], kept[(i + 1) % n]);

@@ -3,6 +3,7 @@
 // the two paces.
 #include <catch2/catch.hpp>
 
+#include <atomic>
 #include <chrono>
 #include <future>
 #include <thread>
@@ -160,4 +161,31 @@ TEST_CASE("control loop: a reserved motion id is stopped by an abort before its 
   robot.join();
   CHECK(reserved.outcome == Outcome::abort);
   CHECK(next.outcome == Outcome::reached);
+}
+
+namespace {
+
+// Records whether the last step an observer saw had a motion running.
+struct BusyObserver final : StepObserver {
+  std::atomic<bool> busy{false};
+  void after_step(const World& world, const std::chrono::steady_clock::time_point*) noexcept override {
+    busy.store(world.controller.busy(), std::memory_order_release);
+  }
+};
+
+}  // namespace
+
+TEST_CASE("control loop: a motion's completion follows the observers' view of the step that ended it",
+          "[quick][control_loop]") {
+  // The telemetry (status's in-motion) is an observer: a client told "done" must not read the motion as running.
+  // Real time sleeps between a step and its observers, so a completion sent before them is seen first.
+  ControlLoop loop(free_space_settings(Pace::realtime));
+  BusyObserver observer;
+  loop.set_step_observer(&observer);
+  for (int i = 0; i < 20; ++i) {
+    const Completion done = loop.start_motion([](World&) { return std::make_unique<Dwell>(0.005); }).get();
+    REQUIRE(done.outcome == Outcome::reached);
+    CHECK_FALSE(observer.busy.load(std::memory_order_acquire));
+  }
+  loop.set_step_observer(nullptr);
 }
