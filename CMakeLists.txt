@@ -27,6 +27,8 @@ find_package(Boost 1.74 REQUIRED)
 find_package(Threads REQUIRED)
 
 set(ARMMON_SCHEME_DIR "${CMAKE_SOURCE_DIR}/scheme")
+# The modules compiled to Guile bytecode at build time (daemon/CMakeLists.txt, tools/compile-scheme.scm).
+set(ARMMON_SCHEME_COMPILED_DIR "${CMAKE_BINARY_DIR}/scheme-compiled")
 
 add_subdirectory(sim)
 add_subdirectory(protocol)

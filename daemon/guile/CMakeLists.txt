@@ -7,4 +7,5 @@ add_library(armmon_guile OBJECT ${ARMMON_GUILE_SOURCES})
 add_library(armmon::guile ALIAS armmon_guile)
 target_include_directories(armmon_guile PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(armmon_guile PUBLIC armmon::control PkgConfig::GUILE)
-target_compile_definitions(armmon_guile PRIVATE ARMMON_SCHEME_DIR="${ARMMON_SCHEME_DIR}")
+target_compile_definitions(armmon_guile PRIVATE ARMMON_SCHEME_DIR="${ARMMON_SCHEME_DIR}"
+                                                   ARMMON_SCHEME_COMPILED_DIR="${ARMMON_SCHEME_COMPILED_DIR}")

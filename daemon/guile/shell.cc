@@ -150,10 +150,23 @@ std::string scheme_directory() {
   return overridden && *overridden ? overridden : ARMMON_SCHEME_DIR;
 }
 
+std::string scheme_compiled_directory() {
+  if (const char* chosen = std::getenv("ARMMON_SCHEME_COMPILED_DIR")) return chosen;
+  // Bytecode compiled from another tree's sources would shadow the chosen ones.
+  const char* overridden = std::getenv("ARMMON_SCHEME_DIR");
+  return overridden && *overridden ? "" : ARMMON_SCHEME_COMPILED_DIR;
+}
+
 void add_scheme_load_path() {
-  SCM load_path = scm_c_lookup("%load-path");
-  const std::string dir = scheme_directory();
-  scm_variable_set_x(load_path, scm_cons(scm_from_utf8_string(dir.c_str()), scm_variable_ref(load_path)));
+  const auto prepend = [](const char* variable, const std::string& dir) {
+    SCM path = scm_c_lookup(variable);
+    scm_variable_set_x(path, scm_cons(scm_from_utf8_string(dir.c_str()), scm_variable_ref(path)));
+  };
+  prepend("%load-path", scheme_directory());
+  // Guile takes a module's .go from here when it is newer than its .scm, and otherwise interprets the source.
+  if (const std::string compiled = scheme_compiled_directory(); !compiled.empty()) {
+    prepend("%load-compiled-path", compiled);
+  }
 }
 
 void initialise_scheme() {

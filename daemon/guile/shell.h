@@ -33,7 +33,11 @@ void initialise_scheme();
 
 /// Where armmon's Scheme modules live: $ARMMON_SCHEME_DIR if set and not empty, else the source tree's scheme/.
 std::string scheme_directory();
-/// Puts scheme_directory() first in Guile's %load-path (the shell's and every sandbox process's one place).
+/// Where the modules' bytecode lives: $ARMMON_SCHEME_COMPILED_DIR if set (empty: none), none when
+/// $ARMMON_SCHEME_DIR chose other sources, else the build's scheme-compiled/.
+std::string scheme_compiled_directory();
+/// Puts scheme_directory() first in Guile's %load-path and scheme_compiled_directory() first in its
+/// %load-compiled-path (the shell's and every sandbox process's one place).
 void add_scheme_load_path();
 
 }  // namespace armmon::daemon

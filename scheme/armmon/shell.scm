@@ -4,6 +4,7 @@
   #:use-module (armmon core)
   #:use-module (armmon help)
   #:use-module ((armmon primitives) #:select (%bounded-write %motion-waiting? %last-completion))
+  #:use-module (ice-9 format)
   #:use-module (ice-9 match)
   #:use-module (ice-9 rdelim)
   #:use-module (system repl repl)
