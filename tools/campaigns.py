@@ -47,23 +47,25 @@ def strategy_stages(armmon):
     return names
 
 
-def campaign_name(shape, clearance):
-    return f"{shape}-{clearance}"
+def campaign_name(shape, clearance, contact="hull"):
+    # The hull backend's files keep their old names; another backend's carry it.
+    return f"{shape}-{clearance}" + ("" if contact == "hull" else f"-{contact}")
 
 
 def run_campaign(args, shape, clearance):
-    out = os.path.join(args.out, campaign_name(shape, clearance) + ".json")
+    name = campaign_name(shape, clearance, args.contact)
+    out = os.path.join(args.out, name + ".json")
     cmd = [args.armmon, "insert", "--peg", shape, "--trials", str(args.trials), "--jobs", str(args.jobs),
            "--seed", str(args.seed), "--json", out, "--results", out + "l",
            # The world results.md describes (insert's defaults are the uniform error and the unperturbed cell).
-           "--vision-model", "gaussian", "--perturb", "nominal"]
+           "--vision-model", "gaussian", "--perturb", "nominal", "--contact", args.contact]
     if clearance != "default":
         cmd += ["--clearance", clearance]
     print("$", " ".join(cmd), flush=True)
     proc = subprocess.run(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     summary = proc.stdout.strip().splitlines()[-1] if proc.stdout.strip() else proc.stderr.strip()
     print(summary, flush=True)
-    with open(os.path.join(args.out, campaign_name(shape, clearance) + ".txt"), "w") as f:
+    with open(os.path.join(args.out, name + ".txt"), "w") as f:
         f.write(" ".join(cmd) + "\n" + proc.stdout + proc.stderr)
     return out
 
@@ -79,7 +81,8 @@ def failure_trace(args, data, clearance, rerun=True):
         if not rerun:
             return r["trial"], bad.get("failed_stage", bad.get("error")), bad["timing"], png if os.path.exists(png) else None
         kept = os.path.join(data.get("trace_dir") or "-", f"trial-{r['trial']}-{bad['timing']}.csv")
-        trace_dir = os.path.join(args.out, "traces", campaign_name(data["peg"], clearance))
+        contact = data.get("header", {}).get("campaign", {}).get("contact", "hull")
+        trace_dir = os.path.join(args.out, "traces", campaign_name(data["peg"], clearance, contact))
         if os.path.exists(kept):  # a sweep keeps its failed trials' traces
             trace_dir = os.path.dirname(kept)
         else:
@@ -194,6 +197,8 @@ def campaign_files(args):
             extra.append(f"vision {c['vision_error_mm']} mm/{c['vision_error_deg']} deg")
         if c["timings"] != ["paper", "ideal"]:
             extra.append(" and ".join(c["timings"]) + " timing")
+        if c.get("contact", "hull") != "hull":
+            extra.append(f"{c['contact']} contact")
         if extra:
             data["label"] = f"{data['peg']} ({', '.join(extra)})"
         stem = os.path.splitext(path)[0]
@@ -221,7 +226,8 @@ def report(args):
                         stages[key] = stages.get(key, 0) + 1
         rows.append((data, clearance, stages))
     order = {s: i for i, s in enumerate(LIBRARY)}
-    rows.sort(key=lambda r: (order.get(r[0]["peg"], 99), r[1] != "default", r[1]))
+    rows.sort(key=lambda r: (order.get(r[0]["peg"], 99), r[1] != "default", r[1],
+                             r[0].get("header", {}).get("campaign", {}).get("contact", "hull") != "hull"))
     figures = os.path.join(args.docs, "figures")
     os.makedirs(figures, exist_ok=True)
     lines = ["# Oriented insertions: measured success rates", "",
@@ -241,7 +247,9 @@ def report(args):
              "seated) must never happen; a false alarm is the reverse. Time and peak force are the paper-timing runs' "
              "(strategy time from the first move, searches and retries included; peak: over the stages, the "
              "root-sum-square of the largest |fx|, |fy| and |fz| samples the monitor saw in a stage, an upper bound on "
-             "the largest force: the three may come at different times).", "",
+             "the largest force: the three may come at different times). Rows run on the hull contact backend (Bullet's GJK "
+             "on convex pieces) unless they say `exact contact` (the contact engine of docs/contact.md); each backend "
+             "has its own total.", "",
              ] + provenance(args, rows) + [
              "| shape | clearance (mm) | trials | inserted | rate (Wilson 95 % interval) | false successes / false alarms | median time (s) | worst time (s) | median peak (N) | worst peak (N) | failures (stage, timing) |",
              "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
@@ -257,13 +265,17 @@ def report(args):
         lo, hi = wilson(k, n)
         dat.append((f"{data.get('label', data['peg'])}/{'0.25' if clearance == 'default' else clearance}",
                     100.0 * k / n, 100.0 * lo, 100.0 * hi, k, n))
-    for c in sorted({c for _, c, _ in rows}, key=lambda c: (c != "default", c)):
-        n = sum(d["trials"] for d, cc, _ in rows if cc == c)
-        k = sum(d["inserted"] for d, cc, _ in rows if cc == c)
-        fs = sum(d.get("false_successes", 0) for d, cc, _ in rows if cc == c)
-        fa = sum(d.get("false_alarms", 0) for d, cc, _ in rows if cc == c)
+    backend = lambda d: d.get("header", {}).get("campaign", {}).get("contact", "hull")
+    groups = sorted({(c, backend(d)) for d, c, _ in rows}, key=lambda g: (g[0] != "default", g[0], g[1] != "hull"))
+    for c, b in groups:  # one total per clearance and contact backend: never two backends added up
+        same = [d for d, cc, _ in rows if cc == c and backend(d) == b]
+        n = sum(d["trials"] for d in same)
+        k = sum(d["inserted"] for d in same)
+        fs = sum(d.get("false_successes", 0) for d in same)
+        fa = sum(d.get("false_alarms", 0) for d in same)
         lo, hi = wilson(k, n)
-        lines.append(f"| **all** | {c if c != 'default' else '0.25 (default)'} | {n} | {k} | {100.0 * k / n:.1f}% "
+        label = "**all**" if b == "hull" else f"**all ({b} contact)**"
+        lines.append(f"| {label} | {c if c != 'default' else '0.25 (default)'} | {n} | {k} | {100.0 * k / n:.1f}% "
                      f"({100 * lo:.1f}-{100 * hi:.1f}%) | {fs} / {fa} | | | | | |")
     lines += ["", "![Success rate per shape and clearance](figures/insert-rates.png)", "",
               "![Peak force and time per trial](figures/insert-spread.png)", ""]
@@ -686,6 +698,8 @@ def main():
     p.add_argument("--out", default=os.path.join(ROOT, "out", "campaigns"))
     p.add_argument("--shapes", default=",".join(LIBRARY))
     p.add_argument("--clearances", default="default,0.05")
+    p.add_argument("--contact", choices=["hull", "exact"], default="hull",
+                   help="the contact backend the campaigns run on (docs/contact.md) [hull]")
     p.add_argument("--report-only", action="store_true")
     p.add_argument("--docs", default=os.path.join(ROOT, "docs"), help="where results.md and figures/ go")
     p.add_argument("--check", metavar="PAGE", help="with --report-only: compare the page the campaigns in --out make "

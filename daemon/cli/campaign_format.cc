@@ -460,6 +460,9 @@ std::string rerun_command(const Json& header, const Shard& shard, const std::str
            member(c, "perturb").as_string() + " --start " + member(c, "start").as_string() + " --block " +
            member(c, "block").as_string();
   }
+  // Files from before the header named it were made with the cell's default then, the hull backend, unless their
+  // page says otherwise (the non-convex campaigns ran on the exact one).
+  if (!member(c, "contact").is_null()) cmd += " --contact " + member(c, "contact").as_string();
   for (const auto& [key, value] : member(c, "timing_settings").members) {  // {"alter-period_ms": 4}: --alter-period 4
     cmd += " --" + key.substr(0, key.size() - 3) + " " + value.dump();
   }

@@ -30,6 +30,7 @@
 #include "daemon/control/shape_syntax.h"
 #include "daemon/control/timing_options.h"
 #include "daemon/control/units.h"
+#include "sim/cell.h"
 #include "sim/drawing/drawing.h"
 #include "sim/rng.h"
 #include "sim/shape.h"
@@ -550,6 +551,8 @@ Json header_record(const Options& o) {
     for (const auto& [option, text] : o.timing_settings) settings.set(option.substr(2) + "_ms", Json::number(text));
     c.set("timing_settings", settings);
   }
+  // The backend by name, the cell's default resolved: a campaign re-runs the same even if the default moves.
+  c.set("contact", Json::of(o.contact.empty() ? std::string(sim::to_string(sim::CellSettings{}.contact)) : o.contact));
   c.set("perturb", Json::of(o.perturb));
   c.set("trials", Json::number(static_cast<std::int64_t>(o.trials)));
   c.set("seed", Json::number(o.seed));

@@ -207,4 +207,13 @@ TEST_CASE("the re-run command names every parameter of the campaign", "[quick][c
         "armmon insert --peg-file parts/tri.svg --vision-error 6.35,5 --timing both --trials 200 --seed 1 "
         "--assumed-error 6.35,5 --vision-model gaussian --perturb nominal --start home --block drawn");
   CHECK(summary_line(drawn, Summary{}).rfind("parts/tri.svg: inserted 0/0", 0) == 0);
+  // The contact backend, named in the header since it was recorded: the re-run asks for the same one.
+  const Json exact = Json::parse(
+      "{\"format\":\"armmon-campaign\",\"version\":2,\"campaign\":{\"peg\":\"round\",\"clearance_mm\":null,"
+      "\"vision_error_mm\":6.35,\"vision_error_deg\":5,\"assumed_error_mm\":6.35,\"assumed_error_deg\":5,"
+      "\"vision_model\":\"gaussian\",\"start\":\"home\",\"block\":\"drawn\",\"timings\":[\"paper\",\"ideal\"],"
+      "\"contact\":\"exact\",\"perturb\":\"nominal\",\"trials\":8,\"seed\":1},\"shard\":null}");
+  CHECK(rerun_command(exact, Shard{}, "") ==
+        "armmon insert --peg round --vision-error 6.35,5 --timing both --trials 8 --seed 1 --assumed-error 6.35,5 "
+        "--vision-model gaussian --perturb nominal --start home --block drawn --contact exact");
 }

@@ -85,7 +85,8 @@ def test_shards(armmon, d):
             fail(f"header has no {key}: {lines[0]}")
     if header["campaign"] != {"peg": "triangle", "clearance_mm": None, "vision_error_mm": 6.35, "vision_error_deg": 5,
                               "assumed_error_mm": 6.35, "assumed_error_deg": 5, "vision_model": "uniform",
-                              "start": "home", "block": "drawn", "timings": ["ideal"], "perturb": "none", "trials": 3,
+                              "start": "home", "block": "drawn", "timings": ["ideal"], "contact": "hull", "perturb": "none",
+                              "trials": 3,
                               "seed": 5}:
         fail(f"campaign: {header['campaign']}")
     trials = [json.loads(x) for x in lines[1:]]
