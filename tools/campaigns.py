@@ -288,7 +288,7 @@ def report(args):
                   "the final ground truth; the first failing trial of each campaign is re-run with its trace and "
                   "plotted.", ""]
         for data, clearance in short:
-            lines.append(f"- **{data['peg']}**, clearance {clearance}:")
+            lines.append(f"- **{data.get('label', data['peg'])}**, clearance {clearance}:")
             for r in data["results"]:
                 for x in r["runs"]:
                     if x.get("outcome") == "inserted":
