@@ -17,6 +17,7 @@
 #include "sim/contact/peg_hole_contact.h"
 #include "sim/contact/solver_settings.h"
 #include "sim/spatial.h"
+#include "sim/wrist_spring.h"
 
 extern btScalar gContactBreakingThreshold;
 
@@ -32,11 +33,6 @@ constexpr int kBottomDebounceSteps = 5;
 void configure_bullet_once() {
   static std::once_flag once;
   std::call_once(once, [] { gContactBreakingThreshold = kContactBreakingThreshold; });
-}
-
-Eigen::Vector3d rotation_vector(const Eigen::Matrix3d& R) {
-  const Eigen::AngleAxisd aa(R);
-  return aa.angle() * aa.axis();
 }
 
 double wrap_angle(double angle, double period) {
@@ -294,11 +290,11 @@ void Cell::build_world() {
   world_->addRigidBody(block_body_.get());
 
   // The table under the block; the peg never reaches it, but a script that drives past the block would.
-  table_shape_ = std::make_unique<btBoxShape>(btVector3(0.4, 0.4, 0.02));
+  table_shape_ = std::make_unique<btBoxShape>(btVector3(kTableHalfWidth, kTableHalfWidth, kTableHalfThickness));
   table_shape_->setMargin(settings_.contact_margin);
   btRigidBody::btRigidBodyConstructionInfo table_info(0, nullptr, table_shape_.get());
   table_info.m_startWorldTransform =
-      to_bt(Pose(Eigen::Translation3d(nominal_.hole_top_W + Eigen::Vector3d(0, 0, -settings_.block_height - 0.02))));
+      to_bt(Pose(Eigen::Translation3d(nominal_.hole_top_W + Eigen::Vector3d(0, 0, -settings_.block_height - kTableHalfThickness))));
   table_body_ = std::make_unique<btRigidBody>(table_info);
   world_->addRigidBody(table_body_.get());
 
@@ -315,36 +311,38 @@ void Cell::build_world() {
 
 void Cell::compute_compliance() {
   const Pose X_WF = arm_->X_WF();
-  const Pose X_WE_flange = X_WF * X_FE_;
   const Pose X_WB = from_bt(peg_body_->getWorldTransform());
-  const Pose X_WE_peg = X_WB * X_BE_;
-  const Eigen::Matrix3d R_WE = X_WE_flange.rotation();
+  WristSpringState state;
+  state.X_WE_flange = X_WF * X_FE_;
+  state.X_WE_peg = X_WB * X_BE_;
+  const Vector6 flange = flange_twist_W();
+  state.v_flange_W = flange.head<3>();
+  state.w_flange_W = flange.tail<3>();
+  state.p_com_W = X_WB.translation();
+  state.v_com_W = from_bt(peg_body_->getLinearVelocity());
+  state.w_peg_W = from_bt(peg_body_->getAngularVelocity());
+  const WristSpringWrench spring = wrist_spring(state, settings_.compliance.stiffness, damping_);
+  spring_force_W_ = spring.force_W;
+  spring_torque_at_com_W_ = spring.torque_at_com_W;
+  spring_reaction_W_ = spring.reaction_W;
+  true_wrench_E_ = spring.wrench_E;
+}
 
-  // Spring: pulls the payload's attachment point towards the flange's. Error and rates in E's axes.
-  const Eigen::Vector3d position_error_E = R_WE.transpose() * (X_WE_flange.translation() - X_WE_peg.translation());
-  const Eigen::Vector3d rotation_error_E = R_WE.transpose() * rotation_vector(X_WE_flange.rotation() * X_WE_peg.rotation().transpose());
+Vector6 Cell::flange_twist_W() const {
   // Flange velocity from the joint rates through the arm's Jacobian (DH frame 0 -> W).
   const Eigen::Matrix<double, 6, 1> twist_0 = puma_jacobian(arm_->joint_positions()) * arm_->joint_velocities();
   const Eigen::Matrix3d R_W0 = settings_.arm.X_W0.rotation();
-  const Eigen::Vector3d v_flange_W = R_W0 * twist_0.head<3>();
-  const Eigen::Vector3d w_flange_W = R_W0 * twist_0.tail<3>();
-  const Eigen::Vector3d p_peg_com = X_WB.translation();
-  const Eigen::Vector3d v_peg_E_W = from_bt(peg_body_->getLinearVelocity()) +
-                                    from_bt(peg_body_->getAngularVelocity()).cross(X_WE_peg.translation() - p_peg_com);
-  const Eigen::Vector3d velocity_error_E = R_WE.transpose() * (v_flange_W - v_peg_E_W);
-  const Eigen::Vector3d rate_error_E = R_WE.transpose() * (w_flange_W - from_bt(peg_body_->getAngularVelocity()));
+  Vector6 twist;
+  twist << R_W0 * twist_0.head<3>(), R_W0 * twist_0.tail<3>();
+  return twist;
+}
 
-  const auto& k = settings_.compliance.stiffness;
-  const Eigen::Vector3d force_E = k.head<3>().cwiseProduct(position_error_E) + damping_.head<3>().cwiseProduct(velocity_error_E);
-  const Eigen::Vector3d torque_E = k.tail<3>().cwiseProduct(rotation_error_E) + damping_.tail<3>().cwiseProduct(rate_error_E);
-  const Eigen::Vector3d force_W = R_WE * force_E;
-  const Eigen::Vector3d torque_W = R_WE * torque_E;
+Pose Cell::X_WB_peg() const { return from_bt(peg_body_->getWorldTransform()); }
 
-  spring_force_W_ = force_W;
-  spring_torque_at_com_W_ = torque_W + (X_WE_peg.translation() - p_peg_com).cross(force_W);
-  spring_reaction_W_ << -force_W, -torque_W;
-  // The sensor's convention is the wrench the environment exerts on the peg: the reverse of the spring's pull.
-  true_wrench_E_ << -force_E, -torque_E;
+Vector6 Cell::peg_twist_W() const {
+  Vector6 twist;
+  twist << from_bt(peg_body_->getLinearVelocity()), from_bt(peg_body_->getAngularVelocity());
+  return twist;
 }
 
 void Cell::step() {

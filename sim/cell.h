@@ -63,6 +63,10 @@ struct ComplianceSettings {
 /// below that cannot be grasped (Cell throws "peg: ... too small for the gripper").
 inline constexpr double kGripperSmallestGrasp = 0.010;
 
+/// The table under the block (m): a slab this half-wide, its top face under the block's bottom.
+inline constexpr double kTableHalfWidth = 0.4;
+inline constexpr double kTableHalfThickness = 0.02;
+
 struct CellSettings {
   ShapeSpec peg_shape = Circle{0.025};
   double peg_length = 0.080;        ///< m
@@ -168,6 +172,11 @@ class Cell {
   /// What this trial drew (truth).
   const WorldDraw& drawn() const { return drawn_; }
   const Section& peg_section() const { return peg_.section; }
+  /// The peg and the hole the collision shapes are built from (the block's size filled in).
+  const PegGeometry& peg_geometry() const { return peg_; }
+  const HoleGeometry& hole_geometry() const { return hole_; }
+  /// The block's frame K in W (sim/collision_geometry.h).
+  const Pose& X_WK() const { return X_WK_; }
 
   /// The tool frame T in the flange frame: at the centre of the peg's tip, its z along the insertion.
   const Pose& X_FT() const { return X_FT_; }
@@ -195,6 +204,17 @@ class Cell {
   double first_bottom_time() const { return first_bottom_time_; }
   /// The wrench the sensing element carries, in the sensor's convention (environment on the peg), at E in E.
   const Vector6& true_wrench_E() const { return true_wrench_E_; }
+  /// The sensing element E in the flange frame; E and T in the payload's body frame B (at its centre of mass).
+  const Pose& X_FE() const { return X_FE_; }
+  const Pose& X_BE() const { return X_BE_; }
+  const Pose& X_BT() const { return X_BT_; }
+  /// The payload's body frame B in W, and its twist (m/s of its centre of mass, rad/s), in W (truth).
+  Pose X_WB_peg() const;
+  Vector6 peg_twist_W() const;
+  /// The flange's twist in W (m/s of its origin, rad/s), from the joint rates.
+  Vector6 flange_twist_W() const;
+  /// The wrist spring's damping per axis of E (N s/m, N·m s/rad), from the compliance's damping ratios.
+  const Vector6& spring_damping() const { return damping_; }
   /// Starting joint angles: over the true hole (start = over_hole) or at the home pose (start = home).
   const JointVector& q_start() const { return q_start_; }
 

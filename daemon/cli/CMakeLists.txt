@@ -20,3 +20,7 @@ add_custom_target(armmon_commit_header
                   BYPRODUCTS ${ARMMON_COMMIT_HEADER} COMMENT "" VERBATIM)
 add_dependencies(armmon_cli armmon_commit_header)
 target_include_directories(armmon_cli PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+# The bench's MuJoCo rows (sim/CMakeLists.txt: optional).
+if(ARMMON_HAVE_MUJOCO)
+  target_link_libraries(armmon_cli PUBLIC armmon::mujoco)
+endif()

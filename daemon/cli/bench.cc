@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -22,6 +23,10 @@
 #include "daemon/control/shape_syntax.h"
 #include "daemon/control/timing_options.h"
 #include "sim/collision_geometry.h"
+#include "sim/push_replay.h"
+#if ARMMON_HAVE_MUJOCO
+#include "sim/mujoco/mujoco_push.h"
+#endif
 
 // Under valgrind's callgrind (tools/profile.sh) only the measured steps are instrumented; elsewhere these are no-ops.
 #if __has_include(<valgrind/callgrind.h>)
@@ -51,6 +56,16 @@
 // chamfer and down the far wall (~2.8 N against it) in about 2.5 s, then presses on the bottom. The clock starts at
 // the first step with a contact point, so the window is all in the hole; the fraction of its steps with a contact
 // point (the cell's ground truth) is printed to show it.
+// With MuJoCo (built where libmujoco-dev is installed) each push also runs in MuJoCo (sim/mujoco/mujoco_push.h):
+// the same block pieces as the hull backend's, the same payload and wrist spring, without the arm: the spring's
+// flange end replays the path the arm's flange took in an untimed run of the exact backend, from the MCOMPLY's
+// start; the window is the same steps.
+
+#if ARMMON_HAVE_MUJOCO
+#define ARMMON_HAVE_MUJOCO_VALUE true
+#else
+#define ARMMON_HAVE_MUJOCO_VALUE false
+#endif
 
 namespace armmon::daemon {
 namespace {
@@ -133,9 +148,10 @@ int hole_pieces(const sim::CellSettings& cell) {
   return sim::build_block_shape(hole, cell.contact_margin, store)->getNumChildShapes();
 }
 
-void step(World& world, Result* r, bool timed) {
+void step(World& world, Result* r, bool timed, sim::PushReplay* record = nullptr) {
   world.controller.before_physics_step(false);
   world.cell.step();
+  if (record) record->flange.push_back(sim::flange_sample(world.cell));
   if (!timed) return;
   const sim::ContactSummary& contact = world.cell.contact();
   ++r->steps;
@@ -148,8 +164,8 @@ std::int64_t steps_in(double seconds, double physics_step) {
   return static_cast<std::int64_t>(seconds / physics_step + 0.5);
 }
 
-// Sets up the push (untimed) and returns once the peg touches the block.
-void start_push(World& world, Result* r, double physics_step) {
+// Sets up the push (untimed) and returns once the peg touches the block; records from the MCOMPLY's start if asked.
+void start_push(World& world, Result* r, double physics_step, std::optional<sim::PushReplay>* record = nullptr) {
   const Pose X_WT_above = world.cell.X_WH() * Eigen::Translation3d(kApproachOffset, -kApproachOffset, -kApproachGap);
   world.controller.start(std::make_unique<StraightMove>(X_WT_above, Vector6::Zero(), Pose::Identity()));
   const std::int64_t approach_end = world.cell.steps() + steps_in(10.0, physics_step);
@@ -168,8 +184,14 @@ void start_push(World& world, Result* r, double physics_step) {
   p.bias << -kWallSpeed, kWallSpeed, kPushSpeed, 0, 0, 0;
   p.timeout = 0;  // none: the push goes on against the bottom
   world.controller.start(std::make_unique<MComplyMotion>(p, Pose::Identity()));
+  sim::PushReplay* replay = nullptr;
+  if (record) {
+    record->emplace(sim::push_replay_bodies(world.cell));
+    replay = &**record;
+    replay->flange.push_back(sim::flange_sample(world.cell));
+  }
   const std::int64_t give_up = world.cell.steps() + steps_in(kFirstContactWithin, physics_step);
-  while (world.cell.contact().count == 0 && world.cell.steps() < give_up) step(world, r, false);
+  while (world.cell.contact().count == 0 && world.cell.steps() < give_up) step(world, r, false, replay);
   if (world.cell.contact().count == 0) r->note = "no contact within 2 s of the push's start: timed in the air";
 }
 
@@ -207,10 +229,46 @@ Result run_scene(const Scene& scene, double seconds, double physics_step, sim::C
   return r;
 }
 
+
+#if ARMMON_HAVE_MUJOCO
+// The push in MuJoCo: replays the recording up to its window untimed, then times the window's steps.
+Result run_mujoco(const sim::PushReplay& replay, sim::mujoco::MujocoPush* scene) {
+  Result r;
+  r.hole_pieces = scene->block_pieces();
+  for (std::int64_t k = 0; k < replay.window_start; ++k) scene->step(replay.flange[static_cast<std::size_t>(k)]);
+  const double cpu0 = thread_cpu_seconds();
+  const auto wall0 = std::chrono::steady_clock::now();
+  for (std::int64_t k = replay.window_start; k < replay.window_start + replay.window_steps; ++k) {
+    scene->step(replay.flange[static_cast<std::size_t>(k)]);
+    const int count = scene->contact_count();
+    ++r.steps;
+    r.contact_points += count;
+    if (count > 0) ++r.steps_in_contact;
+    r.deepest_penetration = std::max(r.deepest_penetration, scene->deepest_penetration());
+  }
+  r.wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+  r.cpu = thread_cpu_seconds() - cpu0;
+  r.simulated = static_cast<double>(r.steps) * replay.physics_step;
+  r.depth_end = scene->X_HT().translation().z();
+  return r;
+}
+#endif
+
 double median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const std::size_t n = v.size();
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+void print_row(const char* scene, const char* backend, const Result& r, const std::vector<double>& walls,
+               const std::vector<double>& cpus) {
+  const double wall = median(walls), best = *std::min_element(walls.begin(), walls.end());
+  const double steps = static_cast<double>(std::max<std::int64_t>(r.steps, 1));
+  const double cpu_time = median(cpus);
+  std::printf("%-9s %-7s %6d %6.2f %8.3f %8.3f %8.1f %12.2f %7.2f %7.2f %7.1f%% %7.2f %10.2f %8.2f\n", scene, backend,
+              r.hole_pieces, r.simulated, wall, cpu_time, 1e6 * wall / steps, r.simulated / wall, r.simulated / best,
+              r.simulated / cpu_time, 100.0 * static_cast<double>(r.steps_in_contact) / steps,
+              static_cast<double>(r.contact_points) / steps, 1e6 * r.deepest_penetration, 1e3 * r.depth_end);
 }
 
 [[noreturn]] void usage_error(const std::string& message) { throw std::invalid_argument(message); }
@@ -232,6 +290,29 @@ double number_after(const std::vector<std::string>& args, std::size_t* i) {
 
 }  // namespace
 
+sim::PushReplay record_push(const std::string& name, sim::ContactBackend backend, double seconds, double physics_step) {
+  const Scene* scene = nullptr;
+  for (const Scene& s : kScenes) {
+    if (name == s.name && s.push) scene = &s;
+  }
+  if (!scene) throw std::invalid_argument("record_push: expected round, triangle, ellipse or d, got '" + name + "'");
+  World world(scene_settings(*scene, physics_step, backend));
+  Result r;
+  std::optional<sim::PushReplay> recorded;
+  start_push(world, &r, physics_step, &recorded);
+  sim::PushReplay& replay = *recorded;
+  replay.window_start = static_cast<std::int64_t>(replay.flange.size()) - 1;
+  replay.window_steps = steps_in(seconds, physics_step);
+  replay.flange.reserve(replay.flange.size() + static_cast<std::size_t>(replay.window_steps));
+  for (std::int64_t k = 0; k < replay.window_steps; ++k) {
+    step(world, &r, true, &replay);
+  }
+  replay.X_HT_end = world.cell.peg_in_hole().X_HT;
+  replay.wrench_E_end = world.cell.true_wrench_E();
+  replay.deepest_penetration = r.deepest_penetration;
+  return std::move(replay);
+}
+
 int run_bench(const std::vector<std::string>& args) {
   if (std::find(args.begin(), args.end(), "--realtime") != args.end()) {  // the control thread's lateness instead
     std::vector<std::string> rest;
@@ -245,6 +326,11 @@ int run_bench(const std::vector<std::string>& args) {
   int repeat = 3;
   std::string only = "all";
   std::vector<sim::ContactBackend> backends = {sim::ContactBackend::hull, sim::ContactBackend::exact};
+#if ARMMON_HAVE_MUJOCO
+  bool with_mujoco = true;
+#else
+  bool with_mujoco = false;
+#endif
   TimingOverrides overrides;
   try {
     for (std::size_t i = 0; i < args.size(); ++i) {
@@ -266,8 +352,19 @@ int run_bench(const std::vector<std::string>& args) {
       } else if (args[i] == "--contact") {
         if (i + 1 >= args.size()) usage_error("--contact needs a value");
         const std::string name = args[++i];
-        if (!sim::parse_contact_backends(name, &backends))
-          usage_error("--contact: expected hull, exact or both, got '" + name + "'");
+        if (name == "mujoco" || name == "all") {
+#if !ARMMON_HAVE_MUJOCO
+          if (name == "mujoco")
+            usage_error("--contact mujoco: this armmon was built without MuJoCo (install libmujoco-dev, reconfigure)");
+#endif
+          backends = name == "all" ? std::vector<sim::ContactBackend>{sim::ContactBackend::hull, sim::ContactBackend::exact}
+                                   : std::vector<sim::ContactBackend>{};
+          with_mujoco = ARMMON_HAVE_MUJOCO_VALUE;
+        } else if (sim::parse_contact_backends(name, &backends)) {
+          with_mujoco = false;
+        } else {
+          usage_error("--contact: expected hull, exact, both, mujoco or all, got '" + name + "'");
+        }
       } else if (args[i] == "--timing") {
         if (i + 1 >= args.size()) usage_error("--timing needs a value");
         const auto timing = timing_by_name(args[++i]);
@@ -314,6 +411,12 @@ int run_bench(const std::vector<std::string>& args) {
               "an unknown compiler",
 #endif
               optimised, step_ms, g_timing.name.c_str(), seconds, repeat, repeat == 1 ? "" : "s");
+#if ARMMON_HAVE_MUJOCO
+  if (with_mujoco) {
+    std::printf("mujoco: %s;\n  the push scenes only, without the arm (its flange's path replayed from an untimed exact run)\n",
+                sim::mujoco::MujocoPush::describe(sim::mujoco::MujocoSettings{}, physics_step).c_str());
+  }
+#endif
   std::printf("%-9s %-7s %6s %6s %8s %8s %8s %12s %7s %7s %8s %7s %10s %8s\n", "scene", "backend", "pieces", "sim_s", "wall_s",
               "cpu_s", "us/step", "real_time_x", "best_x", "cpu_x", "contact", "points", "deepest_um", "depth_mm");
   int status = 0;
@@ -328,13 +431,7 @@ int run_bench(const std::vector<std::string>& args) {
         walls.push_back(r.wall);
         cpus.push_back(r.cpu);
       }
-      const double wall = median(walls), best = *std::min_element(walls.begin(), walls.end());
-      const double steps = static_cast<double>(std::max<std::int64_t>(r.steps, 1));
-      const double cpu_time = median(cpus);
-      std::printf("%-9s %-7s %6d %6.2f %8.3f %8.3f %8.1f %12.2f %7.2f %7.2f %7.1f%% %7.2f %10.2f %8.2f\n", scene.name,
-                  sim::to_string(backend), r.hole_pieces, r.simulated, wall, cpu_time, 1e6 * wall / steps, r.simulated / wall,
-                  r.simulated / best, r.simulated / cpu_time, 100.0 * static_cast<double>(r.steps_in_contact) / steps,
-                  static_cast<double>(r.contact_points) / steps, 1e6 * r.deepest_penetration, 1e3 * r.depth_end);
+      print_row(scene.name, sim::to_string(backend), r, walls, cpus);
       if (!r.note.empty()) {
         std::printf("  %s (%s): %s\n", scene.name, sim::to_string(backend), r.note.c_str());
         status = 1;
@@ -345,6 +442,45 @@ int run_bench(const std::vector<std::string>& args) {
     }
     std::fflush(stdout);
     }
+#if ARMMON_HAVE_MUJOCO
+    if (with_mujoco && scene.push) {
+      try {
+        const sim::PushReplay replay = record_push(scene.name, sim::ContactBackend::exact, seconds, physics_step);
+        std::vector<double> walls, cpus;
+        Result r;
+        Pose X_HT_end = Pose::Identity();
+        Vector6 wrench_end = Vector6::Zero();
+        for (int k = 0; k < repeat; ++k) {
+          sim::mujoco::MujocoPush mujoco(replay);  // built untimed, like the World
+          r = run_mujoco(replay, &mujoco);
+          walls.push_back(r.wall);
+          cpus.push_back(r.cpu);
+          X_HT_end = mujoco.X_HT();
+          wrench_end = mujoco.wrench_E();
+        }
+        print_row(scene.name, "mujoco", r, walls, cpus);
+        {
+          // One more run, untimed, with MuJoCo's own timers on: where its step goes.
+          sim::mujoco::MujocoPush::set_timers(true);
+          sim::mujoco::MujocoPush profiled(replay);
+          run_mujoco(replay, &profiled);
+          sim::mujoco::MujocoPush::set_timers(false);
+          std::printf("  %s (mujoco): of its step (a profiled run) %.0f %% collision detection, %.0f %% the constraint "
+                      "solver, %.1f solver iterations a step\n", scene.name, 100 * profiled.collision_share(),
+                      100 * profiled.solver_share(), profiled.mean_solver_iterations());
+        }
+        const Eigen::Vector3d p = X_HT_end.translation(), q = replay.X_HT_end.translation();
+        std::printf("  %s (mujoco): at the end, against the exact run it replays: tip depth %.3f mm (%.3f), off the "
+                    "axis %.3f mm (%.3f); spring force along z %.2f N (%.2f), across %.2f N (%.2f)\n",
+                    scene.name, 1e3 * p.z(), 1e3 * q.z(), 1e3 * p.head<2>().norm(), 1e3 * q.head<2>().norm(),
+                    wrench_end[2], replay.wrench_E_end[2], wrench_end.head<2>().norm(), replay.wrench_E_end.head<2>().norm());
+      } catch (const std::exception& e) {
+        std::printf("%-9s %-7s failed: %s\n", scene.name, "mujoco", e.what());
+        status = 1;
+      }
+      std::fflush(stdout);
+    }
+#endif
   }
   std::printf(
       "real_time_x: simulated s per wall s, median of the runs; best_x: the fastest run; cpu_x: simulated s per CPU\n"
@@ -352,7 +488,10 @@ int run_bench(const std::vector<std::string>& args) {
       "block's collision model (hull: Bullet's GJK on convex pieces; exact: sim/contact). pieces: children of the\n"
       "block's compound shape (1: the exact shape). contact: timed steps with a peg-block contact point (the cell's ground truth:\n"
       "penetrating, or touching and pushing); points: their mean count per step; deepest_um: deepest penetration;\n"
-      "depth_mm: the tip below the top face at the end. Pushes are timed from their first contact.\n");
+      "depth_mm: the tip below the top face at the end. Pushes are timed from their first contact.\n"
+      "mujoco (where built): the same push in MuJoCo, the block the hull backend's pieces, the payload and spring the\n"
+      "cell's, NO ARM (the Bullet rows include the arm's six-joint multibody; hold costs what it alone costs); its\n"
+      "contact and points: MuJoCo's contacts (margin 0: all penetrating or touching).\n");
   return status;
 }
 

@@ -286,7 +286,9 @@ int main(int argc, char** argv) {
                   "  --step MS      the physics step in ms, at most 2                          [1]\n"
                   "  --scene NAME   hold, round, triangle, ellipse, d or all                   [all]\n"
                   "  --repeat N     runs per scene; the table gives the median and the best    [3]\n"
-                  "  --contact NAME the backends timed: hull, exact or both                    [both]\n"
+                  "  --contact NAME the backends timed: hull, exact, both (the two), mujoco or all [all]\n"
+                  "                 (mujoco: where armmon was built with libmujoco-dev; the push scenes in MuJoCo,\n"
+                  "                 the arm replayed from the exact backend's run: docs/performance.md)\n"
                   "  --timing NAME  the scenes' clocks: paper, ideal or modern                  [paper]\n"
                   "  --alter-period MS, --sensor-period MS, --sensor-delay MS  over the profile (docs/timing.md)\n"
                   "  --realtime     the control thread's cycle lateness instead (armmon bench --realtime --help)");
