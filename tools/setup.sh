@@ -8,9 +8,11 @@ cd "$(dirname "$0")/.."
 # libseccomp-dev: the sandbox processes' seccomp filter (daemon/server/sandbox_wall.h). libjs-three is embedded in
 # the browser's view (docs/view.md); chromium renders its stills and runs its tests. libsvgpp-dev parses the SVG
 # drawings of --peg-file (docs/drawing.md; header-only, Boost licence); python3-ezdxf wrote the DXF drawings the
-# project's own DXF reader is tested on (tests/data/drawings/make_dxf.py remakes them).
+# project's own DXF reader is tested on (tests/data/drawings/make_dxf.py remakes them). libmujoco-dev (optional in
+# CMake) gives armmon bench its MuJoCo rows and their tests (docs/performance.md, "MuJoCo side by side").
 packages=(cmake g++ make pkg-config libeigen3-dev libbullet-dev guile-3.0-dev libboost-dev libedit-dev libseccomp-dev catch2 gnuplot-nox python3
-          clang libclang-rt-14-dev parallel slurm-wlm munge libjs-three chromium libsvgpp-dev python3-ezdxf)
+          clang libclang-rt-14-dev parallel slurm-wlm munge libjs-three chromium libsvgpp-dev python3-ezdxf
+          libmujoco-dev)
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -446,34 +446,39 @@ int run_bench(const std::vector<std::string>& args) {
     if (with_mujoco && scene.push) {
       try {
         const sim::PushReplay replay = record_push(scene.name, sim::ContactBackend::exact, seconds, physics_step);
-        std::vector<double> walls, cpus;
-        Result r;
-        Pose X_HT_end = Pose::Identity();
-        Vector6 wrench_end = Vector6::Zero();
-        for (int k = 0; k < repeat; ++k) {
-          sim::mujoco::MujocoPush mujoco(replay);  // built untimed, like the World
-          r = run_mujoco(replay, &mujoco);
-          walls.push_back(r.wall);
-          cpus.push_back(r.cpu);
-          X_HT_end = mujoco.X_HT();
-          wrench_end = mujoco.wrench_E();
-        }
-        print_row(scene.name, "mujoco", r, walls, cpus);
-        {
+        // mujoco: the block merged per edge (MuJoCo's best model of it); mj-hull: the hull backend's pieces as they are.
+        for (const bool merged : {true, false}) {
+          sim::mujoco::MujocoSettings mj;
+          mj.merge_edge_pieces = merged;
+          const char* name = merged ? "mujoco" : "mj-hull";
+          std::vector<double> walls, cpus;
+          Result r;
+          Pose X_HT_end = Pose::Identity();
+          Vector6 wrench_end = Vector6::Zero();
+          for (int k = 0; k < repeat; ++k) {
+            sim::mujoco::MujocoPush mujoco(replay, mj);  // built untimed, like the World
+            r = run_mujoco(replay, &mujoco);
+            walls.push_back(r.wall);
+            cpus.push_back(r.cpu);
+            X_HT_end = mujoco.X_HT();
+            wrench_end = mujoco.wrench_E();
+          }
+          print_row(scene.name, name, r, walls, cpus);
           // One more run, untimed, with MuJoCo's own timers on: where its step goes.
           sim::mujoco::MujocoPush::set_timers(true);
-          sim::mujoco::MujocoPush profiled(replay);
+          sim::mujoco::MujocoPush profiled(replay, mj);
           run_mujoco(replay, &profiled);
           sim::mujoco::MujocoPush::set_timers(false);
-          std::printf("  %s (mujoco): of its step (a profiled run) %.0f %% collision detection, %.0f %% the constraint "
-                      "solver, %.1f solver iterations a step\n", scene.name, 100 * profiled.collision_share(),
-                      100 * profiled.solver_share(), profiled.mean_solver_iterations());
+          const Eigen::Vector3d p = X_HT_end.translation(), q = replay.X_HT_end.translation();
+          std::printf("  %s (%s): %.0f %% of its step collision detection, %.0f %% the constraint solver (%.1f iterations a "
+                      "step; a profiled run). At the end, against the exact run it replays: tip depth %.3f mm (%.3f), off "
+                      "the axis %.3f mm (%.3f); spring force along z %.2f N (%.2f), across %.2f N (%.2f)\n",
+                      scene.name, name, 100 * profiled.collision_share(), 100 * profiled.solver_share(),
+                      profiled.mean_solver_iterations(), 1e3 * p.z(), 1e3 * q.z(), 1e3 * p.head<2>().norm(),
+                      1e3 * q.head<2>().norm(), wrench_end[2], replay.wrench_E_end[2], wrench_end.head<2>().norm(),
+                      replay.wrench_E_end.head<2>().norm());
+          std::fflush(stdout);
         }
-        const Eigen::Vector3d p = X_HT_end.translation(), q = replay.X_HT_end.translation();
-        std::printf("  %s (mujoco): at the end, against the exact run it replays: tip depth %.3f mm (%.3f), off the "
-                    "axis %.3f mm (%.3f); spring force along z %.2f N (%.2f), across %.2f N (%.2f)\n",
-                    scene.name, 1e3 * p.z(), 1e3 * q.z(), 1e3 * p.head<2>().norm(), 1e3 * q.head<2>().norm(),
-                    wrench_end[2], replay.wrench_E_end[2], wrench_end.head<2>().norm(), replay.wrench_E_end.head<2>().norm());
       } catch (const std::exception& e) {
         std::printf("%-9s %-7s failed: %s\n", scene.name, "mujoco", e.what());
         status = 1;
@@ -489,9 +494,10 @@ int run_bench(const std::vector<std::string>& args) {
       "block's compound shape (1: the exact shape). contact: timed steps with a peg-block contact point (the cell's ground truth:\n"
       "penetrating, or touching and pushing); points: their mean count per step; deepest_um: deepest penetration;\n"
       "depth_mm: the tip below the top face at the end. Pushes are timed from their first contact.\n"
-      "mujoco (where built): the same push in MuJoCo, the block the hull backend's pieces, the payload and spring the\n"
-      "cell's, NO ARM (the Bullet rows include the arm's six-joint multibody; hold costs what it alone costs); its\n"
-      "contact and points: MuJoCo's contacts (margin 0: all penetrating or touching).\n");
+      "mujoco, mj-hull (where built): the same push in MuJoCo, the payload and spring the cell's, the block the hull\n"
+      "backend's pieces merged per edge of the hole (mujoco) or as they are (mj-hull); NO ARM: its flange's path is\n"
+      "replayed (the Bullet rows include the arm's six-joint multibody: hold is what it alone costs); contact and\n"
+      "points: MuJoCo's contacts (margin 0: all penetrating or touching).\n");
   return status;
 }
 

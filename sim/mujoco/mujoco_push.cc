@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cstdio>
 #include <stdexcept>
+#include <vector>
 
 #include <BulletCollision/CollisionShapes/btBoxShape.h>
 #include <BulletCollision/CollisionShapes/btConvexHullShape.h>
@@ -37,8 +38,9 @@ std::string pos_quat(const Pose& X) {
 }
 
 // The children of a compound as MuJoCo geoms (appended to geoms) and mesh assets (to assets); returns their count.
-int emit_compound(const btCompoundShape& compound, const std::string& prefix, std::string* assets, std::string* geoms) {
-  for (int i = 0; i < compound.getNumChildShapes(); ++i) {
+int emit_child(const btCompoundShape& compound, int i, const std::string& prefix, std::string* assets,
+               std::string* geoms) {
+  {
     const btCollisionShape* child = compound.getChildShape(i);
     const std::string where = pos_quat(from_bt(compound.getChildTransform(i)));
     const std::string name = prefix + std::to_string(i);
@@ -70,7 +72,88 @@ int emit_compound(const btCompoundShape& compound, const std::string& prefix, st
         throw std::runtime_error("mujoco: no MuJoCo geom for Bullet shape type " + std::to_string(child->getShapeType()));
     }
   }
+  return 1;
+}
+
+int emit_compound(const btCompoundShape& compound, const std::string& prefix, std::string* assets, std::string* geoms) {
+  for (int i = 0; i < compound.getNumChildShapes(); ++i) emit_child(compound, i, prefix, assets, geoms);
   return compound.getNumChildShapes();
+}
+
+// The corners of a box or the points of a hull child, in the compound's frame.
+std::vector<Eigen::Vector3d> child_points(const btCompoundShape& compound, int i) {
+  const Pose X = from_bt(compound.getChildTransform(i));
+  const btCollisionShape* child = compound.getChildShape(i);
+  std::vector<Eigen::Vector3d> points;
+  if (child->getShapeType() == BOX_SHAPE_PROXYTYPE) {
+    const btVector3 h = static_cast<const btBoxShape*>(child)->getHalfExtentsWithMargin();
+    for (int c = 0; c < 8; ++c)
+      points.push_back(X * Eigen::Vector3d((c & 1 ? 1 : -1) * h.x(), (c & 2 ? 1 : -1) * h.y(), (c & 4 ? 1 : -1) * h.z()));
+  } else if (child->getShapeType() == CONVEX_HULL_SHAPE_PROXYTYPE) {
+    const auto* hull = static_cast<const btConvexHullShape*>(child);
+    for (int k = 0; k < hull->getNumPoints(); ++k) points.push_back(X * from_bt(hull->getUnscaledPoints()[k]));
+  }
+  return points;
+}
+
+// The block's pieces merged per edge of the hole's outline (MujocoSettings::merge_edge_pieces), as geoms and
+// meshes; returns the number of pieces. A piece joins edge i when its centroid lies in the edge's sector (between
+// the bisectors at its ends), it touches the hole's surface there, and every point of it lies in the material
+// behind the edge: outside the wall's line and the chamfer's plane. Their hull then lies there too, which for a
+// convex hole is all block.
+int emit_block_merged(const btCompoundShape& compound, const HoleGeometry& hole, std::string* assets,
+                      std::string* geoms) {
+  const std::vector<Eigen::Vector2d> v = hole_outline_K(hole);
+  const std::size_t n = v.size();
+  const double tolerance = 1e-8;  // m: the hulls' points lie kNominalMargin inside their nominal faces
+  std::vector<std::vector<Eigen::Vector3d>> groups(n);
+  std::vector<int> alone;
+  for (int c = 0; c < compound.getNumChildShapes(); ++c) {
+    const std::vector<Eigen::Vector3d> points = child_points(compound, c);
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    for (const auto& p : points) centroid += p / static_cast<double>(points.size());
+    int edge = -1;
+    for (std::size_t i = 0; i < n && edge < 0 && !points.empty(); ++i) {
+      const Eigen::Vector2d a = v[i], b = v[(i + 1) % n];
+      const Eigen::Vector2d t = (b - a).normalized(), normal(t.y(), -t.x());
+      const Eigen::Vector2d t_prev = (a - v[(i + n - 1) % n]).normalized(), t_next = (v[(i + 2) % n] - b).normalized();
+      const Eigen::Vector2d start = (t_prev + t).normalized(), end = (t + t_next).normalized();
+      const Eigen::Vector2d c2 = centroid.head<2>();
+      // In the sector: past the bisector at a (its plane's normal the mean of the two edges' directions), not past
+      // the one at b.
+      if (start.dot(c2 - a) < 0 || end.dot(c2 - b) > 0) continue;
+      const double h = normal.dot(a);
+      bool behind = true;
+      double closest = 1;  // m: how far the piece is from the edge's wall and chamfer
+      for (const auto& p : points) {
+        const double out = normal.dot(p.head<2>());
+        const double surface = std::max(h, h + hole.chamfer + p.z());
+        behind = behind && out >= surface - tolerance;
+        closest = std::min(closest, out - surface);
+      }
+      // Only the pieces on the hole's surface (the wall box, the box beside the chamfer, the wedge); the outer frame
+      // stays as it is.
+      if (behind && closest <= tolerance) edge = static_cast<int>(i);
+    }
+    if (edge < 0) {
+      alone.push_back(c);
+    } else {
+      auto& group = groups[static_cast<std::size_t>(edge)];
+      group.insert(group.end(), points.begin(), points.end());
+    }
+  }
+  int pieces = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (groups[i].empty()) continue;
+    const std::string name = "edge" + std::to_string(i);
+    std::string vertices;
+    for (const auto& p : groups[i]) vertices += (vertices.empty() ? "" : " ") + num(p.x()) + " " + num(p.y()) + " " + num(p.z());
+    *assets += "<mesh name=\"" + name + "\" vertex=\"" + vertices + "\"/>\n";
+    *geoms += "<geom name=\"" + name + "\" type=\"mesh\" mesh=\"" + name + "\"/>\n";
+    ++pieces;
+  }
+  for (int c : alone) pieces += emit_child(compound, c, "block", assets, geoms);
+  return pieces;
 }
 
 }  // namespace
@@ -84,7 +167,8 @@ MujocoPush::MujocoPush(const PushReplay& replay, const MujocoSettings& settings)
   const btCompoundShape* block = build_block_shape(replay.hole, kNominalMargin, store);
   const btCompoundShape* peg = build_peg_shape(replay.peg, to_bt(replay.X_BT), kNominalMargin, store);
   std::string assets, block_geoms, peg_geoms;
-  block_pieces_ = emit_compound(*block, "block", &assets, &block_geoms);
+  block_pieces_ = settings.merge_edge_pieces ? emit_block_merged(*block, replay.hole, &assets, &block_geoms)
+                                             : emit_compound(*block, "block", &assets, &block_geoms);
   peg_pieces_ = emit_compound(*peg, "peg", &assets, &peg_geoms);
 
   const Eigen::Vector3d& g = replay.gravity_W;

@@ -33,6 +33,11 @@ struct MujocoSettings {
   double solref_damping = 1;
   /// solimp (dmin, dmax, width in m, midpoint, power): near-hard at any depth; MuJoCo's default is .9 .95 .001.
   double solimp[5] = {0.99, 0.999, 1e-4, 0.5, 2};
+  /// The block as MuJoCo's best model of it rather than the hull backend's 197 pieces: per edge of the hole's
+  /// outline, its wall box, the box beside its chamfer and its chamfer wedge become one convex mesh (their hull: for
+  /// a convex hole it lies in the material behind that edge's wall and chamfer planes, so it is exact), 64 + 5
+  /// pieces for the round hole, 3 + 5 for the triangle's. Pieces that do not fit an edge stay as they are.
+  bool merge_edge_pieces = true;
 };
 
 class MujocoPush {
