@@ -10,9 +10,12 @@ target_link_libraries(armmon_sim PUBLIC PkgConfig::BULLET Eigen3::Eigen Threads:
 
 # MuJoCo side by side (issue #11, sim/mujoco): optional, built where Debian's libmujoco-dev is installed. Debian's
 # mujocoConfig.cmake names a qhull include folder its package does not install, so the library is found directly.
-find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
-find_library(MUJOCO_LIBRARY mujoco)
-if(MUJOCO_INCLUDE_DIR AND MUJOCO_LIBRARY)
+option(ARMMON_MUJOCO "Build the bench's MuJoCo comparison where MuJoCo is installed" ON)
+if(ARMMON_MUJOCO)
+  find_path(MUJOCO_INCLUDE_DIR mujoco/mujoco.h)
+  find_library(MUJOCO_LIBRARY mujoco)
+endif()
+if(ARMMON_MUJOCO AND MUJOCO_INCLUDE_DIR AND MUJOCO_LIBRARY)
   message(STATUS "MuJoCo: found (${MUJOCO_LIBRARY}): armmon bench compares it with the Bullet backends")
   add_library(armmon_mujoco STATIC ${CMAKE_CURRENT_SOURCE_DIR}/mujoco/mujoco_push.cc)
   add_library(armmon::mujoco ALIAS armmon_mujoco)
@@ -21,6 +24,6 @@ if(MUJOCO_INCLUDE_DIR AND MUJOCO_LIBRARY)
   target_compile_definitions(armmon_mujoco PUBLIC ARMMON_HAVE_MUJOCO=1)
   set(ARMMON_HAVE_MUJOCO ON PARENT_SCOPE)
 else()
-  message(STATUS "MuJoCo: not found (install libmujoco-dev): armmon bench runs without its MuJoCo rows")
+  message(STATUS "MuJoCo: not found or ARMMON_MUJOCO=OFF (install libmujoco-dev): armmon bench runs without its MuJoCo rows")
   set(ARMMON_HAVE_MUJOCO OFF PARENT_SCOPE)
 endif()

@@ -416,6 +416,9 @@ int run_bench(const std::vector<std::string>& args) {
     std::printf("mujoco: %s;\n  the push scenes only, without the arm (its flange's path replayed from an untimed exact run)\n",
                 sim::mujoco::MujocoPush::describe(sim::mujoco::MujocoSettings{}, physics_step).c_str());
   }
+#else
+  (void)with_mujoco;
+  std::printf("mujoco: not in this build (install libmujoco-dev and reconfigure for its rows)\n");
 #endif
   std::printf("%-9s %-7s %6s %6s %8s %8s %8s %12s %7s %7s %8s %7s %10s %8s\n", "scene", "backend", "pieces", "sim_s", "wall_s",
               "cpu_s", "us/step", "real_time_x", "best_x", "cpu_x", "contact", "points", "deepest_um", "depth_mm");
