@@ -57,9 +57,9 @@
 // the first step with a contact point, so the window is all in the hole; the fraction of its steps with a contact
 // point (the cell's ground truth) is printed to show it.
 // With MuJoCo (built where libmujoco-dev is installed) each push also runs in MuJoCo (sim/mujoco/mujoco_push.h):
-// the same block pieces as the hull backend's, the same payload and wrist spring, without the arm: the spring's
-// flange end replays the path the arm's flange took in an untimed run of the exact backend, from the MCOMPLY's
-// start; the window is the same steps.
+// the hull backend's block pieces merged per edge (mujoco) or as they are (mj-hull), the same payload and wrist
+// spring, without the arm: the spring's flange end replays the path the arm's flange took in an untimed run of the
+// exact backend, from the MCOMPLY's start; the window is the same steps.
 
 #if ARMMON_HAVE_MUJOCO
 #define ARMMON_HAVE_MUJOCO_VALUE true
@@ -228,7 +228,6 @@ Result run_scene(const Scene& scene, double seconds, double physics_step, sim::C
   }
   return r;
 }
-
 
 #if ARMMON_HAVE_MUJOCO
 // The push in MuJoCo: replays the recording up to its window untimed, then times the window's steps.

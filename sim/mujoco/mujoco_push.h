@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // The cell's push rebuilt in MuJoCo (issue #11's side by side; optional: built only where MuJoCo is installed).
 // The bodies come from the same builders as Bullet's: the block is the hull backend's compound (build_block_shape,
-// every box and hull a MuJoCo box or convex mesh, as many pieces), the payload the peg's compound (build_peg_shape:
+// every box and hull a MuJoCo box or convex mesh; by default merged per edge of the hole, MujocoSettings::
+// merge_edge_pieces), the payload the peg's compound (build_peg_shape:
 // a cylinder and a chamfer hull for the round peg, one hull otherwise) at its mass and inertia, the table as the
 // cell's. The arm is NOT simulated: the wrist spring's flange end follows the path a Bullet run recorded
 // (sim/push_replay.h), and the spring is the cell's own law (sim/wrist_spring.h), applied explicitly as in Cell.
