@@ -104,8 +104,10 @@ period. Raises `bad-shape` for a self-intersecting or degenerate shape or one wi
              (list clearance minimum-clearance) #f))
     (let*-values (((delay) (loop-delay))
                   ((k-axial k-lateral k-torsion k-tilt) (tip-stiffness))
-                  ((e-target shift) (target-shift r-target alpha min-width clearance e-pos e-yaw))
                   ((chamfer) (cell-ref 'hole-chamfer))
+                  ((e-assumed) (+ e-pos (* r-target (sin (deg->rad e-yaw)))))
+                  ((search-first e-plan) (search-first? r-target alpha min-width clearance e-pos e-yaw chamfer))
+                  ((e-target shift) (target-shift r-target alpha min-width clearance e-plan e-yaw))
                   ((tilt) (approach-tilt r-target chamfer))
                   ((g-z g-lat g-yaw g-tilt) (gains delay r-target circumradius k-axial k-lateral k-torsion k-tilt))
                   ((v-approach v-corner v-rotate v-insert v-rotate-clear)
@@ -128,8 +130,16 @@ period. Raises `bad-shape` for a self-intersecting or degenerate shape or one wi
         (clear-margin . ,(/ (* 3 overshoot) k-axial))
         (insert-force . ,insert-force) (hole-depth . ,(cell-ref 'depth))
         (press-unjam . ,press-unjam) (sweep-rate . ,sweep-rate) (dwell-time . ,dwell-time) (unjam-tries . ,unjam-tries)
-        ;; Past the shift and the target error, and the 3 mm of a peg tip's chamfer and more: no corner there.
-        (corner-travel . ,(+ shift e-target 3.0))
+        ;; Search-first (docs/strategy.md, "Search when vision is not enough"): the vision's error is past what the
+        ;; shift covers, so the trial searches for the hole before part 1; the shift and tilt above are planned for
+        ;; the error the search leaves (plan-error: the spiral's pitch), not the vision's.
+        (search-first . ,search-first) (plan-error . ,e-plan)
+        ;; Past the shift and the target error, and the 3 mm of a peg tip's chamfer and more: no corner there. After a
+        ;; search the target point is somewhere in the hole, not near its corner: the whole hole along d (far-reach
+        ;; + twice the clearance) and the 3 mm.
+        (corner-travel . ,(if search-first
+                              (max (+ shift e-target 3.0) (+ far-reach (* 2 clearance) 3.0))
+                              (+ shift e-target 3.0)))
         ;; How far a centred section's target point is from the corner of the hole (the section grown by the
         ;; clearance): c / sin(alpha/2) along the bisector (c on a smooth end).
         (centre-back . ,(/ clearance (sin (deg->rad (/ (min alpha 180) 2)))))
@@ -157,7 +167,7 @@ period. Raises `bad-shape` for a self-intersecting or degenerate shape or one wi
         ;; Recovery: the transfer height, the trial's attempts and the spiral search (docs/strategy.md, "Recovery").
         (transfer-height . ,(cell-ref 'peg-length))
         (attempts . ,attempts)
-        ,@(search-plan chamfer clearance e-target g-z v-corner k-lateral)))))
+        ,@(search-plan chamfer clearance e-assumed g-z v-corner k-lateral)))))
 
 ;;; --- the plan, group by group -----------------------------------------------------------------------------
 
@@ -199,6 +209,21 @@ the boundary (s below twice the radius). Raises `bad-shape` when the section can
              "the target point cannot be placed surely inside the hole: the vision error (~a mm, ~a deg) needs a shift of ~a mm, more than the section allows"
              (list e-pos e-yaw (round shift)) #f))
     (values e-target shift)))
+
+(define (search-first? r-target alpha min-width clearance e-pos e-yaw chamfer)
+  "Whether the vision error E-POS (mm) is past what the target point's shift can cover, as two values: #t or #f,
+and the position error the rest of the plan is made for. Past it the trial searches first (spiral-search), and
+the shift and tilt are planned for the error the search leaves: the spiral's pitch (search-plan: chamfer +
+clearance), since the search ends with the target point over the hole's chamfer, within a pitch of the hole's
+edge, and part 1 then finds the corner from anywhere in the hole (corner-travel). Raises `bad-shape` (as
+target-shift) when even that error cannot be covered: the section is too small for any shift."
+  (let* ((e-target (+ e-pos (* r-target (sin (deg->rad e-yaw)))))
+         (half (deg->rad (/ (min alpha 180) 2)))
+         (shift (/ (+ e-target inside-margin clearance) (sin half)))
+         (pitch (+ chamfer clearance)))
+    (if (and (> shift (* 0.95 (+ r-target (/ min-width 2)))) (> e-pos pitch))
+        (values #t pitch)
+        (values #f e-pos))))
 
 (define (approach-tilt r-target chamfer)
   "The approach's tilt (degrees): the target point dips dip-depth below the top face, past the hole's CHAMFER,
@@ -301,12 +326,17 @@ contact force (the target point fell in and meets a wall) says it too. The speed
 that drop while it crosses one pitch: gain-z x press x pitch / drop, at most v-corner. A segment drives the target
 point stiffly across the face under the press, so its start's ring (start-speed) adds to the drag's friction,
 which may take up to the press (a coefficient up to 1 for dry metal): the ring gets ring-share of the catch less
-the press."
+the press. The whole spiral is pi radius^2 / pitch of way (search-path) and takes that over the speed
+(search-time): the longest a search can take, less the stops at its signals."
   (let* ((pitch (+ chamfer clearance))
-         (drop (/ chamfer 4)))
-    `((search-pitch . ,pitch) (search-radius . ,(+ e-target inside-margin clearance))
+         (drop (/ chamfer 4))
+         (radius (+ e-target inside-margin clearance))
+         (speed (min v-corner (/ (* g-z press pitch) drop) (start-speed (- contact-force press) k-lateral)))
+         ;; The whole spiral's way: a disc of the radius swept in strips a pitch wide, pi R^2 / pitch.
+         (path (/ (* pi radius radius) pitch)))
+    `((search-pitch . ,pitch) (search-radius . ,radius)
       (search-drop . ,drop) (search-catch . ,contact-force) (search-press . ,press)
-      (search-speed . ,(min v-corner (/ (* g-z press pitch) drop) (start-speed (- contact-force press) k-lateral))))))
+      (search-speed . ,speed) (search-path . ,path) (search-time . ,(/ path speed)))))
 
 ;;; --- geometry ---------------------------------------------------------------------------------------------
 
@@ -742,7 +772,8 @@ point, down onto the top face, then the target point along the spiral (spiral-po
 along the hole's axis; a segment ends early when the target point sinks search-drop (the hole's chamfer is under
 it) or a lateral force past search-catch pushes back (it fell in and meets a wall). Then the approach's descent
 from there and its self-check. Returns an alist: found (#t/#f), completions (every command), points (way points
-visited), offset (#(x y): where the target point was found, from the spiral's centre, in H). STRICT (after a
+visited), path (mm the target point travelled over the face), farthest (mm: its farthest from the centre), offset
+(#(x y): where the target point was found, from the spiral's centre, in H). STRICT (after a
 part 1 that found the target point on the chamfer): the landing never counts, and the hole is found only with
 the target point below the chamfer."
   (set-stage! 'search)
@@ -751,9 +782,19 @@ the target point below the chamfer."
          (lift (move-straight (pose* hole (approach-pose-in-h plan 1))))
          (centre (reading (estimate-readings plan hole) 'target))
          (land (descend plan hole))
+         ;; The way the target point went (mm, from the arm's pose at each way point) and how far from the centre.
+         (path 0.0) (last centre) (farthest 0.0)
+         (walk! (lambda ()
+                  (let* ((at (reading (estimate-readings plan hole) 'target))
+                         (step (lambda (a b) (sqrt (+ (expt (- (vx a) (vx b)) 2) (expt (- (vy a) (vy b)) 2))))))
+                    (set! path (+ path (step at last)))
+                    (set! last at)
+                    (set! farthest (max farthest (step at centre))))))
          (done (lambda (found cs n)
+                 (walk!)
                  (let ((at (reading (estimate-readings plan hole) 'target)))
                    `((found . ,found) (completions . ,(reverse cs)) (points . ,n)
+                     (path . ,path) (farthest . ,farthest)
                      (offset . ,(vector (- (vx at) (vx centre)) (- (vy at) (vy centre)))))))))
     (define (found? c)
       (let-values (((ok r) (approach-check plan hole c)))
@@ -767,7 +808,7 @@ the target point below the chamfer."
           (let loop ((points (spiral-points plan)) (cs (list (settle) land lift)) (n 0))
             (if (null? points)
                 (done #f cs n)
-                (let* ((here (reading (estimate-readings plan hole) 'target))
+                (let* ((here (begin (walk!) last))
                        (goal (vector (+ (vx centre) (vx (car points))) (+ (vy centre) (vy (car points)))))
                        (dx (- (vx goal) (vx here))) (dy (- (vy goal) (vy here)))
                        (length (sqrt (+ (* dx dx) (* dy dy)))))
@@ -819,7 +860,12 @@ attempt's, in order) and plan-offset (#(x y): where the search moved the estimat
                                            searches (cons name retries)))
                                 (finish 'failed name (reverse done) start n searches retries)))))
               (cond
-               ((assq-ref r 'ok) (loop (cdr stages) (cons r done) searches hole))
+               ;; After a search found the hole, part 1's corner tells where the hole is: the estimate from there
+               ;; on (a retry's approach) is the corner's, not the search's offset (corner-estimate).
+               ((assq-ref r 'ok) (loop (cdr stages) (cons r done) searches
+                                       (if (and (eq? name 'orient-1) (memq #t searches))
+                                           (corner-estimate plan hole)
+                                           hole)))
                ;; A missed hole: looking again gives the same persistent error, so search for it (once a trial),
                ;; and carry on from where it was found with the stage after the approach. A search that finds
                ;; nothing ends the trial: it covered twice the bound.
@@ -828,13 +874,32 @@ attempt's, in order) and plan-offset (#(x y): where the search moved the estimat
                        (found (assq-ref s 'found))
                        (o (assq-ref s 'offset))
                        (sr (note (command-result 'search found (assq-ref s 'completions)
-                                                 (cons 'points (assq-ref s 'points)) (cons 'offset o))))
+                                                 (cons 'points (assq-ref s 'points)) (cons 'offset o)
+                                                 (cons 'path (assq-ref s 'path)) (cons 'farthest (assq-ref s 'farthest))
+                                                 (cons 'first (and (eq? name 'approach) (= n 1)
+                                                                   (plan-ref plan 'search-first))))))
                        (done (cons* sr r done)))
                   (if found
                       (loop (if (eq? name 'approach) (cdr stages) stages) done (cons #t searches)
                             (pose* hole (make-pose (vx o) (vy o) 0 0 0 0)))
                       (finish 'failed name (reverse done) start n (cons #f searches) retries))))
                (else (again (cons r done) searches)))))))))
+
+(define (corner-estimate plan hole)
+  "The hole estimate from part 1's corner: with the target point pressed into its corner of the hole, a centred
+section's target point would be centre-back behind it along d, at the section's point p in H; the estimate is HOLE
+moved in its plane by the difference (its yaw and its top face are kept). From the arm's pose only."
+  (let* ((at (reading (estimate-readings plan hole) 'target))
+         (p (plan-ref plan 'target-point)) (d (plan-ref plan 'direction)) (cb (plan-ref plan 'centre-back)))
+    (pose* hole (make-pose (- (vx at) (vx p) (* cb (vx d))) (- (vy at) (vy p) (* cb (vy d))) 0 0 0 0))))
+
+(define (search-summary stages)
+  "The trial's search, from its stages' results: #f if none ran, else an alist: first (#t: the plan's search-first,
+#f: a recovery after a miss), found, time (s), path (mm the target point travelled over the face), farthest (mm from
+where it began) and points (way points visited)."
+  (let ((s (let ((ss (filter (lambda (r) (eq? (assq-ref r 'stage) 'search)) stages))) (and (pair? ss) (car ss)))))
+    (and s `((first . ,(assq-ref s 'first)) (found . ,(assq-ref s 'ok)) (time . ,(assq-ref s 'time))
+             (path . ,(assq-ref s 'path)) (farthest . ,(assq-ref s 'farthest)) (points . ,(assq-ref s 'points))))))
 
 (define (command-result name ok completions . extra)
   "The result of a step that is not a stage (the search, a back-off): its commands' last reason, peak force and
@@ -849,4 +914,4 @@ time."
   `((outcome . ,outcome) (failed-stage . ,failed) (time . ,(- (sim-time) start))
     (peak-force . ,(apply max 0 (map (lambda (s) (assq-ref s 'peak-force)) stages)))
     (attempts . ,attempts) (searches . ,(reverse searches)) (retries . ,(reverse retries))
-    (stages . ,stages)))
+    (search . ,(search-summary stages)) (stages . ,stages)))

@@ -30,7 +30,11 @@
 ;; `check` as a fourth argument: derive the plan (which raises the strategy's errors) and stop.
 (when (and (>= (length args) 4) (string=? (list-ref args 3) "check"))
   (let ((plan (strategy-plan shape #:vision-error vision)))
-    (format #t "plan shift_mm=~,2f tilt_deg=~,2f v_approach=~,2f v_corner=~,2f v_rotate=~,2f v_insert=~,2f\n"
+    (format #t "plan ~ashift_mm=~,2f tilt_deg=~,2f v_approach=~,2f v_corner=~,2f v_rotate=~,2f v_insert=~,2f\n"
+            (if (plan-ref plan 'search-first)
+                (format #f "search-first search_radius_mm=~,2f search_pitch_mm=~,2f search_speed=~,2f "
+                        (plan-ref plan 'search-radius) (plan-ref plan 'search-pitch) (plan-ref plan 'search-speed))
+                "")
             (plan-ref plan 'shift) (plan-ref plan 'tilt) (plan-ref plan 'v-approach) (plan-ref plan 'v-corner)
             (plan-ref plan 'v-rotate) (plan-ref plan 'v-insert))
     (exit 0)))
@@ -52,6 +56,12 @@
 (format #t " attempts=~a searches=~a searches_found=~a retries=~a"
         (assq-ref result 'attempts) (length (assq-ref result 'searches))
         (length (filter identity (assq-ref result 'searches))) (length (assq-ref result 'retries)))
+;; The search, if one ran: whether the plan chose it first (the vision error past the shift's reach) or it was a
+;; recovery, its time (s), the way the target point went over the face (mm) and how far from where it began.
+(let ((s (assq-ref result 'search)))
+  (format #t " search_first=~a search_s=~a search_mm=~a search_reach_mm=~a"
+          (if (plan-ref (strategy-plan shape #:vision-error vision) 'search-first) 1 0)
+          (if s (fmt (assq-ref s 'time)) "-") (if s (fmt (assq-ref s 'path)) "-") (if s (fmt (assq-ref s 'farthest)) "-")))
 ;; The world the trial drew (ground truth, after the strategy returned), for the per-trial campaign file: the
 ;; block's pose, the vision system's persistent error (in the block's frame), the perturbation, the clocks.
 (let* ((drawn (drawn-world)) (b (assq-ref drawn 'block)) (v (assq-ref drawn 'vision-error))
