@@ -107,7 +107,8 @@ period. Raises `bad-shape` for a self-intersecting or degenerate shape or one wi
                   ((chamfer) (cell-ref 'hole-chamfer))
                   ((e-assumed) (+ e-pos (* r-target (sin (deg->rad e-yaw)))))
                   ((search-first e-plan) (search-first? r-target alpha min-width clearance e-pos e-yaw chamfer))
-                  ((e-target shift) (target-shift r-target alpha min-width clearance e-plan e-yaw))
+                  ((e-target shift) (target-shift r-target alpha min-width clearance e-plan e-yaw
+                                                  (and search-first e-pos)))
                   ((tilt) (approach-tilt r-target chamfer))
                   ((g-z g-lat g-yaw g-tilt) (gains delay r-target circumradius k-axial k-lateral k-torsion k-tilt))
                   ((v-approach v-corner v-rotate v-insert v-rotate-clear)
@@ -196,18 +197,23 @@ drops the unit conversion's last bits."
          (k-lateral (/ 1 (+ (/ 1 (min (vx k) (vy k))) (/ (* lever lever) k-tilt)))))
     (values (round (vz k)) (round k-lateral) (round (per-rad 5)) (round k-tilt))))
 
-(define (target-shift r-target alpha min-width clearance e-pos e-yaw)
+(define* (target-shift r-target alpha min-width clearance e-pos e-yaw #:optional searched)
   "Errors and shift (mm): the target point's position error, the vision's plus the yaw error swinging it about
 the centre, and the shift along its direction that puts it surely inside the hole: a point at distance s inside
 a corner of interior angle alpha along its bisector is s sin(alpha/2) from both edges; on a smooth end, s from
-the boundary (s below twice the radius). Raises `bad-shape` when the section cannot take that shift."
+the boundary (s below twice the radius). Raises `bad-shape` when the section cannot take that shift; SEARCHED, if
+given, is the vision's position error (mm) when E-POS is the search's residual one (search-first?), for the message."
   (let* ((e-target (+ e-pos (* r-target (sin (deg->rad e-yaw)))))
          (half (deg->rad (/ (min alpha 180) 2)))
          (shift (/ (+ e-target inside-margin clearance) (sin half))))
     (when (> shift (* 0.95 (+ r-target (/ min-width 2))))
-      (throw 'bad-shape "strategy-plan"
-             "the target point cannot be placed surely inside the hole: the vision error (~a mm, ~a deg) needs a shift of ~a mm, more than the section allows"
-             (list e-pos e-yaw (round shift)) #f))
+      (if searched
+          (throw 'bad-shape "strategy-plan"
+                 "the target point cannot be placed surely inside the hole: the vision error (~a mm, ~a deg) is past the shift's reach, and even after a search (its residual error, the pitch: ~a mm) it needs a shift of ~a mm, more than the section allows"
+                 (list searched e-yaw e-pos (round shift)) #f)
+          (throw 'bad-shape "strategy-plan"
+                 "the target point cannot be placed surely inside the hole: the vision error (~a mm, ~a deg) needs a shift of ~a mm, more than the section allows"
+                 (list e-pos e-yaw (round shift)) #f)))
     (values e-target shift)))
 
 (define (search-first? r-target alpha min-width clearance e-pos e-yaw chamfer)

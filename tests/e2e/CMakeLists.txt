@@ -15,6 +15,7 @@ armmon_scheme_test(shapes test-shapes.scm quick)
 armmon_scheme_test(drawing test-drawing.scm quick)
 armmon_scheme_test(help test-help.scm quick)
 armmon_scheme_test(truth test-truth.scm quick)
+armmon_scheme_test(search-plan test-search-plan.scm quick)
 armmon_scheme_test(recovery test-recovery.scm sim --pace fast)
 # Faults in the cell (docs/faults.md): one run per injected fault, the expected cause as the script's argument.
 foreach(fault dropout:sensor-dropout stuck:sensor-stuck spike:sensor-spike nan:sensor-nan overrun:cycle-overrun)
