@@ -780,8 +780,8 @@ it) or a lateral force past search-catch pushes back (it fell in and meets a wal
 from there and its self-check. Returns an alist: found (#t/#f), completions (every command), points (way points
 visited), path (mm the target point travelled over the face), farthest (mm: its farthest from the centre), offset
 (#(x y): where the target point was found, from the spiral's centre, in H). STRICT (after a
-part 1 that found the target point on the chamfer): the landing never counts, and the hole is found only with
-the target point below the chamfer."
+part 1 that found the target point on the chamfer): the landing never counts. The hole is found only with the
+target point below the chamfer."
   (set-stage! 'search)
   (let* ((gz (plan-ref plan 'gain-z)) (v (plan-ref plan 'search-speed)) (press (plan-ref plan 'search-press))
          (catch (plan-ref plan 'search-catch)) (drop (plan-ref plan 'search-drop))
@@ -802,9 +802,13 @@ the target point below the chamfer."
                    `((found . ,found) (completions . ,(reverse cs)) (points . ,n)
                      (path . ,path) (farthest . ,farthest)
                      (offset . ,(vector (- (vx at) (vx centre)) (- (vy at) (vy centre)))))))))
+    ;; Found: the approach's check, and the target point below the chamfer (or the descent slid to its goal). The
+    ;; check's contact-behind clause alone (the target point hanging free, the tip on a rim behind it) lets a
+    ;; target point on the chamfer's slope by, where the spiral has just reached the hole's edge: a round peg under
+    ;; ideal timing at 4x the paper's error was found so, part 1 then missed, and the trial failed.
     (define (found? c)
       (let-values (((ok r) (approach-check plan hole c)))
-        (and ok (or (not strict) (eq? (completion-reason c) 'reached)
+        (and ok (or (eq? (completion-reason c) 'reached)
                     (>= (reading r 'target-depth) (plan-ref plan 'approach-depth))))))
     ;; Each drive over the face starts from the press, not from the landing's stop (relax): the catch is above
     ;; the press's friction.
@@ -866,12 +870,7 @@ attempt's, in order) and plan-offset (#(x y): where the search moved the estimat
                                            searches (cons name retries)))
                                 (finish 'failed name (reverse done) start n searches retries)))))
               (cond
-               ;; After a search found the hole, part 1's corner tells where the hole is: the estimate from there
-               ;; on (a retry's approach) is the corner's, not the search's offset (corner-estimate).
-               ((assq-ref r 'ok) (loop (cdr stages) (cons r done) searches
-                                       (if (and (eq? name 'orient-1) (memq #t searches))
-                                           (corner-estimate plan hole)
-                                           hole)))
+               ((assq-ref r 'ok) (loop (cdr stages) (cons r done) searches hole))
                ;; A missed hole: looking again gives the same persistent error, so search for it (once a trial),
                ;; and carry on from where it was found with the stage after the approach. A search that finds
                ;; nothing ends the trial: it covered twice the bound.
@@ -890,14 +889,6 @@ attempt's, in order) and plan-offset (#(x y): where the search moved the estimat
                             (pose* hole (make-pose (vx o) (vy o) 0 0 0 0)))
                       (finish 'failed name (reverse done) start n (cons #f searches) retries))))
                (else (again (cons r done) searches)))))))))
-
-(define (corner-estimate plan hole)
-  "The hole estimate from part 1's corner: with the target point pressed into its corner of the hole, a centred
-section's target point would be centre-back behind it along d, at the section's point p in H; the estimate is HOLE
-moved in its plane by the difference (its yaw and its top face are kept). From the arm's pose only."
-  (let* ((at (reading (estimate-readings plan hole) 'target))
-         (p (plan-ref plan 'target-point)) (d (plan-ref plan 'direction)) (cb (plan-ref plan 'centre-back)))
-    (pose* hole (make-pose (- (vx at) (vx p) (* cb (vx d))) (- (vy at) (vy p) (* cb (vy d))) 0 0 0 0))))
 
 (define (search-summary stages)
   "The trial's search, from its stages' results: #f if none ran, else an alist: first (#t: the plan's search-first,

@@ -115,6 +115,27 @@ foreach(case square:paper:1 triangle:ideal:3)
                        FAIL_REGULAR_EXPRESSION "FAIL:" ENVIRONMENT "GUILE_AUTO_COMPILE=0" TIMEOUT 600)
 endforeach()
 
+# Search when vision is not enough (issue #15 task 2, docs/strategy.md "Search first"): one trial under both timings
+# at twice and four times the paper's position error (the yaw error stays its 5 degrees), the world's error and the
+# strategy's assumed one the same. The triangle at 2x and both at 4x are past the shift's reach (before search-first
+# the plan refused them); the round at 2x is within it and its approach's miss is recovered by the search. Where a
+# search must run (seed 7) the test holds that it ran and found the hole in both runs. Slow: a minute or two each.
+foreach(case triangle:12.7:searches triangle:25.4:searches:2 round:12.7:searches:2 round:25.4:searches:2)
+  string(REPLACE ":" ";" parts ${case})
+  list(GET parts 0 peg)
+  list(GET parts 1 mm)
+  list(LENGTH parts n)
+  set(searched "")
+  if(n EQUAL 4)
+    set(searched ", searches 2 \\(found 2\\)")
+  endif()
+  add_test(NAME insert/search-${peg}-${mm}mm COMMAND ${ARMMON} insert --peg ${peg} --trials 1 --seed 7 --timing both
+                                                  --vision-error ${mm},5 --assumed-error ${mm},5)
+  set_tests_properties(insert/search-${peg}-${mm}mm PROPERTIES LABELS "sim;slow" TIMEOUT 900
+    PASS_REGULAR_EXPRESSION "${peg}: inserted 1/1 \\(paper 1/1, ideal 1/1\\).*self-judged inserted 2/2 runs, false successes 0, false alarms 0${searched}"
+    FAIL_REGULAR_EXPRESSION "ERROR \\(|FALSE SUCCESS")
+endforeach()
+
 # Pegs from drawings (docs/drawing.md): the example's SVG hexagon, one trial under both timings, as the library's
 # pegs; the worked example's DXF D derives its plan (check) and refuses a file that is not the cell's peg; and the
 # bad drawings' one-line errors, which name the file (usage errors: exit 2 for insert, 1 for the cell's commands).
