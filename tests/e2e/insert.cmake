@@ -136,6 +136,13 @@ foreach(case triangle:12.7:searches triangle:25.4:searches:2 round:12.7:searches
     FAIL_REGULAR_EXPRESSION "ERROR \\(|FALSE SUCCESS")
 endforeach()
 
+# The worked example (scheme/examples/search-first.scm): the round peg at 4x the paper's error searches first, finds
+# the hole and is inserted.
+add_test(NAME insert/search-first-example COMMAND ${ARMMON} run --peg round --vision-error 25.4,5 --seed 7 --timing ideal
+         ${CMAKE_SOURCE_DIR}/scheme/examples/search-first.scm)
+set_tests_properties(insert/search-first-example PROPERTIES LABELS "sim;slow" TIMEOUT 600 ENVIRONMENT GUILE_AUTO_COMPILE=0
+  PASS_REGULAR_EXPRESSION "plan: search first.*search ran \\(first\\): found the hole.*outcome=inserted self_judged=inserted")
+
 # Pegs from drawings (docs/drawing.md): the example's SVG hexagon, one trial under both timings, as the library's
 # pegs; the worked example's DXF D derives its plan (check) and refuses a file that is not the cell's peg; and the
 # bad drawings' one-line errors, which name the file (usage errors: exit 2 for insert, 1 for the cell's commands).
