@@ -23,6 +23,8 @@
 ;;; vision's estimate it is given and the nominal cell (cell-info). Never the ground truth: this module does not
 ;;; import (armmon truth) (tests/scheme/test-truth.scm checks it). Each stage judges itself from those alone
 ;;; (`self-check` in its result); a failed check is recovered from as a cell would (docs/strategy.md, "Recovery").
+;;; A vision error past what the target point's shift covers makes the plan search first (`search-first`: the
+;;; spiral search before part 1, the rest planned for the search's residual error; docs/strategy.md, "Search first").
 (define-module (armmon strategy)
   #:use-module (armmon core)
   #:use-module (ice-9 optargs)
