@@ -2,13 +2,15 @@
 # SPDX-License-Identifier: Apache-2.0
 """The search campaigns' table for docs/strategy.md ("Search first: campaigns"), from their per-trial files.
 
-    tools/search_campaigns.py [DIR]      (default docs/data/search)
+    tools/search_campaigns.py [DIR] [--armmon build/armmon]      (DIR: default docs/data/search)
 
 Reads every DIR/*.jsonl (`armmon insert --results`, docs/campaigns.md), groups them by peg and vision error, and
 prints a Markdown table: trials, inserted under both timings with the Wilson 95 % interval, per timing, false
 successes and alarms, how many runs searched and found the hole, the searches' median and longest time per timing,
-and the way each went against the formula's pi r^2 / pitch for the distance r it reached (the median ratio).
+and the way each went against the formula's pi r^2 / pitch for the distance r it reached (the median ratio); then
+each file with its seed, commit and the command that re-runs it (`armmon campaign rerun`).
 """
+import argparse
 import glob
 import json
 import math
@@ -17,7 +19,7 @@ import statistics
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from campaigns import wilson  # noqa: E402  the same interval as docs/results.md's
+from campaigns import rerun_command, wilson  # noqa: E402  the same interval and commands as docs/results.md's
 
 PITCH = 2.25  # mm: the nominal cell's chamfer + clearance (strategy-plan's search-pitch)
 
@@ -65,11 +67,14 @@ def row(key, g):
 
 
 def main():
-    directory = sys.argv[1] if len(sys.argv) > 1 else os.path.join(os.path.dirname(os.path.dirname(
-        os.path.abspath(__file__))), "docs", "data", "search")
-    groups = load(directory)
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    p = argparse.ArgumentParser(description="The search campaigns' table for docs/strategy.md.")
+    p.add_argument("dir", nargs="?", default=os.path.join(root, "docs", "data", "search"))
+    p.add_argument("--armmon", default=os.path.join(root, "build", "armmon"))
+    args = p.parse_args()
+    groups = load(args.dir)
     if not groups:
-        raise SystemExit(f"search_campaigns: no campaign files in {directory}")
+        raise SystemExit(f"search_campaigns: no campaign files in {args.dir}")
     print("| peg | position error | trials | inserted (both timings) | Wilson 95 % | paper runs | ideal runs "
           "| false successes / alarms | way / (pi r^2 / p) |")
     print("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
@@ -77,9 +82,12 @@ def main():
         print(row(key, groups[key]))
     print()
     for key in sorted(groups):
-        g = groups[key]
-        print(f"- {key[0]} at {key[1]} mm: {len(g['files'])} files ({', '.join(g['files'])}), commit "
-              f"{', '.join(sorted(g['commits']))}")
+        for name in groups[key]["files"]:
+            path = os.path.join(args.dir, name)
+            with open(path) as f:
+                h = json.loads(f.readline())
+            print(f"- `{name}`: seed {h['campaign']['seed']}, commit `{h['commit'][:7]}`, "
+                  f"`{rerun_command(args.armmon, path)}`")
 
 
 if __name__ == "__main__":
