@@ -142,6 +142,8 @@ armmon_usage_test(stages-shape-not-the-cells 2 "the shape triangle is not the ce
   run --peg hexagon ${EXAMPLES}/strategy-stages.scm triangle)
 armmon_usage_test(stages-too-many 2 "expected at most 1 argument" run ${EXAMPLES}/strategy-stages.scm a b)
 armmon_usage_test(insert-bad-vision 2 "DEG: expected a number" run --peg hexagon ${EXAMPLES}/oriented-insert.scm hexagon 1 x check)
+armmon_usage_test(search-first-bad-error 2 "MM: expected a number" run --peg round ${EXAMPLES}/search-first.scm x)
+armmon_usage_test(search-first-too-many 2 "expected at most MM DEG" run --peg round ${EXAMPLES}/search-first.scm 1 2 3)
 armmon_usage_test(insert-bad-fourth 2 "the fourth argument can only be `check`"
   run --peg hexagon ${EXAMPLES}/oriented-insert.scm hexagon 1 2 go)
 armmon_usage_test(insert-shape-not-the-cells 2 "not the cell's peg" run ${EXAMPLES}/oriented-insert.scm hexagon 1 2 check)
