@@ -133,7 +133,7 @@ period. Raises `bad-shape` for a self-intersecting or degenerate shape or one wi
         (clear-margin . ,(/ (* 3 overshoot) k-axial))
         (insert-force . ,insert-force) (hole-depth . ,(cell-ref 'depth))
         (press-unjam . ,press-unjam) (sweep-rate . ,sweep-rate) (dwell-time . ,dwell-time) (unjam-tries . ,unjam-tries)
-        ;; Search-first (docs/strategy.md, "Search when vision is not enough"): the vision's error is past what the
+        ;; Search-first (docs/strategy.md, "Search first"): the vision's error is past what the
         ;; shift covers, so the trial searches for the hole before part 1; the shift and tilt above are planned for
         ;; the error the search leaves (plan-error: the spiral's pitch), not the vision's.
         (search-first . ,search-first) (plan-error . ,e-plan)
@@ -223,8 +223,8 @@ given, is the vision's position error (mm) when E-POS is the search's residual o
 and the position error the rest of the plan is made for. Past it the trial searches first (spiral-search), and
 the shift and tilt are planned for the error the search leaves: the spiral's pitch (search-plan: chamfer +
 clearance), since the search ends with the target point over the hole's chamfer, within a pitch of the hole's
-edge, and part 1 then finds the corner from anywhere in the hole (corner-travel). Raises `bad-shape` (as
-target-shift) when even that error cannot be covered: the section is too small for any shift."
+edge, and part 1 then finds the corner from anywhere in the hole (corner-travel). When even that error cannot
+be covered, target-shift raises `bad-shape` with both errors in its message."
   (let* ((e-target (+ e-pos (* r-target (sin (deg->rad e-yaw)))))
          (half (deg->rad (/ (min alpha 180) 2)))
          (shift (/ (+ e-target inside-margin clearance) (sin half)))
