@@ -6,7 +6,7 @@
 
 Reads every DIR/*.jsonl (`armmon insert --results`, docs/campaigns.md), groups them by peg and vision error, and
 prints a Markdown table: trials, inserted under both timings with the Wilson 95 % interval, per timing, false
-successes and alarms, how many runs searched and found the hole, the searches' median and longest time per timing,
+successes, alarms and errors (runs whose script stopped on an error, with no verdict), how many runs searched and found the hole, the searches' median and longest time per timing,
 and the way each went against the formula's pi r^2 / pitch for the distance r it reached (the median ratio); then
 each file with its seed, commit and the command that re-runs it (`armmon campaign rerun`).
 """
@@ -56,13 +56,14 @@ def row(key, g):
               if r.get("search_mm") is not None and r.get("search_reach_mm") and r["search_reach_mm"] > 2 * PITCH]
     fs = sum(1 for r in runs if r.get("false_success"))
     fa = sum(1 for r in runs if r.get("false_alarm"))
+    errors = sum(1 for r in runs if not r.get("ran"))  # the trial script stopped on an error: no verdict
     fmt = lambda x: "-" if x is None else f"{x:.1f}"
     cells = [f"{key[0]}", f"{key[1]} mm ({key[1] / 6.35:.0f}x)", f"{n}", f"{k}/{n} ({100 * k / n:.1f} %)" if n else "-",
              f"{100 * lo:.1f}-{100 * hi:.1f} %"]
     for timing in ("paper", "ideal"):
         ins, m, s, found, med, worst = per[timing]
         cells.append(f"{ins}/{m}; searched {s}, found {found}; {fmt(med)} s median, {fmt(worst)} s longest")
-    cells += [f"{fs} / {fa}", f"{statistics.median(ratios):.2f} ({len(ratios)} runs)" if ratios else "-"]
+    cells += [f"{fs} / {fa} / {errors}", f"{statistics.median(ratios):.2f} ({len(ratios)} runs)" if ratios else "-"]
     return "| " + " | ".join(cells) + " |"
 
 
@@ -76,7 +77,7 @@ def main():
     if not groups:
         raise SystemExit(f"search_campaigns: no campaign files in {args.dir}")
     print("| peg | position error | trials | inserted (both timings) | Wilson 95 % | paper runs | ideal runs "
-          "| false successes / alarms | way / (pi r^2 / p) |")
+          "| false successes / alarms / errors (runs) | way / (pi r^2 / p) |")
     print("| --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     for key in sorted(groups):
         print(row(key, groups[key]))
