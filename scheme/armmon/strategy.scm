@@ -23,6 +23,8 @@
 ;;; vision's estimate it is given and the nominal cell (cell-info). Never the ground truth: this module does not
 ;;; import (armmon truth) (tests/scheme/test-truth.scm checks it). Each stage judges itself from those alone
 ;;; (`self-check` in its result); a failed check is recovered from as a cell would (docs/strategy.md, "Recovery").
+;;; A vision error past what the target point's shift covers makes the plan search first (`search-first`: the
+;;; spiral search before part 1, the rest planned for the search's residual error; docs/strategy.md, "Search first").
 (define-module (armmon strategy)
   #:use-module (armmon core)
   #:use-module (ice-9 optargs)
@@ -104,8 +106,11 @@ period. Raises `bad-shape` for a self-intersecting or degenerate shape or one wi
              (list clearance minimum-clearance) #f))
     (let*-values (((delay) (loop-delay))
                   ((k-axial k-lateral k-torsion k-tilt) (tip-stiffness))
-                  ((e-target shift) (target-shift r-target alpha min-width clearance e-pos e-yaw))
                   ((chamfer) (cell-ref 'hole-chamfer))
+                  ((e-assumed) (+ e-pos (* r-target (sin (deg->rad e-yaw)))))
+                  ((search-first e-plan) (search-first? r-target alpha min-width clearance e-pos e-yaw chamfer))
+                  ((e-target shift) (target-shift r-target alpha min-width clearance e-plan e-yaw
+                                                  (and search-first e-pos)))
                   ((tilt) (approach-tilt r-target chamfer))
                   ((g-z g-lat g-yaw g-tilt) (gains delay r-target circumradius k-axial k-lateral k-torsion k-tilt))
                   ((v-approach v-corner v-rotate v-insert v-rotate-clear)
@@ -128,8 +133,16 @@ period. Raises `bad-shape` for a self-intersecting or degenerate shape or one wi
         (clear-margin . ,(/ (* 3 overshoot) k-axial))
         (insert-force . ,insert-force) (hole-depth . ,(cell-ref 'depth))
         (press-unjam . ,press-unjam) (sweep-rate . ,sweep-rate) (dwell-time . ,dwell-time) (unjam-tries . ,unjam-tries)
-        ;; Past the shift and the target error, and the 3 mm of a peg tip's chamfer and more: no corner there.
-        (corner-travel . ,(+ shift e-target 3.0))
+        ;; Search-first (docs/strategy.md, "Search first"): the vision's error is past what the
+        ;; shift covers, so the trial searches for the hole before part 1; the shift and tilt above are planned for
+        ;; the error the search leaves (plan-error: the spiral's pitch), not the vision's.
+        (search-first . ,search-first) (plan-error . ,e-plan)
+        ;; Past the shift and the target error, and the 3 mm of a peg tip's chamfer and more: no corner there. After a
+        ;; search the target point is somewhere in the hole, not near its corner: the whole hole along d (far-reach
+        ;; + twice the clearance) and the 3 mm.
+        (corner-travel . ,(if search-first
+                              (max (+ shift e-target 3.0) (+ far-reach (* 2 clearance) 3.0))
+                              (+ shift e-target 3.0)))
         ;; How far a centred section's target point is from the corner of the hole (the section grown by the
         ;; clearance): c / sin(alpha/2) along the bisector (c on a smooth end).
         (centre-back . ,(/ clearance (sin (deg->rad (/ (min alpha 180) 2)))))
@@ -157,7 +170,7 @@ period. Raises `bad-shape` for a self-intersecting or degenerate shape or one wi
         ;; Recovery: the transfer height, the trial's attempts and the spiral search (docs/strategy.md, "Recovery").
         (transfer-height . ,(cell-ref 'peg-length))
         (attempts . ,attempts)
-        ,@(search-plan chamfer clearance e-target g-z v-corner k-lateral)))))
+        ,@(search-plan chamfer clearance e-assumed g-z v-corner k-lateral)))))
 
 ;;; --- the plan, group by group -----------------------------------------------------------------------------
 
@@ -186,19 +199,39 @@ drops the unit conversion's last bits."
          (k-lateral (/ 1 (+ (/ 1 (min (vx k) (vy k))) (/ (* lever lever) k-tilt)))))
     (values (round (vz k)) (round k-lateral) (round (per-rad 5)) (round k-tilt))))
 
-(define (target-shift r-target alpha min-width clearance e-pos e-yaw)
+(define* (target-shift r-target alpha min-width clearance e-pos e-yaw #:optional searched)
   "Errors and shift (mm): the target point's position error, the vision's plus the yaw error swinging it about
 the centre, and the shift along its direction that puts it surely inside the hole: a point at distance s inside
 a corner of interior angle alpha along its bisector is s sin(alpha/2) from both edges; on a smooth end, s from
-the boundary (s below twice the radius). Raises `bad-shape` when the section cannot take that shift."
+the boundary (s below twice the radius). Raises `bad-shape` when the section cannot take that shift; SEARCHED, if
+given, is the vision's position error (mm) when E-POS is the search's residual one (search-first?), for the message."
   (let* ((e-target (+ e-pos (* r-target (sin (deg->rad e-yaw)))))
          (half (deg->rad (/ (min alpha 180) 2)))
          (shift (/ (+ e-target inside-margin clearance) (sin half))))
     (when (> shift (* 0.95 (+ r-target (/ min-width 2))))
-      (throw 'bad-shape "strategy-plan"
-             "the target point cannot be placed surely inside the hole: the vision error (~a mm, ~a deg) needs a shift of ~a mm, more than the section allows"
-             (list e-pos e-yaw (round shift)) #f))
+      (if searched
+          (throw 'bad-shape "strategy-plan"
+                 "the target point cannot be placed surely inside the hole: the vision error (~a mm, ~a deg) is past the shift's reach, and even after a search (its residual error, the pitch: ~a mm) it needs a shift of ~a mm, more than the section allows"
+                 (list searched e-yaw e-pos (round shift)) #f)
+          (throw 'bad-shape "strategy-plan"
+                 "the target point cannot be placed surely inside the hole: the vision error (~a mm, ~a deg) needs a shift of ~a mm, more than the section allows"
+                 (list e-pos e-yaw (round shift)) #f)))
     (values e-target shift)))
+
+(define (search-first? r-target alpha min-width clearance e-pos e-yaw chamfer)
+  "Whether the vision error E-POS (mm) is past what the target point's shift can cover, as two values: #t or #f,
+and the position error the rest of the plan is made for. Past it the trial searches first (spiral-search), and
+the shift and tilt are planned for the error the search leaves: the spiral's pitch (search-plan: chamfer +
+clearance), since the search ends with the target point over the hole's chamfer, within a pitch of the hole's
+edge, and part 1 then finds the corner from anywhere in the hole (corner-travel). When even that error cannot
+be covered, target-shift raises `bad-shape` with both errors in its message."
+  (let* ((e-target (+ e-pos (* r-target (sin (deg->rad e-yaw)))))
+         (half (deg->rad (/ (min alpha 180) 2)))
+         (shift (/ (+ e-target inside-margin clearance) (sin half)))
+         (pitch (+ chamfer clearance)))
+    (if (and (> shift (* 0.95 (+ r-target (/ min-width 2)))) (> e-pos pitch))
+        (values #t pitch)
+        (values #f e-pos))))
 
 (define (approach-tilt r-target chamfer)
   "The approach's tilt (degrees): the target point dips dip-depth below the top face, past the hole's CHAMFER,
@@ -301,12 +334,17 @@ contact force (the target point fell in and meets a wall) says it too. The speed
 that drop while it crosses one pitch: gain-z x press x pitch / drop, at most v-corner. A segment drives the target
 point stiffly across the face under the press, so its start's ring (start-speed) adds to the drag's friction,
 which may take up to the press (a coefficient up to 1 for dry metal): the ring gets ring-share of the catch less
-the press."
+the press. The whole spiral is pi radius^2 / pitch of way (search-path) and takes that over the speed
+(search-time): the longest a search can take, less the stops at its signals."
   (let* ((pitch (+ chamfer clearance))
-         (drop (/ chamfer 4)))
-    `((search-pitch . ,pitch) (search-radius . ,(+ e-target inside-margin clearance))
+         (drop (/ chamfer 4))
+         (radius (+ e-target inside-margin clearance))
+         (speed (min v-corner (/ (* g-z press pitch) drop) (start-speed (- contact-force press) k-lateral)))
+         ;; The whole spiral's way: a disc of the radius swept in strips a pitch wide, pi R^2 / pitch.
+         (path (/ (* pi radius radius) pitch)))
+    `((search-pitch . ,pitch) (search-radius . ,radius)
       (search-drop . ,drop) (search-catch . ,contact-force) (search-press . ,press)
-      (search-speed . ,(min v-corner (/ (* g-z press pitch) drop) (start-speed (- contact-force press) k-lateral))))))
+      (search-speed . ,speed) (search-path . ,path) (search-time . ,(/ path speed)))))
 
 ;;; --- geometry ---------------------------------------------------------------------------------------------
 
@@ -742,22 +780,37 @@ point, down onto the top face, then the target point along the spiral (spiral-po
 along the hole's axis; a segment ends early when the target point sinks search-drop (the hole's chamfer is under
 it) or a lateral force past search-catch pushes back (it fell in and meets a wall). Then the approach's descent
 from there and its self-check. Returns an alist: found (#t/#f), completions (every command), points (way points
-visited), offset (#(x y): where the target point was found, from the spiral's centre, in H). STRICT (after a
-part 1 that found the target point on the chamfer): the landing never counts, and the hole is found only with
-the target point below the chamfer."
+visited), path (mm the target point travelled over the face), farthest (mm: its farthest from the centre), offset
+(#(x y): where the target point was found, from the spiral's centre, in H). STRICT (after a
+part 1 that found the target point on the chamfer): the landing never counts. The hole is found only with the
+target point below the chamfer."
   (set-stage! 'search)
   (let* ((gz (plan-ref plan 'gain-z)) (v (plan-ref plan 'search-speed)) (press (plan-ref plan 'search-press))
          (catch (plan-ref plan 'search-catch)) (drop (plan-ref plan 'search-drop))
          (lift (move-straight (pose* hole (approach-pose-in-h plan 1))))
          (centre (reading (estimate-readings plan hole) 'target))
          (land (descend plan hole))
+         ;; The way the target point went (mm, from the arm's pose at each way point) and how far from the centre.
+         (path 0.0) (last centre) (farthest 0.0)
+         (walk! (lambda ()
+                  (let* ((at (reading (estimate-readings plan hole) 'target))
+                         (step (lambda (a b) (sqrt (+ (expt (- (vx a) (vx b)) 2) (expt (- (vy a) (vy b)) 2))))))
+                    (set! path (+ path (step at last)))
+                    (set! last at)
+                    (set! farthest (max farthest (step at centre))))))
          (done (lambda (found cs n)
+                 (walk!)
                  (let ((at (reading (estimate-readings plan hole) 'target)))
                    `((found . ,found) (completions . ,(reverse cs)) (points . ,n)
+                     (path . ,path) (farthest . ,farthest)
                      (offset . ,(vector (- (vx at) (vx centre)) (- (vy at) (vy centre)))))))))
+    ;; Found: the approach's check, and the target point below the chamfer (or the descent slid to its goal). The
+    ;; check's contact-behind clause alone (the target point hanging free, the tip on a rim behind it) lets a
+    ;; target point on the chamfer's slope by, where the spiral has just reached the hole's edge: a round peg under
+    ;; ideal timing at 4x the paper's error was found so, part 1 then missed, and the trial failed.
     (define (found? c)
       (let-values (((ok r) (approach-check plan hole c)))
-        (and ok (or (not strict) (eq? (completion-reason c) 'reached)
+        (and ok (or (eq? (completion-reason c) 'reached)
                     (>= (reading r 'target-depth) (plan-ref plan 'approach-depth))))))
     ;; Each drive over the face starts from the press, not from the landing's stop (relax): the catch is above
     ;; the press's friction.
@@ -767,7 +820,7 @@ the target point below the chamfer."
           (let loop ((points (spiral-points plan)) (cs (list (settle) land lift)) (n 0))
             (if (null? points)
                 (done #f cs n)
-                (let* ((here (reading (estimate-readings plan hole) 'target))
+                (let* ((here (begin (walk!) last))
                        (goal (vector (+ (vx centre) (vx (car points))) (+ (vy centre) (vy (car points)))))
                        (dx (- (vx goal) (vx here))) (dy (- (vy goal) (vy here)))
                        (length (sqrt (+ (* dx dx) (* dy dy)))))
@@ -828,13 +881,24 @@ attempt's, in order) and plan-offset (#(x y): where the search moved the estimat
                        (found (assq-ref s 'found))
                        (o (assq-ref s 'offset))
                        (sr (note (command-result 'search found (assq-ref s 'completions)
-                                                 (cons 'points (assq-ref s 'points)) (cons 'offset o))))
+                                                 (cons 'points (assq-ref s 'points)) (cons 'offset o)
+                                                 (cons 'path (assq-ref s 'path)) (cons 'farthest (assq-ref s 'farthest))
+                                                 (cons 'first (and (eq? name 'approach) (= n 1)
+                                                                   (plan-ref plan 'search-first))))))
                        (done (cons* sr r done)))
                   (if found
                       (loop (if (eq? name 'approach) (cdr stages) stages) done (cons #t searches)
                             (pose* hole (make-pose (vx o) (vy o) 0 0 0 0)))
                       (finish 'failed name (reverse done) start n (cons #f searches) retries))))
                (else (again (cons r done) searches)))))))))
+
+(define (search-summary stages)
+  "The trial's search, from its stages' results: #f if none ran, else an alist: first (#t: the plan's search-first,
+#f: a recovery after a miss), found, time (s), path (mm the target point travelled over the face), farthest (mm from
+where it began) and points (way points visited)."
+  (let ((s (let ((ss (filter (lambda (r) (eq? (assq-ref r 'stage) 'search)) stages))) (and (pair? ss) (car ss)))))
+    (and s `((first . ,(assq-ref s 'first)) (found . ,(assq-ref s 'ok)) (time . ,(assq-ref s 'time))
+             (path . ,(assq-ref s 'path)) (farthest . ,(assq-ref s 'farthest)) (points . ,(assq-ref s 'points))))))
 
 (define (command-result name ok completions . extra)
   "The result of a step that is not a stage (the search, a back-off): its commands' last reason, peak force and
@@ -849,4 +913,4 @@ time."
   `((outcome . ,outcome) (failed-stage . ,failed) (time . ,(- (sim-time) start))
     (peak-force . ,(apply max 0 (map (lambda (s) (assq-ref s 'peak-force)) stages)))
     (attempts . ,attempts) (searches . ,(reverse searches)) (retries . ,(reverse retries))
-    (stages . ,stages)))
+    (search . ,(search-summary stages)) (stages . ,stages)))
