@@ -166,6 +166,12 @@ Cell::Cell(const CellSettings& given)
         "contact: a non-convex peg needs --contact exact (the hull backend builds the peg as one convex hull)");
   validate(peg_);
   validate(hole_);
+  if (settings.bayonet) {
+    if (settings.contact != ContactBackend::exact)
+      throw std::invalid_argument("bayonet: needs --contact exact (the hull backend has no slots)");
+    bayonet_ = bayonet_geometry(*settings.bayonet, BayonetFit{&peg_.section, peg_.length, peg_.tip_chamfer,
+                                                              settings.clearance, hole_.depth, hole_.chamfer});
+  }
   configure_bullet_once();
 
   // Frames. T sits at the peg's tip with the flange's axes; E (the sensing element) at the flange.
@@ -265,9 +271,15 @@ void Cell::build_world() {
     // from the true curves rather than a circumscribed polygon.
     const Section hole_section = peg_.section.offset(settings_.clearance);
     const Eigen::Vector2d shift = hole_section.centroid_offset() - peg_.section.centroid_offset();
-    auto hole = std::make_shared<contact::ExtrudedHole>(
-        contact::Outline::from_section(hole_section).mirrored_y(Eigen::Vector2d(shift.x(), -shift.y())),
-        hole_.depth, hole_.chamfer, hole_.block_half_width, hole_.block_height);
+    std::shared_ptr<const contact::HoleDistance> hole;
+    if (bayonet_) {
+      hole = std::make_shared<contact::BayonetHole>(0.5 * hole_section.min_width(), hole_.depth, hole_.chamfer,
+                                                    hole_.block_half_width, hole_.block_height, bayonet_->slots);
+    } else {
+      hole = std::make_shared<contact::ExtrudedHole>(
+          contact::Outline::from_section(hole_section).mirrored_y(Eigen::Vector2d(shift.x(), -shift.y())),
+          hole_.depth, hole_.chamfer, hole_.block_half_width, hole_.block_height);
+    }
     block_shape = shapes_.make<contact::BlockShape>(hole);
     contact::ContactSettings engine_settings;
     engine_settings.sample_spacing = settings_.contact_spacing;
@@ -277,8 +289,10 @@ void Cell::build_world() {
     // that much per step (62 mm/s at 0.25 mm and 1 ms: a bounce off the bottom into a wall) is stopped before it
     // penetrates, while the far wall, two clearances away from a peg against one wall, stays out.
     engine_settings.threshold = std::max(settings_.contact_margin, settings_.clearance / 4);
-    contact_engine_ =
-        std::make_unique<contact::PegHoleContact>(hole, peg_.section, peg_.length, peg_.tip_chamfer, engine_settings);
+    // A bayonet's pins are the engine's alone: the peg's compound (for the table) stays the plain peg.
+    contact_engine_ = std::make_unique<contact::PegHoleContact>(hole, peg_.section, peg_.length, peg_.tip_chamfer,
+                                                                bayonet_ ? bayonet_->pins : contact::PegPins{},
+                                                                engine_settings);
     contact_registration_ = std::make_unique<contact::ContactEngineRegistration>(*dispatcher_, peg_body_.get(),
                                                                                  to_bt(X_BT_), *contact_engine_);
   } else {

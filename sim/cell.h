@@ -8,9 +8,11 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "sim/bayonet.h"
 #include "sim/collision_geometry.h"
 #include "sim/puma_arm.h"
 #include "sim/puma_kinematics.h"
@@ -94,6 +96,8 @@ struct CellSettings {
   /// m, exact backend: samples along the peg's and the block's edges at most this far apart (sim/contact/
   /// peg_samples.h); contacts are reported from contact_margin apart (speculative) down.
   double contact_spacing = 1.0e-3;
+  /// A bayonet: pins on the (round) peg, L-slots in the hole (sim/bayonet.h); exact backend only.
+  std::optional<BayonetSpec> bayonet;
   ComplianceSettings compliance;
   WristSensorSettings sensor;
   bool random_sensor_phase = true;  ///< draw the sensor's phase from the cell's generator
@@ -189,6 +193,8 @@ class Cell {
   const ContactSummary& contact() const { return contact_; }
   /// The exact backend's engine (diagnostics: its samples and last step's candidates); null with the hull backend.
   const contact::PegHoleContact* contact_engine() const { return contact_engine_.get(); }
+  /// The bayonet's validated geometry (pins on the peg, slots in the hole) when the cell has one.
+  const std::optional<BayonetGeometry>& bayonet() const { return bayonet_; }
   /// How often the peg has come down onto the hole's bottom (from not touching it); bounces are this minus one.
   int bottom_touches() const { return bottom_touches_; }
   /// Simulated time of the first touch of the bottom, s; -1 before it.
@@ -209,6 +215,7 @@ class Cell {
   Rng rng_;
   VisionSystem vision_;  // its own streams: the sensor's draws depend on the timing, the vision error must not
   PegGeometry peg_;
+  std::optional<BayonetGeometry> bayonet_;  // validated from settings_.bayonet
   HoleGeometry hole_;
   Pose X_FT_, X_FE_, X_BE_, X_BT_, X_WH_, X_WK_;
   JointVector q_start_;

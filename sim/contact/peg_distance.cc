@@ -10,6 +10,11 @@ PegDistance::PegDistance(const Section& section, double length, double tip_chamf
   if (!(length > tip_chamfer && tip_chamfer >= 0)) throw ShapeError("peg: length must exceed tip_chamfer >= 0");
 }
 
+PegDistance::PegDistance(const Section& section, double length, double tip_chamfer, const PegPins& pins)
+    : PegDistance(section, length, tip_chamfer) {
+  pins_ = pins;
+}
+
 double PegDistance::distance(const Eigen::Vector3d& p_P, Eigen::Vector3d* normal_P) const {
   const OutlineDistance d2 = outline_.distance(p_P.head<2>());
   // In (w, z), w = -d: going deeper into the outline is going against its outward normal.
@@ -18,6 +23,14 @@ double PegDistance::distance(const Eigen::Vector3d& p_P, Eigen::Vector3d* normal
     normal_P->x() = -d.gradient.x() * d2.normal.x();
     normal_P->y() = -d.gradient.x() * d2.normal.y();
     normal_P->z() = d.gradient.y();
+  }
+  if (pins_.count > 0) {
+    Eigen::Vector3d n;
+    const double pin = pins_distance(pins_, p_P, normal_P ? &n : nullptr);
+    if (pin < d.distance) {
+      if (normal_P) *normal_P = n;
+      return pin;
+    }
   }
   return d.distance;
 }

@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 
 #include "sim/contact/outline.h"
+#include "sim/contact/peg_pins.h"
 
 namespace armmon::sim::contact {
 
@@ -19,6 +20,11 @@ class PegDistance {
  public:
   /// section: the peg's section (its frame is P's xy), length > tip_chamfer >= 0 (m).
   PegDistance(const Section& section, double length, double tip_chamfer);
+  /// With a bayonet's pins (peg_pins.h; count 0: none). The peg is the union of its body and its pins, whose
+  /// distance is the smaller of the two: exact outside the union (in free space, where the block's rims are met),
+  /// and inside either part except within a pin's radius of its root, where the part's own surface buried in the
+  /// other is nearer than the union's; 1-Lipschitz everywhere.
+  PegDistance(const Section& section, double length, double tip_chamfer, const PegPins& pins);
 
   /// Signed distance (m) at p_P, positive outside, and its unit gradient (out of the peg). No allocation.
   double distance(const Eigen::Vector3d& p_P, Eigen::Vector3d* normal_P) const;
@@ -26,10 +32,12 @@ class PegDistance {
   const Outline& outline() const { return outline_; }
   double length() const { return length_; }
   double tip_chamfer() const { return chamfer_; }
+  const PegPins& pins() const { return pins_; }
 
  private:
   Outline outline_;
   double length_, chamfer_;
+  PegPins pins_;
 };
 
 }  // namespace armmon::sim::contact

@@ -67,6 +67,9 @@ class PegHoleContact {
   /// The peg's section, length and 45° tip chamfer (m) as the peg's shape has them; the hole's distance.
   PegHoleContact(std::shared_ptr<const HoleDistance> hole, const Section& peg_section, double peg_length,
                  double peg_tip_chamfer, const ContactSettings& settings);
+  /// The same with a bayonet's pins on the peg (peg_pins.h).
+  PegHoleContact(std::shared_ptr<const HoleDistance> hole, const Section& peg_section, double peg_length,
+                 double peg_tip_chamfer, const PegPins& pins, const ContactSettings& settings);
 
   /// The contacts for the peg at X_KP, grouped by normal (a candidate joins the first group, deepest first, whose
   /// normal is within ~18° of its own; beyond kMaxManifolds groups, the nearest) and each group reduced to at most

@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "sim/contact/outline.h"
+#include "sim/contact/peg_pins.h"
 
 namespace armmon::sim::contact {
 namespace {
@@ -59,10 +60,9 @@ std::vector<Vec2> eroded_ring(const Section& section, double c, double spacing, 
   return out;
 }
 
-}  // namespace
-
-PegSamples sample_peg(const Section& section, double length, double tip_chamfer, double spacing,
-                      double straight_spacing) {
+// The peg's body without its pins.
+PegSamples sample_body(const Section& section, double length, double tip_chamfer, double spacing,
+                       double straight_spacing) {
   PegSamples s;
   s.spacing = spacing;
   s.straight_spacing = straight_spacing;
@@ -118,6 +118,20 @@ PegSamples sample_peg(const Section& section, double length, double tip_chamfer,
     }
   }
   return s;
+}
+
+}  // namespace
+
+PegSamples sample_peg(const Section& section, double length, double tip_chamfer, double spacing,
+                      double straight_spacing, const PegPins& pins) {
+  PegSamples s = sample_body(section, length, tip_chamfer, spacing, straight_spacing);
+  sample_pins(pins, kPinSagitta, &s);
+  return s;
+}
+
+PegSamples sample_peg(const Section& section, double length, double tip_chamfer, double spacing,
+                      double straight_spacing) {
+  return sample_body(section, length, tip_chamfer, spacing, straight_spacing);
 }
 
 }  // namespace armmon::sim::contact

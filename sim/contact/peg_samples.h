@@ -40,8 +40,16 @@ struct PegSamples {
   double spacing = 0, straight_spacing = 0;  ///< m, as asked
 };
 
+struct PegPins;
+
+/// m: how far a flat face may lie from a bayonet pin's side between two of its sampled generators (peg_pins.h).
+inline constexpr double kPinSagitta = 5e-6;
+
 /// Samples of a peg of this section (P's xy is the section's frame), length and 45° tip chamfer (m): at most
-/// `spacing` apart on curved edges, `straight_spacing` on straight ones.
+/// `spacing` apart on curved edges, `straight_spacing` on straight ones; with a bayonet's pins, theirs too
+/// (peg_pins.h, within kPinSagitta).
+PegSamples sample_peg(const Section& section, double length, double tip_chamfer, double spacing,
+                      double straight_spacing, const PegPins& pins);
 PegSamples sample_peg(const Section& section, double length, double tip_chamfer, double spacing,
                       double straight_spacing);
 
