@@ -22,6 +22,7 @@
 #include "daemon/control/shape_syntax.h"
 #include "daemon/control/timing_options.h"
 #include "daemon/guile/shell.h"
+#include "sim/bayonet.h"
 #include "sim/drawing/drawing.h"
 
 using namespace armmon;
@@ -43,6 +44,10 @@ const char* kCellHelp =
     "  --depth MM           hole depth                                           [25]\n"
     "  --contact NAME       the block's collision model: hull (Bullet's GJK on convex pieces) or exact\n"
     "                       (sim/contact: the hole's exact distance)             [hull]\n"
+    "  --bayonet SPEC       pins on the (round) peg, L-slots in the hole; --contact exact only. SPEC is\n"
+    "                       key=value,... in mm and degrees: pins, pin (diameter), length, height (above\n"
+    "                       the tip), slot (width), foot (depth), turn; or default (docs/contact.md)\n"
+    "                       [pins=3,pin=3,length=4,height=10,slot=3.5,foot=14,turn=30]\n"
     "  --seed N             seed of every random draw in the cell                [1]\n"
     "  --timing NAME        paper (28 ms VAL II, 16 ms sensor, random phases, 2 ms delay), ideal (1 ms,\n"
     "                       synchronous) or modern (1 ms ALTER, 1 kHz sensor, 1 ms transport; docs/timing.md)\n"
@@ -94,7 +99,7 @@ const char* kUsage =
     "armmon --version the version. A mistake on the command line exits 2.\n";
 
 // The cell options (repl, run, eval, serve), each taking a value.
-const std::vector<std::string> kCellOptions = {"--peg",   "--peg-file", "--clearance", "--depth",        "--contact",      "--seed",
+const std::vector<std::string> kCellOptions = {"--peg",   "--peg-file", "--clearance", "--depth",        "--contact",      "--bayonet", "--seed",
                                                "--timing", "--alter-period", "--sensor-period", "--sensor-delay",
                                                "--pace",  "--rt-priority", "--trace",       "--start",        "--block",
                                                "--vision-error", "--vision-model", "--perturb",
@@ -115,6 +120,12 @@ std::vector<std::string> with(std::vector<std::string> a, const std::vector<std:
 }
 
 double parse_number(const std::string& option, const char* text) { return number_value(option, text); }
+
+// sim::bayonet's messages start "bayonet: "; under --bayonet that is said once.
+std::string without_bayonet_prefix(const std::string& message) {
+  const std::string prefix = "bayonet: ";
+  return message.rfind(prefix, 0) == 0 ? message.substr(prefix.size()) : message;
+}
 
 // Parses the cell options it knows from args, leaving the rest (positional) in order.
 std::vector<std::string> parse_cell_options(const std::vector<std::string>& args, ShellOptions& options, bool stop_at_positional) {
@@ -157,6 +168,12 @@ std::vector<std::string> parse_cell_options(const std::vector<std::string>& args
     } else if (a == "--contact") {
       if (!sim::parse_contact_backend(value(), &options.robot.cell.contact))
         throw UsageError{"--contact: expected hull or exact", 1};
+    } else if (a == "--bayonet") {
+      try {
+        options.robot.cell.bayonet = sim::parse_bayonet(value());
+      } catch (const std::exception& e) {
+        throw UsageError{"--bayonet: " + without_bayonet_prefix(e.what()), 1};
+      }
     } else if (a == "--seed") {
       const char* text = value();
       char* end = nullptr;
@@ -225,6 +242,20 @@ std::vector<std::string> parse_cell_options(const std::vector<std::string>& args
       sim::drawing::check_fits_cell(*drawing, options.robot.cell);
     } catch (const std::exception& e) {
       throw UsageError{std::string("--peg-file: ") + e.what(), 1};
+    }
+  }
+  if (options.robot.cell.bayonet) {
+    // The whole cell is read: fit the bayonet to its peg and hole now, so a bad one is a usage line, not a cell
+    // that fails to build.
+    const sim::CellSettings& cell = options.robot.cell;
+    if (cell.contact != sim::ContactBackend::exact)
+      throw UsageError{"--bayonet: needs --contact exact (the hull backend has no slots)", 1};
+    try {
+      const sim::Section peg = sim::Section::make(cell.peg_shape);
+      sim::bayonet_geometry(*cell.bayonet, sim::BayonetFit{&peg, cell.peg_length, cell.peg_tip_chamfer,
+                                                           cell.clearance, cell.hole_depth, cell.hole_chamfer});
+    } catch (const std::exception& e) {
+      throw UsageError{"--bayonet: " + without_bayonet_prefix(e.what()), 1};
     }
   }
   if (overrides.any()) options.robot.timing = with_overrides(options.robot.timing, overrides);

@@ -512,6 +512,18 @@ ARMMON_DEFINE(scm_armmon_sys_last_completion, "%last-completion", kCell, 0, 0, 0
   return completion_to_scm(on_control_thread([](World& w) { return w.controller.last_completion(); }));
 }
 
+namespace {
+SCM bayonet_to_scm(const sim::BayonetSpec& b) {
+  return alist({{"pins", scm_from_int(b.pins)},
+                {"pin-diameter", scm_from_double(to_mm(b.pin_diameter))},
+                {"pin-length", scm_from_double(to_mm(b.pin_length))},
+                {"pin-height", scm_from_double(to_mm(b.pin_height))},
+                {"slot-width", scm_from_double(to_mm(b.slot_width))},
+                {"foot-depth", scm_from_double(to_mm(b.foot_depth))},
+                {"turn", scm_from_double(b.turn * 180 / M_PI)}});
+}
+}  // namespace
+
 ARMMON_DEFINE(scm_armmon_cell_info, "cell-info", kCell | kSandbox, 0, 0, 0, (), "",
               "the cell's settings as an alist: seed, timing, pace, peg (the peg's section as shape text in mm, "
               "as shape-info and the strategies read it, e.g. \"(regular 6 50)\"), clearance, depth, hole-chamfer, "
@@ -520,7 +532,10 @@ ARMMON_DEFINE(scm_armmon_cell_info, "cell-info", kCell | kSandbox, 0, 0, 0, (), 
               "speed #(x y z rx ry rz) in mm/s and deg/s (the most an ALTER offset may move per cycle, over the "
               "period), stiffness: the nominal wrist spring at the flange #(x y z rx ry rz) in N/mm and N·mm/deg "
               "(z along the tool), payload-mass (kg: the gripper and peg on that spring, as the payload compensation "
-              "takes it), and contact (the block's collision model: hull or exact).") {
+              "takes it), contact (the block's collision model: hull or exact), and bayonet: #f, or the nominal "
+              "bayonet as an alist of pins, pin-diameter, pin-length, pin-height (the pins' axes above the tip), "
+              "slot-width, foot-depth (the slots' floor below the top face), all mm, and turn (deg, the locking "
+              "turn, positive about the tool's z: clockwise seen from above).") {
   struct Info {
     sim::CellSettings cell;
     std::string timing, pace;
@@ -548,7 +563,8 @@ ARMMON_DEFINE(scm_armmon_cell_info, "cell-info", kCell | kSandbox, 0, 0, 0, (), 
                 {"alter-step-limit", vector6_to_scm(to_paper_offset(info.alter_step_speed))},
                 {"stiffness", vector6_to_scm(to_paper_stiffness(info.cell.compliance.stiffness))},
                 {"payload-mass", scm_from_double(info.cell.payload_mass)},
-                {"contact", symbol(sim::to_string(info.cell.contact))}});
+                {"contact", symbol(sim::to_string(info.cell.contact))},
+                {"bayonet", info.cell.bayonet ? bayonet_to_scm(*info.cell.bayonet) : SCM_BOOL_F}});
 }
 
 }  // namespace armmon::daemon

@@ -156,6 +156,22 @@ armmon_usage_test(peg-file-crosses-itself 1 "bow-tie.dxf: LWPOLYLINE \\(handle [
 # A drawn non-convex peg is accepted, and like the library's needs the exact contact engine.
 armmon_usage_test(peg-file-non-convex 2 "a non-convex peg needs --contact exact" insert --peg-file ${CMAKE_SOURCE_DIR}/tests/data/drawings/l-shape.dxf --contact hull)
 armmon_usage_test(peg-file-and-peg 2 "--peg and --peg-file: choose one" insert --peg hexagon --peg-file ${CMAKE_SOURCE_DIR}/scheme/examples/parts/hex.svg)
+# A bayonet (--bayonet, sim/bayonet.h): what does not fit is one line naming it.
+armmon_usage_test(bayonet-no-pins 1 "^armmon eval: --bayonet: no pins \\(a bayonet needs 1 to 6\\)\n$"
+  eval --contact exact --bayonet pins=0 "(cell-info)")
+armmon_usage_test(bayonet-slot-narrower-than-pin 1 "^armmon eval: --bayonet: the slot \\(2.5 mm wide\\) is narrower than its pin \\(3 mm\\)\n$"
+  eval --contact exact --bayonet slot=2.5 "(cell-info)")
+armmon_usage_test(bayonet-pins-in-the-jaws 1 "^armmon eval: --bayonet: pins at 70 mm above the tip reach into the gripper's jaws"
+  eval --contact exact --bayonet height=70 "(cell-info)")
+armmon_usage_test(bayonet-turn-out-of-range 1 "^armmon eval: --bayonet: turn 100 deg out of range \\(0, 90 deg\\]\n$"
+  eval --contact exact --bayonet turn=100 "(cell-info)")
+armmon_usage_test(bayonet-square-peg 1 "^armmon eval: --bayonet: the peg must be round"
+  eval --contact exact --peg square --bayonet default "(cell-info)")
+armmon_usage_test(bayonet-needs-exact 1 "^armmon eval: --bayonet: needs --contact exact" eval --bayonet default "(cell-info)")
+armmon_usage_test(bayonet-unknown-key 1 "^armmon eval: --bayonet: unknown key 'colour'" eval --contact exact --bayonet colour=red "(cell-info)")
+add_test(NAME cli/bayonet-in-cell-info COMMAND ${ARMMON} eval --contact exact --bayonet pins=2,turn=45
+         "(let ((b (assq-ref (cell-info) 'bayonet))) (list (assq-ref b 'pins) (assq-ref b 'turn) (assq-ref b 'slot-width)))")
+set_tests_properties(cli/bayonet-in-cell-info PROPERTIES LABELS quick PASS_REGULAR_EXPRESSION "^\\(2 45\\.0 3\\.5\\)")
 armmon_usage_test(failed-demonstration-exits-1 1 "example-fails.scm: failed: the demonstration did not work"
   run ${SCHEME_TESTS}/example-fails.scm)
 
