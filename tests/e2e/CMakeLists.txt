@@ -16,6 +16,7 @@ armmon_scheme_test(drawing test-drawing.scm quick)
 armmon_scheme_test(help test-help.scm quick)
 armmon_scheme_test(truth test-truth.scm quick)
 armmon_scheme_test(recovery test-recovery.scm sim --pace fast)
+armmon_scheme_test(bayonet test-bayonet.scm sim --contact exact --bayonet default)
 # Faults in the cell (docs/faults.md): one run per injected fault, the expected cause as the script's argument.
 foreach(fault dropout:sensor-dropout stuck:sensor-stuck spike:sensor-spike nan:sensor-nan overrun:cycle-overrun)
   string(REPLACE ":" ";" pair ${fault})
@@ -169,6 +170,9 @@ armmon_usage_test(bayonet-square-peg 1 "^armmon eval: --bayonet: the peg must be
   eval --contact exact --peg square --bayonet default "(cell-info)")
 armmon_usage_test(bayonet-needs-exact 1 "^armmon eval: --bayonet: needs --contact exact" eval --bayonet default "(cell-info)")
 armmon_usage_test(bayonet-unknown-key 1 "^armmon eval: --bayonet: unknown key 'colour'" eval --contact exact --bayonet colour=red "(cell-info)")
+armmon_usage_test(bayonet-example-needs-a-bayonet 2 "bayonet-insert.scm: the cell has no bayonet" run ${EXAMPLES}/bayonet-insert.scm)
+armmon_usage_test(bayonet-example-arguments 2 "bayonet-insert.scm: expected no arguments or MM DEG; got 1"
+  run --contact exact --bayonet default ${EXAMPLES}/bayonet-insert.scm 3)
 add_test(NAME cli/bayonet-in-cell-info COMMAND ${ARMMON} eval --contact exact --bayonet pins=2,turn=45
          "(let ((b (assq-ref (cell-info) 'bayonet))) (list (assq-ref b 'pins) (assq-ref b 'turn) (assq-ref b 'slot-width)))")
 set_tests_properties(cli/bayonet-in-cell-info PROPERTIES LABELS quick PASS_REGULAR_EXPRESSION "^\\(2 45\\.0 3\\.5\\)")
@@ -238,6 +242,15 @@ foreach(name chevron staircase)
            --seed 1 --timing both)
   set_tests_properties(insert/${name}-both PROPERTIES LABELS sim
                        PASS_REGULAR_EXPRESSION "inserted [01]/1 .*self-judged inserted [0-2]/2 runs, false successes 0"
+                       ENVIRONMENT "GUILE_AUTO_COMPILE=0" TIMEOUT 600)
+endforeach()
+# Issue #16: one short bayonet trial under each timing (scheme/examples/bayonet-insert.scm): it locks, and the
+# strategy's own judgement (from the arm's pose and the sensor) agrees with the truth's.
+foreach(timing paper ideal)
+  add_test(NAME insert/bayonet-${timing} COMMAND ${ARMMON} run --contact exact --bayonet default --seed 1 --timing ${timing}
+           ${CMAKE_SOURCE_DIR}/scheme/examples/bayonet-insert.scm)
+  set_tests_properties(insert/bayonet-${timing} PROPERTIES LABELS sim
+                       PASS_REGULAR_EXPRESSION "outcome=locked self_judged=locked"
                        ENVIRONMENT "GUILE_AUTO_COMPILE=0" TIMEOUT 600)
 endforeach()
 # The worked example on the L (scheme/examples/nonconvex-insert.scm): its derivation printed, one trial inserted.

@@ -4,7 +4,7 @@
 ;;; it (or (armmon primitives), where the truth's primitives are defined) or can see hole-pose or peg-in-hole.
 ;;;   armmon run tests/scheme/test-truth.scm
 (add-to-load-path (dirname (cadr (command-line))))
-(use-modules (check) (armmon strategy))
+(use-modules (check) (armmon strategy) (armmon bayonet))
 
 (define truth-names '(hole-pose drawn-world peg-in-hole))
 (define forbidden-modules '((armmon truth) (armmon primitives)))
@@ -26,6 +26,11 @@
                         (not (module-variable strategy name))))
           truth-names)
 (check-true "the strategy's module does not see the truth" (not (sees-truth? strategy)))
+;; The bayonet's strategy (scheme/armmon/bayonet.scm) likewise.
+(let ((bayonet (resolve-module '(armmon bayonet))))
+  (check-true (format #f "the bayonet's module imports no truth (it imports ~a)" (imports bayonet))
+              (not (or-map (lambda (m) (member m forbidden-modules)) (imports bayonet))))
+  (check-true "the bayonet's module does not see the truth" (not (sees-truth? bayonet))))
 
 ;; The check catches a module that does import it (so the assertions above can fail).
 (define cheating-strategy (make-fresh-user-module))

@@ -1,0 +1,268 @@
+;;; SPDX-License-Identifier: Apache-2.0
+;;; (armmon bayonet): a bayonet insertion (issue #16, task 1) on the same primitives as the oriented strategy: the
+;;; round peg into the bore ((armmon strategy)'s approach and orientation), then the pins: find the entries by
+;;; turning under a light press until the pins drop, push to the slots' foot, turn until the torque stop, and
+;;; confirm the lock by a pull that meets resistance. See docs/strategy.md, "A bayonet".
+;;;
+;;;   (bayonet-insert HOLE-ESTIMATE [#:vision-error (MM DEG)])  -> alist: outcome (self-judged: locked or failed),
+;;;                                                                 failed-stage, reason, time, stages
+;;;   (bayonet-plan [#:vision-error (MM DEG)])                  -> every derived parameter
+;;;   (seat-pins plan H) (find-entry plan H) (push-to-foot plan H) (turn-to-stop plan H) (confirm-lock plan H)
+;;;   bayonet-stages                                            -> the five pin stages, in order
+;;;
+;;; What it knows of the world is what a real cell's program would: the arm's pose, the force sensor, the vision's
+;;; estimate (with its error) and the nominal cell (cell-info's bayonet: pins, pin size and height, slot width,
+;;; foot depth, the locking turn). Never the true hole pose or the slots' true angle: this module does not import
+;;; (armmon truth) (tests/scheme/test-truth.scm checks it, as for the strategy).
+(define-module (armmon bayonet)
+  #:use-module (armmon core)
+  #:use-module ((armmon strategy) #:select (strategy-plan plan-ref approach orient-1 orient-2))
+  #:use-module (ice-9 optargs)
+  #:export (bayonet-plan bayonet-insert bayonet-stages seat-pins find-entry push-to-foot turn-to-stop confirm-lock))
+
+(define pi 3.141592653589793)
+(define (deg->rad d) (* d (/ pi 180)))
+(define (rad->deg r) (* r (/ 180 pi)))
+(define (cell-ref key) (assq-ref (cell-info) key))
+
+;; The forces and torques the bayonet works with: physical choices for these parts, as the strategy's press.
+(define press 5.0)            ; N: the light press while searching and turning
+(define seat-force 15.0)      ; N: the pins on the top face, or on the foot, push back (the strategy's insert force)
+(define stop-force 40.0)      ; N: the protective limit on the press axis
+(define torque-stop 600.0)    ; N·mm: the slot's end (37 N on a pin 16 mm out; friction turning is ~25 N·mm)
+(define pull-force 10.0)      ; N: the lock holds a pull past the payload's friction in the bore
+(define wrist-limit 266.0)    ; deg: the PUMA's joint 6 (+-266)
+(define wrist-margin 5.0)     ; deg kept from it
+(define segment 25.0)         ; deg: one MCOMPLY turns at most this (under the 28.6 deg deviation limit)
+
+(define (watchdog seconds) (+ 10 (* 3 seconds)))
+
+(define* (bayonet-plan #:key (vision-error '(6.35 5)))
+  "(bayonet-plan [#:vision-error (MM DEG)]): every parameter of the bayonet insertion, from cell-info's bayonet and
+peg, the loop's delay and the wrist's springs (through (armmon strategy)'s plan for the round peg, whose stages
+bring the tip into the bore). Raises `no-bayonet` when the cell has none."
+  (let* ((b (or (cell-ref 'bayonet)
+                (throw 'no-bayonet "bayonet-plan" "the cell has no bayonet (armmon run --bayonet ... --contact exact)" '() #f)))
+         (round-plan (strategy-plan (cell-ref 'peg) #:vision-error vision-error))
+         (get (lambda (k) (assq-ref b k)))
+         (pins (get 'pins)) (pin-d (get 'pin-diameter)) (height (get 'pin-height)) (foot (get 'foot-depth))
+         (slot (get 'slot-width)) (turn (get 'turn)) (pin-length (get 'pin-length))
+         (radius (/ (let ((w (with-input-from-string (cell-ref 'peg) read))) (cadr w)) 2))
+         (delay (plan-ref round-plan 'delay))
+         (k (cell-ref 'stiffness))
+         (k-axial (vector-ref k 2))
+         ;; The torsion spring (N·mm/rad): the pins against a slot's wall meet only it.
+         (k-torsion (* (vector-ref k 5) (/ 180 pi)))
+         (guard (cell-ref 'alter-step-limit))
+         ;; A turn that meets a wall builds rate x delay x k-torsion before the loop reacts: half the torque stop.
+         (turn-rate (min (* 0.5 (vector-ref guard 5))
+                         (rad->deg (/ (* 0.5 torque-stop) (* delay k-torsion)))))
+         ;; The yaw gain against the torsion spring: gain x K x delay = 0.5, as the strategy's gains; the search turns
+         ;; at the rate whose stall (rate / gain) is half the torque stop, so a pin caught on a wall stalls.
+         (gain-yaw-pins (/ (* 0.5 (/ 180 pi)) (* k-torsion delay)))
+         (search-rate (min turn-rate (* 0.5 gain-yaw-pins torque-stop)))
+         ;; The pull's force builds speed x delay x k-axial: half the pull force.
+         (v-pull (min (* 0.5 (vector-ref guard 2)) (/ (* 0.5 pull-force) (* delay k-axial)))))
+    (append
+     `((pins . ,pins) (period . ,(/ 360.0 pins)) (turn . ,turn) (pin-diameter . ,pin-d) (pin-height . ,height)
+       (slot-width . ,slot) (foot-depth . ,foot) (pin-reach . ,(+ radius pin-length))
+       ;; Where the arm's depth puts the tip (mm below the estimate's top face): the pins on the top face, on the foot.
+       (face-tip-depth . ,(- height (/ pin-d 2))) (foot-tip-depth . ,(+ (- foot (/ pin-d 2)) height))
+       ;; The pins dropped into the entries: the tip sinks past the pins' radius.
+       (drop . ,(/ pin-d 2))
+       ;; The stop's angle: the turn, and the pin's play at the slot's end ((slot - pin) / 2 on the pin's reach)
+       ;; with the peg's in the bore; a stop short of it by more than the tolerance is at the wrong angle.
+       (stop-play . ,(rad->deg (/ (- slot pin-d) 2 (+ radius pin-length))))
+       (stop-tolerance . 3.0)
+       (press . ,press) (seat-force . ,seat-force) (torque-stop . ,torque-stop) (pull-force . ,pull-force)
+       (turn-rate . ,turn-rate) (search-rate . ,search-rate) (gain-yaw-pins . ,gain-yaw-pins) (v-pull . ,v-pull)
+       ;; The pull may lift the pins through the turn's play (slot - pin) and the spring's stretch under the
+       ;; pull, and a millimetre; past that they came up free.
+       (pull-travel . ,(+ (- slot pin-d) (/ pull-force k-axial) 1.0))
+       (wrist-limit . ,wrist-limit) (wrist-margin . ,wrist-margin))
+     round-plan)))
+
+(define (depth hole)
+  "The tip's depth below the estimate's top face (mm), from the arm's own pose (the vision error is in-plane)."
+  (vector-ref (pose-position (pose* (pose-inverse hole) (tool-pose))) 2))
+
+(define (q6) (vector-ref (joint-angles) 5))
+
+(define (stage name ok why completions . extra)
+  `((stage . ,name) (ok . ,ok) (why . ,why)
+    (time . ,(apply + (map (lambda (c) (or (completion-ref c 'time) 0)) completions)))
+    ,@extra))
+
+(define (gains plan yaw)
+  "Compliant laterally and along z; in yaw with gain YAW (deg/s per N·mm; 0: stiff)."
+  (let ((g (plan-ref plan 'gain-lateral)))
+    (vector g g (plan-ref plan 'gain-z) 0 0 yaw)))
+
+(define (descend plan hole)
+  "Down the hole's axis, compliant laterally and in yaw, until the pins (or the tip) push back past seat-force."
+  (let* ((v (plan-ref plan 'v-insert)) (travel (+ (plan-ref plan 'foot-tip-depth) 5 (- (depth hole)))))
+    (mcomply (vector (plan-ref plan 'gain-lateral) (plan-ref plan 'gain-lateral) 0 0 0 0)
+             (vector 0 0 v 0 0 0) (vector 0 0 (plan-ref plan 'seat-force) 0 0 0) (vector 0 0 (max travel 1) 0 0 0)
+             #:timeout (watchdog (/ travel v)))))
+
+(define (seat-pins plan hole)
+  "Seat the pins: from the bore's mouth, down until something pushes back. Self-check: the arm's depth says the
+pins rest on the top face (face-tip-depth) or already on the slots' foot (foot-tip-depth), within 1 mm."
+  (set-stage! 'seat-pins)
+  (let* ((c (descend plan hole)) (d (depth hole))
+         (on-face (< (abs (- d (plan-ref plan 'face-tip-depth))) 1))
+         (on-foot (< (abs (- d (plan-ref plan 'foot-tip-depth))) 1)))
+    (stage 'seat-pins (and (eq? (completion-reason c) 'force) (or on-face on-foot))
+           (cond (on-face 'on-face) (on-foot 'on-foot) (else 'neither)) (list c)
+           (cons 'tip-depth d) (cons 'in-entries on-foot))))
+
+(define (room-to-turn? plan sign angle)
+  "Has the wrist's joint 6 room to turn ANGLE degrees the way SIGN (+1: about the tool's z), with wrist-margin?"
+  (< (abs (+ (q6) (* sign angle))) (- (plan-ref plan 'wrist-limit) (plan-ref plan 'wrist-margin))))
+
+(define (sweep plan sign limit)
+  "Turn the way SIGN at most LIMIT degrees under the light press, compliant along z and laterally and in yaw (so
+a pin caught on a slot's wall stalls rather than jams), until the pins drop past their radius (a constraint stop on
+z). A torque stop (a pin struck a slot's wall, its edge under it) is followed by a dwell pressing down with no
+turn, compliant in yaw, which lets the pin slide in. Returns three values: why it ended (dropped,
+pin-on-slot-edge, no-drop or a completion's reason), the degrees turned and the completions."
+  (let* ((gz (plan-ref plan 'gain-z)) (gy (plan-ref plan 'gain-yaw-pins))
+         (rate (* sign (plan-ref plan 'search-rate))) (drop (plan-ref plan 'drop)))
+    (let loop ((turned 0) (cs '()))
+      (if (>= turned limit)
+          (values 'no-drop turned (reverse cs))
+          (let* ((step (min segment (- limit turned)))
+                 (c (mcomply (gains plan gy) (vector 0 0 (* gz press) 0 0 rate)
+                             (vector 0 0 stop-force 0 0 (plan-ref plan 'torque-stop))
+                             (vector 0 0 drop 0 0 step)
+                             #:timeout (watchdog (/ step (abs rate)))))
+                 (moved (abs (vector-ref (completion-ref c 'moved) 5)))
+                 (why (completion-reason c)) (axis (completion-ref c 'axis)))
+            (cond
+             ((and (eq? why 'constraint) (eqv? axis 2)) (values 'dropped (+ turned moved) (reverse (cons c cs))))
+             ((and (eq? why 'force) (eqv? axis 5))
+              ;; Struck a wall: press down, turning freely with the contact's torque.
+              (let ((d (mcomply (gains plan gy) (vector 0 0 (* gz press) 0 0 0)
+                                (vector 0 0 stop-force 0 0 0) (vector 0 0 drop 0 0 segment)
+                                #:timeout (watchdog (/ drop (* gz press))))))
+                (values (if (and (eq? (completion-reason d) 'constraint) (eqv? (completion-ref d 'axis) 2))
+                            'dropped 'pin-on-slot-edge)
+                        (+ turned moved) (reverse (cons* d c cs)))))
+             ((eq? why 'constraint) (loop (+ turned moved) (cons c cs)))
+             ;; Stalled (the watchdog) with the pins neither dropping nor turning: on a slot's edge.
+             ((eq? why 'timeout) (values 'pin-on-slot-edge (+ turned moved) (reverse (cons c cs))))
+             (else (values why (+ turned moved) (reverse (cons c cs))))))))))
+
+(define (find-entry plan hole)
+  "Find the entries: the pins rest on the top face within the vision's yaw error of an entry (the approach turned
+the tool to the estimate's yaw, and the slots' nominal angles are the block's). Sweep back against the locking way
+by that error and 2 degrees, then the locking way over a whole symmetry period (the pins' spacing) and as much
+again, until the pins drop (sweep). Self-check: the drop. Failures: no drop within the period (`no-entry-within-
+period`), a pin that stays on a slot's edge (`pin-on-slot-edge`), a wrist with no room for the sweeps (joint 6,
+`wrist-limit`: tried the other way round first)."
+  (set-stage! 'find-entry)
+  (let* ((back (+ (cadr (plan-ref plan 'vision-error)) 2)) (period (plan-ref plan 'period))
+         (forward (+ period (* 2 back)))
+         ;; The locking way first needs room for the back sweep's return, the forward sweep and the turn after.
+         (order (cond ((and (room-to-turn? plan -1 back) (room-to-turn? plan 1 (+ period back (plan-ref plan 'turn) 10)))
+                       '(-1 1))
+                      ((and (room-to-turn? plan 1 back) (room-to-turn? plan -1 (+ period back))) '(1 -1))
+                      (else #f))))
+    (if (not order)
+        (stage 'find-entry #f 'wrist-limit '() (cons 'joint-6 (q6)))
+        (call-with-values (lambda () (sweep plan (car order) back))
+          (lambda (why turned cs)
+            (if (not (eq? why 'no-drop))
+                (stage 'find-entry (eq? why 'dropped) why cs (cons 'turned (* (car order) turned)))
+                (call-with-values (lambda () (sweep plan (cadr order) forward))
+                  (lambda (why2 turned2 cs2)
+                    (stage 'find-entry (eq? why2 'dropped) (if (eq? why2 'no-drop) 'no-entry-within-period why2)
+                           (append cs cs2) (cons 'turned (- (* (cadr order) turned2) (* (cadr order) turned))))))))))))
+
+(define (push-to-foot plan hole)
+  "Push the pins down the entries to the slots' foot. Self-check: the push stopped on force with the arm's depth
+at foot-tip-depth within 1 mm."
+  (set-stage! 'push-to-foot)
+  (let* ((c (descend plan hole)) (d (depth hole)))
+    (stage 'push-to-foot (and (eq? (completion-reason c) 'force) (< (abs (- d (plan-ref plan 'foot-tip-depth))) 1))
+           (if (eq? (completion-reason c) 'force) 'force (completion-reason c)) (list c) (cons 'tip-depth d))))
+
+(define (turn-once plan sign)
+  "Turn SIGN (+1: the locking way) under the light press, stiff in yaw, until the torque stop or turn + 10 degrees."
+  (let* ((gz (plan-ref plan 'gain-z)) (rate (* sign (plan-ref plan 'turn-rate)))
+         (limit (+ (plan-ref plan 'turn) 10)))
+    (let loop ((turned 0) (cs '()))
+      (if (>= turned limit)
+          (values #f turned (reverse cs))
+          (let* ((step (min segment (- limit turned)))
+                 (c (mcomply (gains plan 0) (vector 0 0 (* gz press) 0 0 rate)
+                             (vector 0 0 stop-force 0 0 (plan-ref plan 'torque-stop)) (vector 0 0 0 0 0 step)
+                             #:timeout (watchdog (/ step (abs rate)))))
+                 (moved (abs (vector-ref (completion-ref c 'moved) 5))))
+            (cond ((and (eq? (completion-reason c) 'force) (eqv? (completion-ref c 'axis) 5))
+                   (values #t (+ turned moved) (reverse (cons c cs))))
+                  ((eq? (completion-reason c) 'constraint) (loop (+ turned moved) (cons c cs)))
+                  (else (values #f (+ turned moved) (reverse (cons c cs))))))))))
+
+(define (turn-to-stop plan hole)
+  "Turn the locking way until the torque stop (a force stop on rz). Self-check: the stop came at the nominal turn
+plus the pins' play (stop-play), within stop-tolerance. A stop far short (under half the turn) is turning the wrong
+way (an entry's side): the turn is tried the other way once, and reported (`reversed`). No stop by turn + 10
+degrees, or a stop at another angle, is a failure; so is a wrist with no room (joint 6)."
+  (set-stage! 'turn-to-stop)
+  (let* ((turn (plan-ref plan 'turn)) (expected (+ turn (plan-ref plan 'stop-play)))
+         (room (- (plan-ref plan 'wrist-limit) (plan-ref plan 'wrist-margin))))
+    (define (try sign reversed earlier)
+      (if (> (abs (+ (q6) (* sign (+ turn 10)))) room)
+          (stage 'turn-to-stop #f 'wrist-limit earlier (cons 'joint-6 (q6)) (cons 'reversed reversed))
+          (call-with-values (lambda () (turn-once plan sign))
+            (lambda (stopped angle cs)
+              (let ((all (append earlier cs)))
+                (cond ((and stopped (< (abs (- angle expected)) (plan-ref plan 'stop-tolerance)))
+                       (stage 'turn-to-stop #t 'torque-stop all (cons 'turned (* sign angle)) (cons 'reversed reversed)))
+                      ((and stopped (< angle (/ turn 2)) (not reversed))
+                       (try (- sign) #t all))
+                      (stopped (stage 'turn-to-stop #f 'stop-at-wrong-angle all (cons 'turned (* sign angle))
+                                      (cons 'reversed reversed)))
+                      (else (stage 'turn-to-stop #f 'no-torque-stop all (cons 'turned (* sign angle))
+                                   (cons 'reversed reversed)))))))))
+    (try 1 #f '())))
+
+(define (confirm-lock plan hole)
+  "Confirm the lock: pull up along the hole's axis, compliant laterally, until the pull meets pull-force (the turn's
+ceiling holds the pins: locked) or the tip has risen pull-travel (the pins came up free: not locked). Then the pull
+is let go (the press again, briefly)."
+  (set-stage! 'confirm-lock)
+  (let* ((g (plan-ref plan 'gain-lateral)) (v (plan-ref plan 'v-pull)) (travel (plan-ref plan 'pull-travel))
+         (c (mcomply (vector g g 0 0 0 0) (vector 0 0 (- v) 0 0 0) (vector 0 0 (plan-ref plan 'pull-force) 0 0 0)
+                     (vector 0 0 travel 0 0 0) #:timeout (watchdog (/ travel v))))
+         (held (and (eq? (completion-reason c) 'force) (eqv? (completion-ref c 'axis) 2)))
+         (d (depth hole))
+         (release (mcomply (gains plan 0) (vector 0 0 (* (plan-ref plan 'gain-z) press) 0 0 0)
+                           (vector 0 0 stop-force 0 0 0) (vector 0 0 0 0 0 0)
+                           #:timeout (* 10 (plan-ref plan 'delay)))))
+    (stage 'confirm-lock held (if held 'pull-resisted (completion-reason c)) (list c release) (cons 'tip-depth d))))
+
+;; The pin stages in order, after the round peg's own approach and orientation.
+(define bayonet-stages (list seat-pins find-entry push-to-foot turn-to-stop confirm-lock))
+
+(define* (bayonet-insert hole #:key (vision-error '(6.35 5)))
+  "(bayonet-insert HOLE-ESTIMATE [#:vision-error (MM DEG)]): the bayonet insertion into the hole estimated at HOLE
+(a pose in W, from locate-hole): the round peg's approach and orientation ((armmon strategy)), then seat-pins,
+find-entry (skipped when the pins fell straight into the entries), push-to-foot, turn-to-stop and confirm-lock,
+each judging itself from the arm's pose and the force sensor. Returns an alist: outcome (self-judged: locked or
+failed), failed-stage (#f or its name), reason (the failed stage's why), time (s) and stages (each result)."
+  (let* ((plan (bayonet-plan #:vision-error vision-error)) (start (sim-time)))
+    (define (finish outcome failed why stages)
+      (set-stage! #f)
+      `((outcome . ,outcome) (failed-stage . ,failed) (reason . ,why) (time . ,(- (sim-time) start))
+        (stages . ,(reverse stages))))
+    (let loop ((steps (append (list approach orient-1 orient-2) bayonet-stages)) (done '()))
+      (if (null? steps)
+          (finish 'locked #f #f done)
+          (let* ((r ((car steps) plan hole)) (name (assq-ref r 'stage)))
+            (cond ((not (assq-ref r 'ok)) (finish 'failed name (or (assq-ref r 'why) (assq-ref r 'reason)) (cons r done)))
+                  ;; The pins fell into the entries as the peg came down: nothing to find.
+                  ((and (eq? name 'seat-pins) (assq-ref r 'in-entries))
+                   (loop (cdr (cdr (cdr steps))) (cons r done)))
+                  (else (loop (cdr steps) (cons r done)))))))))
