@@ -68,7 +68,8 @@ bring the tip into the bore). Raises `no-bayonet` when the cell has none."
        (slot-width . ,slot) (foot-depth . ,foot) (pin-reach . ,(+ radius pin-length))
        ;; Where the arm's depth puts the tip (mm below the estimate's top face): the pins on the top face, on the foot.
        (face-tip-depth . ,(- height (/ pin-d 2))) (foot-tip-depth . ,(+ (- foot (/ pin-d 2)) height))
-       ;; The pins dropped into the entries: the tip sinks past the pins' radius.
+       ;; The pins dropped into the entries: the tip sank past the pins' radius (their centres below the top face;
+       ;; push-to-foot takes them the rest of the way, compliant in yaw).
        (drop . ,(/ pin-d 2))
        ;; The stop's angle: the turn, and the pin's play at the slot's end ((slot - pin) / 2 on the pin's reach)
        ;; with the peg's in the bore; a stop short of it by more than the tolerance is at the wrong angle.
@@ -98,10 +99,11 @@ bring the tip into the bore). Raises `no-bayonet` when the cell has none."
   (let ((g (plan-ref plan 'gain-lateral)))
     (vector g g (plan-ref plan 'gain-z) 0 0 yaw)))
 
-(define (descend plan hole)
-  "Down the hole's axis, compliant laterally and in yaw, until the pins (or the tip) push back past seat-force."
+(define* (descend plan hole #:key (yaw 0))
+  "Down the hole's axis, compliant laterally (and in yaw with gain YAW), until the pins (or the tip) push back past
+seat-force."
   (let* ((v (plan-ref plan 'v-insert)) (travel (+ (plan-ref plan 'foot-tip-depth) 5 (- (depth hole)))))
-    (mcomply (vector (plan-ref plan 'gain-lateral) (plan-ref plan 'gain-lateral) 0 0 0 0)
+    (mcomply (vector (plan-ref plan 'gain-lateral) (plan-ref plan 'gain-lateral) 0 0 0 yaw)
              (vector 0 0 v 0 0 0) (vector 0 0 (plan-ref plan 'seat-force) 0 0 0) (vector 0 0 (max travel 1) 0 0 0)
              #:timeout (watchdog (/ travel v)))))
 
@@ -180,12 +182,24 @@ period`), a pin that stays on a slot's edge (`pin-on-slot-edge`), a wrist with n
                            (append cs cs2) (cons 'turned (- (* (cadr order) turned2) (* (cadr order) turned))))))))))))
 
 (define (push-to-foot plan hole)
-  "Push the pins down the entries to the slots' foot. Self-check: the push stopped on force with the arm's depth
-at foot-tip-depth within 1 mm."
+  "Push the pins down the entries to the slots' foot, compliant in yaw so that an entry's wall turns a pin that
+rubs it into line. A stop short of the foot (a pin on an entry's edge) is followed by a dwell pressing down,
+compliant in yaw, and the push again, twice at most. Self-check: the push stopped on force with the arm's depth
+at foot-tip-depth within 1 mm; `short-of-foot` otherwise."
   (set-stage! 'push-to-foot)
-  (let* ((c (descend plan hole)) (d (depth hole)))
-    (stage 'push-to-foot (and (eq? (completion-reason c) 'force) (< (abs (- d (plan-ref plan 'foot-tip-depth))) 1))
-           (if (eq? (completion-reason c) 'force) 'force (completion-reason c)) (list c) (cons 'tip-depth d))))
+  (let* ((gy (plan-ref plan 'gain-yaw-pins)) (gz (plan-ref plan 'gain-z)) (foot (plan-ref plan 'foot-tip-depth))
+         (at-foot? (lambda () (< (abs (- (depth hole) foot)) 1))))
+    (let loop ((c (descend plan hole #:yaw gy)) (tries 0) (cs '()))
+      (if (and (eq? (completion-reason c) 'force) (not (at-foot?)) (< tries 2))
+          (let ((d (mcomply (gains plan gy) (vector 0 0 (* gz press) 0 0 0) (vector 0 0 stop-force 0 0 0)
+                            (vector 0 0 (plan-ref plan 'drop) 0 0 segment)
+                            #:timeout (watchdog (/ (plan-ref plan 'drop) (* gz press))))))
+            (loop (descend plan hole #:yaw gy) (+ tries 1) (cons* d c cs)))
+          (stage 'push-to-foot (and (eq? (completion-reason c) 'force) (at-foot?))
+                 (cond ((not (eq? (completion-reason c) 'force)) (completion-reason c))
+                       ((at-foot?) 'force)
+                       (else 'short-of-foot))
+                 (reverse (cons c cs)) (cons 'tip-depth (depth hole)) (cons 'dwells tries))))))
 
 (define (turn-once plan sign)
   "Turn SIGN (+1: the locking way) under the light press, stiff in yaw, until the torque stop or turn + 10 degrees."
