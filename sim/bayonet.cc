@@ -70,8 +70,11 @@ BayonetGeometry bayonet_geometry(const BayonetSpec& s, const BayonetFit& fit) {
   g.pins.peg_radius = R;
   g.slots.count = s.pins;
   g.slots.width = s.slot_width;
-  // The slots' outer wall a clearance beyond the pins' ends (their rims' corners stand out by r^2 / (2 reach)).
-  g.slots.outer_radius = R + s.pin_length + fit.clearance;
+  // The slots' outer wall a clearance beyond the pins' ends when the peg stands off-centre by its own clearance in
+  // the bore, and beyond their end rims' corners, which stand out r^2 / (2 reach) past the reach: with only the
+  // clearance, a pin of an off-centre peg jammed on the turn's outer wall (seed 8 of the campaigns' world).
+  const double reach = R + s.pin_length;
+  g.slots.outer_radius = reach + 2 * fit.clearance + r * r / (2 * reach);
   g.slots.foot_depth = s.foot_depth;
   // The aligned peg's P is K turned by pi about x: a pin at angle a in P is at -a in K, a turn about the tool's z
   // (K's -z) is minus one about K's z.

@@ -109,14 +109,17 @@ seat-force."
 
 (define (seat-pins plan hole)
   "Seat the pins: from the bore's mouth, down until something pushes back. Self-check: the arm's depth says the
-pins rest on the top face (face-tip-depth) or already on the slots' foot (foot-tip-depth), within 1 mm."
+pins rest on the top face (face-tip-depth, within 1 mm), or hang on an entry's edge (deeper, down to the pins'
+diameter below the face: `on-edge`), or already stand on the slots' foot (foot-tip-depth, within 1 mm). On an
+edge or on the foot the pins are at an entry: find-entry is skipped (push-to-foot frees a pin on an edge)."
   (set-stage! 'seat-pins)
-  (let* ((c (descend plan hole)) (d (depth hole))
-         (on-face (< (abs (- d (plan-ref plan 'face-tip-depth))) 1))
+  (let* ((c (descend plan hole)) (d (depth hole)) (face (plan-ref plan 'face-tip-depth))
+         (on-face (< (abs (- d face)) 1))
+         (on-edge (and (not on-face) (> d face) (<= d (+ face (plan-ref plan 'pin-diameter) 1))))
          (on-foot (< (abs (- d (plan-ref plan 'foot-tip-depth))) 1)))
-    (stage 'seat-pins (and (eq? (completion-reason c) 'force) (or on-face on-foot))
-           (cond (on-face 'on-face) (on-foot 'on-foot) (else 'neither)) (list c)
-           (cons 'tip-depth d) (cons 'in-entries on-foot))))
+    (stage 'seat-pins (and (eq? (completion-reason c) 'force) (or on-face on-edge on-foot))
+           (cond (on-face 'on-face) (on-edge 'on-edge) (on-foot 'on-foot) (else 'neither)) (list c)
+           (cons 'tip-depth d) (cons 'in-entries on-foot) (cons 'at-entry on-edge))))
 
 (define (room-to-turn? plan sign angle)
   "Has the wrist's joint 6 room to turn ANGLE degrees the way SIGN (+1: about the tool's z), with wrist-margin?"
@@ -220,10 +223,15 @@ at foot-tip-depth within 1 mm; `short-of-foot` otherwise."
 
 (define (turn-to-stop plan hole)
   "Turn the locking way until the torque stop (a force stop on rz). Self-check: the stop came at the nominal turn
-plus the pins' play (stop-play), within stop-tolerance. A stop far short (under half the turn) is turning the wrong
+plus the pins' play (stop-play), within stop-tolerance. It starts by letting the yaw go (a pin pressed on an
+entry's wall by the search holds a torque that would read as the stop). A stop far short (under half the turn) is turning the wrong
 way (an entry's side): the turn is tried the other way once, and reported (`reversed`). No stop by turn + 10
 degrees, or a stop at another angle, is a failure; so is a wrist with no room (joint 6)."
   (set-stage! 'turn-to-stop)
+  ;; First let the yaw go, compliant in it for 10 delays (the dashpot's time constant is 2): a pin left pressed
+  ;; against an entry's wall by the search holds a torque that would read as the stop at once.
+  (mcomply (gains plan (plan-ref plan 'gain-yaw-pins)) (vector 0 0 (* (plan-ref plan 'gain-z) press) 0 0 0)
+           (vector 0 0 stop-force 0 0 0) (vector 0 0 0 0 0 segment) #:timeout (* 10 (plan-ref plan 'delay)))
   (let* ((turn (plan-ref plan 'turn)) (expected (+ turn (plan-ref plan 'stop-play)))
          (room (- (plan-ref plan 'wrist-limit) (plan-ref plan 'wrist-margin))))
     (define (try sign reversed earlier)
@@ -279,4 +287,7 @@ failed), failed-stage (#f or its name), reason (the failed stage's why), time (s
                   ;; The pins fell into the entries as the peg came down: nothing to find.
                   ((and (eq? name 'seat-pins) (assq-ref r 'in-entries))
                    (loop (cdr (cdr (cdr steps))) (cons r done)))
+                  ;; A pin hangs on an entry's edge: the entry is found; push it down.
+                  ((and (eq? name 'seat-pins) (assq-ref r 'at-entry))
+                   (loop (cdr (cdr steps)) (cons r done)))
                   (else (loop (cdr steps) (cons r done)))))))))

@@ -46,7 +46,7 @@ TEST_CASE("bayonet: the hole's distance is exact in the material round the slots
   const BayonetGeometry g = default_bayonet();
   const auto hole = default_hole(g);
   const double Ro = g.slots.outer_radius, floor = -g.slots.foot_depth, ceiling = floor + g.slots.width;
-  REQUIRE(Ro == Approx(12.5 * mm + 4 * mm + 0.25 * mm));
+  REQUIRE(Ro == Approx(16.5 * mm + 2 * 0.25 * mm + 1.5 * mm * 1.5 * mm / (2 * 16.5 * mm)));
   REQUIRE(g.slots.turn == Approx(-30 * deg));  // clockwise seen from above
   Vec3 n;
   // Beyond the entry's outer wall (slot 0 on K's +x): 1 mm into the material, the normal back towards the axis.
