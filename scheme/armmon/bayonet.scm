@@ -1,6 +1,6 @@
 ;;; SPDX-License-Identifier: Apache-2.0
 ;;; (armmon bayonet): a bayonet insertion (issue #16, task 1) on the same primitives as the oriented strategy: the
-;;; round peg into the bore ((armmon strategy)'s approach and orientation), then the pins: find the entries by
+;;; round peg into the bore ((armmon strategy)'s approach and orientation, the pins kept off its leading side), then the pins: find the entries by
 ;;; turning under a light press until the pins drop, push to the slots' foot, turn until the torque stop, and
 ;;; confirm the lock by a pull that meets resistance. See docs/strategy.md, "A bayonet".
 ;;;
@@ -279,10 +279,22 @@ failed), failed-stage (#f or its name), reason (the failed stage's why), time (s
       (set-stage! #f)
       `((outcome . ,outcome) (failed-stage . ,failed) (reason . ,why) (time . ,(- (sim-time) start))
         (stages . ,(reverse stages))))
-    (let loop ((steps (append (list approach orient-1 orient-2) bayonet-stages)) (done '()))
+    ;; The round peg's stages run against the estimate turned by half the pins' spacing, so that no pin stands over
+    ;; their target point (the tool's +x, which leads, tilted, over the bore's far rim): a pin there came down on the
+    ;; top face as part 2 turned the peg upright (seed 10 of the campaigns' world). A round bore does not mind the
+    ;; yaw; after them joint 6 turns the peg back by that half spacing (either way is an entry's yaw, modulo the
+    ;; spacing; the way towards the middle of the wrist's range), a pure spin about the tool's axis in the bore.
+    (define half (/ (plan-ref plan 'period) 2))
+    (define (turn-back plan hole)
+      (let* ((q (vector-copy (joint-angles))) (q6 (vector-ref q 5)))
+        (vector-set! q 5 (if (> q6 0) (- q6 half) (+ q6 half)))
+        (let ((c (move-joints q)))
+          (stage 'turn-back (eq? (completion-reason c) 'reached) (completion-reason c) (list c)))))
+    (let loop ((steps (append (list approach orient-1 orient-2 turn-back) bayonet-stages)) (done '()))
       (if (null? steps)
           (finish 'locked #f #f done)
-          (let* ((r ((car steps) plan hole)) (name (assq-ref r 'stage)))
+          (let* ((h (if (memq (car steps) (list approach orient-1 orient-2)) (pose* hole (make-pose 0 0 0 0 0 half)) hole))
+                 (r ((car steps) plan h)) (name (assq-ref r 'stage)))
             (cond ((not (assq-ref r 'ok)) (finish 'failed name (or (assq-ref r 'why) (assq-ref r 'reason)) (cons r done)))
                   ;; The pins fell into the entries as the peg came down: nothing to find.
                   ((and (eq? name 'seat-pins) (assq-ref r 'in-entries))
