@@ -36,7 +36,7 @@ def main(paths):
         if times:
             print(f"  simulated time: median {statistics.median(times):.1f} s, worst {max(times):.1f} s")
         skipped = sum(1 for t in ran if "find-entry" not in t.get("stages", ""))
-        print(f"  pins fell straight into the entries (no search): {skipped}")
+        print(f"  no entry search (the pins landed at an entry: in it, or on its edge): {skipped}")
         for t in ran:
             if not (t["outcome"] == "locked" and t.get("self_judged") == "locked"):
                 print(f"  seed {t['seed']}: outcome={t['outcome']} self_judged={t.get('self_judged')} "

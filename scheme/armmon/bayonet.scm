@@ -1,8 +1,8 @@
 ;;; SPDX-License-Identifier: Apache-2.0
 ;;; (armmon bayonet): a bayonet insertion (issue #16, task 1) on the same primitives as the oriented strategy: the
-;;; round peg into the bore ((armmon strategy)'s approach and orientation, the pins kept off its leading side), then the pins: find the entries by
-;;; turning under a light press until the pins drop, push to the slots' foot, turn until the torque stop, and
-;;; confirm the lock by a pull that meets resistance. See docs/strategy.md, "A bayonet".
+;;; round peg into the bore ((armmon strategy)'s approach and orientation, the pins kept off its leading side), then
+;;; the pins: find the entries by turning under a light press until the pins drop, push to the slots' foot, turn
+;;; until the torque stop, and confirm the lock by a pull that meets resistance. See docs/strategy.md, "A bayonet".
 ;;;
 ;;;   (bayonet-insert HOLE-ESTIMATE [#:vision-error (MM DEG)])  -> alist: outcome (self-judged: locked or failed),
 ;;;                                                                 failed-stage, reason, time, stages
