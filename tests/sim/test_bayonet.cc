@@ -312,7 +312,8 @@ TEST_CASE("bayonet in Bullet: pins over the entries slide down to the slots' foo
   CHECK(bare.depth() == Approx(22.5 * mm).margin(0.05 * mm));
 }
 
-TEST_CASE("bayonet in Bullet: the turn stops at the slot's end, the torque stop; a pull is then held", "[sim][contact]") {
+TEST_CASE("bayonet in Bullet: the turn stops at the slot's end (the torque stop), and a pull is then held",
+          "[sim][contact]") {
   Bare bare(0, 22.4 * mm);  // on the foot, in the entries
   bare.drive(5, 0, 0.2);
   const Bare::Load turning = bare.drive(5, 0.3, 0.3);  // on the way round (free: friction only)
