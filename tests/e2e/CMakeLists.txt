@@ -18,6 +18,7 @@ armmon_scheme_test(truth test-truth.scm quick)
 armmon_scheme_test(compiled test-compiled.scm quick)
 armmon_scheme_test(search-plan test-search-plan.scm quick)
 armmon_scheme_test(recovery test-recovery.scm sim --pace fast)
+armmon_scheme_test(bayonet test-bayonet.scm sim --contact exact --bayonet default)
 # Faults in the cell (docs/faults.md): one run per injected fault, the expected cause as the script's argument.
 foreach(fault dropout:sensor-dropout stuck:sensor-stuck spike:sensor-spike nan:sensor-nan overrun:cycle-overrun)
   string(REPLACE ":" ";" pair ${fault})
@@ -160,6 +161,25 @@ armmon_usage_test(peg-file-crosses-itself 1 "bow-tie.dxf: LWPOLYLINE \\(handle [
 # A drawn non-convex peg is accepted, and like the library's needs the exact contact engine.
 armmon_usage_test(peg-file-non-convex 2 "a non-convex peg needs --contact exact" insert --peg-file ${CMAKE_SOURCE_DIR}/tests/data/drawings/l-shape.dxf --contact hull)
 armmon_usage_test(peg-file-and-peg 2 "--peg and --peg-file: choose one" insert --peg hexagon --peg-file ${CMAKE_SOURCE_DIR}/scheme/examples/parts/hex.svg)
+# A bayonet (--bayonet, sim/bayonet.h): what does not fit is one line naming it.
+armmon_usage_test(bayonet-no-pins 1 "^armmon eval: --bayonet: no pins \\(a bayonet needs 1 to 6\\)\n$"
+  eval --contact exact --bayonet pins=0 "(cell-info)")
+armmon_usage_test(bayonet-slot-narrower-than-pin 1 "^armmon eval: --bayonet: the slot \\(2.5 mm wide\\) is narrower than its pin \\(3 mm\\)\n$"
+  eval --contact exact --bayonet slot=2.5 "(cell-info)")
+armmon_usage_test(bayonet-pins-in-the-jaws 1 "^armmon eval: --bayonet: pins at 70 mm above the tip reach into the gripper's jaws"
+  eval --contact exact --bayonet height=70 "(cell-info)")
+armmon_usage_test(bayonet-turn-out-of-range 1 "^armmon eval: --bayonet: turn 100 deg out of range \\(0, 90 deg\\]\n$"
+  eval --contact exact --bayonet turn=100 "(cell-info)")
+armmon_usage_test(bayonet-square-peg 1 "^armmon eval: --bayonet: the peg must be round"
+  eval --contact exact --peg square --bayonet default "(cell-info)")
+armmon_usage_test(bayonet-needs-exact 1 "^armmon eval: --bayonet: needs --contact exact" eval --bayonet default "(cell-info)")
+armmon_usage_test(bayonet-unknown-key 1 "^armmon eval: --bayonet: unknown key 'colour'" eval --contact exact --bayonet colour=red "(cell-info)")
+armmon_usage_test(bayonet-example-needs-a-bayonet 2 "bayonet-insert.scm: the cell has no bayonet" run ${EXAMPLES}/bayonet-insert.scm)
+armmon_usage_test(bayonet-example-arguments 2 "bayonet-insert.scm: expected no arguments or MM DEG; got 1"
+  run --contact exact --bayonet default ${EXAMPLES}/bayonet-insert.scm 3)
+add_test(NAME cli/bayonet-in-cell-info COMMAND ${ARMMON} eval --contact exact --bayonet pins=2,turn=45
+         "(let ((b (assq-ref (cell-info) 'bayonet))) (list (assq-ref b 'pins) (assq-ref b 'turn) (assq-ref b 'slot-width)))")
+set_tests_properties(cli/bayonet-in-cell-info PROPERTIES LABELS quick PASS_REGULAR_EXPRESSION "^\\(2 45\\.0 3\\.5\\)")
 armmon_usage_test(failed-demonstration-exits-1 1 "example-fails.scm: failed: the demonstration did not work"
   run ${SCHEME_TESTS}/example-fails.scm)
 
@@ -226,6 +246,15 @@ foreach(name chevron staircase)
            --seed 1 --timing both)
   set_tests_properties(insert/${name}-both PROPERTIES LABELS sim
                        PASS_REGULAR_EXPRESSION "inserted [01]/1 .*self-judged inserted [0-2]/2 runs, false successes 0"
+                       ENVIRONMENT "GUILE_AUTO_COMPILE=0" TIMEOUT 600)
+endforeach()
+# Issue #16: one short bayonet trial under each timing (scheme/examples/bayonet-insert.scm): it locks, and the
+# strategy's own judgement (from the arm's pose and the sensor) agrees with the truth's.
+foreach(timing paper ideal)
+  add_test(NAME insert/bayonet-${timing} COMMAND ${ARMMON} run --contact exact --bayonet default --seed 1 --timing ${timing}
+           ${CMAKE_SOURCE_DIR}/scheme/examples/bayonet-insert.scm)
+  set_tests_properties(insert/bayonet-${timing} PROPERTIES LABELS sim
+                       PASS_REGULAR_EXPRESSION "outcome=locked self_judged=locked"
                        ENVIRONMENT "GUILE_AUTO_COMPILE=0" TIMEOUT 600)
 endforeach()
 # The worked example on the L (scheme/examples/nonconvex-insert.scm): its derivation printed, one trial inserted.
