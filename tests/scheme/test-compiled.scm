@@ -4,7 +4,7 @@
 ;;; its debug information, where an interpreted one carries ice-9/eval.scm's.
 ;;;   armmon run tests/scheme/test-compiled.scm
 (add-to-load-path (dirname (cadr (command-line))))
-(use-modules (check) (system vm program) (srfi srfi-1))
+(use-modules (check) (system vm program) (srfi srfi-1) (ice-9 ftw))
 
 (define (source-file procedure)
   "The file PROCEDURE's code was compiled from (#f if it carries none)."
@@ -24,10 +24,16 @@
 (define (module-file module)
   (string-append (string-join (map symbol->string module) "/") ".scm"))
 
+;; Every module in scheme/armmon/, so that a new one cannot be left out of the build's compile step.
+(define modules
+  (let ((dir (dirname (%search-load-path "armmon/core.scm"))))
+    (map (lambda (file) (list 'armmon (string->symbol (basename file ".scm"))))
+         (scandir dir (lambda (f) (string-suffix? ".scm" f))))))
+(check-true "the modules are found" (>= (length modules) 8))
 (for-each
  (lambda (module)
    (check-true (format #f "~a runs compiled" module) (procedure? (a-procedure module))))
- '((armmon core) (armmon strategy) (armmon truth) (armmon example) (armmon shell) (armmon help) (armmon sandbox)))
+ modules)
 
 ;; The check can fail: an interpreted procedure's code is the interpreter's.
 (define interpreted (eval '(lambda (x) (* 2 x)) (current-module)))
