@@ -33,8 +33,11 @@ target_link_libraries(armmon_escape_test PRIVATE armmon::cli armmon_sandbox_work
 set_target_properties(armmon_escape_test PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # Every Catch2 test carries exactly one of the tags [quick] or [sim]; ctest -L quick runs the fast ones.
-catch_discover_tests(armmon_tests TEST_SPEC "[quick]" TEST_PREFIX "quick/" PROPERTIES LABELS quick)
-catch_discover_tests(armmon_tests TEST_SPEC "[sim]" TEST_PREFIX "sim/" PROPERTIES LABELS sim)
+# A test whose name ctest cut short (at a ';') matches nothing and would pass having run nothing: fail it instead.
+catch_discover_tests(armmon_tests TEST_SPEC "[quick]" TEST_PREFIX "quick/"
+                     PROPERTIES LABELS quick FAIL_REGULAR_EXPRESSION "No tests ran")
+catch_discover_tests(armmon_tests TEST_SPEC "[sim]" TEST_PREFIX "sim/"
+                     PROPERTIES LABELS sim FAIL_REGULAR_EXPRESSION "No tests ran")
 
 # No include runs from a lower library to a higher one (tools/check_layers.py says the rule); and the check itself
 # fails on a tree that breaks it.

@@ -71,7 +71,7 @@ TEST_CASE("mcomply in free space: a rotational bias gives the exact angular spee
   CHECK(actual.head<3>().norm() < 1e-4);
 }
 
-TEST_CASE("mcomply: a constraint stops on its axis within one cycle's travel; 0 means unlimited", "[sim][mcomply]") {
+TEST_CASE("mcomply: a constraint stops on its axis within one cycle's travel, 0 means unlimited", "[sim][mcomply]") {
   World world(free_space());
   MComplyParameters p;
   p.bias << 0, 0.005, 0.010, 0, 0, 0;   // y is faster to nothing: its constraint is 0
@@ -167,13 +167,19 @@ TEST_CASE("the paper's command inserts the round peg to the bottom and stops on 
   CHECK(run.truth.lateral < 0.0005);
 }
 
-TEST_CASE("the paper's observations: lag makes 30 N stop; the ideal loop hangs at 10 N unless below it",
+TEST_CASE("the paper's observations: lag makes 30 N stop, the ideal loop hangs at 10 N unless below it",
           "[sim][mcomply]") {
+  int paper_at_bottom = 0;
   for (std::uint64_t seed : {2, 3, 4}) {
     const Insertion paper30 = insert_round_peg(paper_timing(), seed, 30, 15);
     INFO("seed " << seed << " paper 30: " << to_string(paper30.completion.outcome) << " depth " << paper30.truth.depth);
     CHECK(paper30.completion.outcome == Outcome::force);
-    CHECK(paper30.truth.depth > 0.0245);
+    // Always a force stop; at the true friction sometimes at the entry, where the peg's body meets the chamfer's
+    // lower edge before it is centred and the lagged spike passes 30 N (docs/reproduction.md: 1 of 20 there; seed 3
+    // here), else at the bottom.
+    const bool at_bottom = paper30.truth.depth > 0.0245;
+    CHECK((at_bottom || (paper30.truth.depth > 0.002 && paper30.truth.depth < 0.004)));
+    paper_at_bottom += at_bottom;
 
     const Insertion ideal30 = insert_round_peg(ideal_timing(), seed, 30, 8);
     INFO("ideal 30: " << to_string(ideal30.completion.outcome) << " peak " << ideal30.peak_force);
@@ -186,6 +192,7 @@ TEST_CASE("the paper's observations: lag makes 30 N stop; the ideal loop hangs a
     INFO("ideal 8: " << to_string(ideal8.completion.outcome));
     CHECK(ideal8.completion.outcome == Outcome::force);
   }
+  CHECK(paper_at_bottom >= 2);
 }
 
 TEST_CASE("the full simulation and the 1-D model of design 4a agree at the calibrated stiffness", "[sim][mcomply]") {

@@ -206,7 +206,7 @@ TEST_CASE("MCOMPLY a position-guarded move overshoots by at most one increment",
   check_holds(r, s);
 }
 
-TEST_CASE("MCOMPLY timeout ends a hung command; 0 means none", "[quick][mcomply]") {
+TEST_CASE("MCOMPLY timeout ends a hung command, 0 means none", "[quick][mcomply]") {
   MComplyParameters p;
   p.timeout = 1.0;
   validate(p);

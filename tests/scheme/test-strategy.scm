@@ -122,8 +122,10 @@
 (check-error "no usable target point" 'bad-shape (lambda () (strategy-plan '(regular 400 50))) "no usable target point")
 (check-error "clearance too small for the contact margins" 'bad-clearance
              (lambda () (strategy-plan shape #:clearance 0.01)) "contact margins")
-(check-error "a peg too small for the vision error" 'bad-shape
-             (lambda () (strategy-plan '(rectangle 8 8))) "cannot be placed surely inside the hole")
+;; A peg too small for the shift the vision error needs searches first (docs/strategy.md, "Search first"); a
+;; section too small even for the search's residual error is refused (tests/scheme/test-search-plan.scm).
+(check-true "a peg too small for the vision error's shift searches first"
+            (plan-ref (strategy-plan '(rectangle 8 8)) 'search-first))
 (check-true "oriented-insert is documented" (procedure-documentation oriented-insert))
 
 (check-summary)

@@ -70,7 +70,7 @@ TEST_CASE("DXF polylines: LWPOLYLINE, POLYLINE with VERTEXes, bulges, units", "[
   CHECK(read_drawing(file("rounded-rectangle-bulges.dxf"), 0.1e-3).polygon.vertices.size() < rounded.polygon.vertices.size());
 }
 
-TEST_CASE("DXF LINEs and ARCs chained into a D; CIRCLE; an ARC mirrored by its extrusion", "[quick][drawing]") {
+TEST_CASE("DXF LINEs and ARCs chained into a D, a CIRCLE, an ARC mirrored by its extrusion", "[quick][drawing]") {
   const Drawing d = read_drawing(file("d-lines-arc.dxf"));
   CHECK_THAT(d.place, StartsWith("4 pieces chained from LINE"));
   const Section drawn = Section::make(d.polygon);

@@ -115,7 +115,7 @@ TEST_CASE("FK agrees with an independent DH product at random joint angles", "[q
   }
 }
 
-TEST_CASE("configuration names round trip; malformed names are refused", "[quick][kinematics]") {
+TEST_CASE("configuration names round trip, malformed names are refused", "[quick][kinematics]") {
   const auto all = all_configurations();
   const char* expected[8] = {"lun", "luf", "ldn", "ldf", "run", "ruf", "rdn", "rdf"};
   for (int i = 0; i < 8; ++i) {

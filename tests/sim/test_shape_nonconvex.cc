@@ -175,7 +175,7 @@ TEST_CASE("non-convex offsets: mitered at every corner, re-entrant ones too", "[
   CHECK_THROWS_WITH(s.offset(-0.0081), Contains("offset"));
 }
 
-TEST_CASE("any simple polygon is a section; a crossing one is one clear line", "[quick][shape]") {
+TEST_CASE("any simple polygon is a section, a crossing one is one clear line", "[quick][shape]") {
   // A comb: three teeth, ten corners re-entrant or not.
   const Polygon comb{{{0, 0}, {0.05, 0}, {0.05, 0.03}, {0.04, 0.03}, {0.04, 0.01}, {0.03, 0.01}, {0.03, 0.03},
                       {0.02, 0.03}, {0.02, 0.01}, {0.01, 0.01}, {0.01, 0.03}, {0, 0.03}}};
