@@ -282,6 +282,16 @@ double nonconvex_inscribed_radius(const std::vector<Vec2>& v) {
   auto consider = [&](const Vec2& p) {
     if (p.allFinite()) answer = std::max(answer, depth(p));
   };
+  // The points origin + t dir with qa t^2 + qb t + qc = 0 (the linear root when qa vanishes).
+  auto consider_roots = [&](const Vec2& origin, const Vec2& dir, double qa, double qb, double qc) {
+    if (std::abs(qa) < 1e-12) {
+      if (qb != 0) consider(origin - qc / qb * dir);
+      return;
+    }
+    const double disc = qb * qb - 4 * qa * qc;
+    if (disc < 0) return;
+    for (double sign : {-1.0, 1.0}) consider(origin + (-qb + sign * std::sqrt(disc)) / (2 * qa) * dir);
+  };
   const std::size_t kCandidates = 24, kNearest = 9;
   std::vector<std::pair<double, int>> near(features.size());
   for (std::size_t c = 0; c < samples.size() && c < kCandidates && samples[c].r >= best - cell; ++c) {
@@ -315,14 +325,7 @@ double nonconvex_inscribed_radius(const std::vector<Vec2>& v) {
             const Eigen::Matrix2d Ni = N.inverse();
             const Vec2 base = Ni * Vec2(f[0]->normal.dot(f[0]->a), f[1]->normal.dot(f[1]->a)), dir = Ni * Vec2(1, 1);
             const Vec2 w = base - f[2]->a;
-            const double qa = dir.squaredNorm() - 1, qb = 2 * w.dot(dir), qc = w.squaredNorm();
-            if (std::abs(qa) < 1e-12) {
-              if (qb != 0) consider(base - qc / qb * dir);
-              continue;
-            }
-            const double disc = qb * qb - 4 * qa * qc;
-            if (disc < 0) continue;
-            for (double sign : {-1.0, 1.0}) consider(base + (-qb + sign * std::sqrt(disc)) / (2 * qa) * dir);
+            consider_roots(base, dir, dir.squaredNorm() - 1, 2 * w.dot(dir), w.squaredNorm());
           } else if (points == 2) {
             // On the two points' bisector m + t u, at distance r from both and from the line.
             const Vec2 m = (f[1]->a + f[2]->a) / 2, e = f[2]->a - f[1]->a;
@@ -330,14 +333,7 @@ double nonconvex_inscribed_radius(const std::vector<Vec2>& v) {
             const double half = e.norm() / 2;
             // r = n.(m - a) + t n.u =: r0 + t k; r^2 = half^2 + t^2.
             const double r0 = f[0]->normal.dot(m - f[0]->a), k = f[0]->normal.dot(u);
-            const double qa = k * k - 1, qb = 2 * r0 * k, qc = r0 * r0 - half * half;
-            if (std::abs(qa) < 1e-12) {
-              if (qb != 0) consider(m - qc / qb * u);
-              continue;
-            }
-            const double disc = qb * qb - 4 * qa * qc;
-            if (disc < 0) continue;
-            for (double sign : {-1.0, 1.0}) consider(m + (-qb + sign * std::sqrt(disc)) / (2 * qa) * u);
+            consider_roots(m, u, k * k - 1, 2 * r0 * k, r0 * r0 - half * half);
           } else {
             // The circumcentre of three reflex vertices.
             const Vec2 b = f[1]->a - f[0]->a, c = f[2]->a - f[0]->a;

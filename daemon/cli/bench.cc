@@ -325,11 +325,7 @@ int run_bench(const std::vector<std::string>& args) {
   int repeat = 3;
   std::string only = "all";
   std::vector<sim::ContactBackend> backends = {sim::ContactBackend::hull, sim::ContactBackend::exact};
-#if ARMMON_HAVE_MUJOCO
-  bool with_mujoco = true;
-#else
-  bool with_mujoco = false;
-#endif
+  bool with_mujoco = ARMMON_HAVE_MUJOCO_VALUE;
   TimingOverrides overrides;
   try {
     for (std::size_t i = 0; i < args.size(); ++i) {

@@ -449,9 +449,11 @@ Json run_record(const Run& r) {
     j.set("self_judged", self == r.values.end() ? Json{} : Json::of(self->second));
     j.set("false_success", Json::of(r.false_success()));
     j.set("false_alarm", Json::of(r.false_alarm()));
-    for (const char* key : {"attempts", "searches", "searches_found", "retries"}) j.set(key, number_field(r, key));
-    // The search, if one ran (search_first: the plan chose it because the vision error is past the shift's reach).
-    for (const char* key : {"search_first", "search_s", "search_mm", "search_reach_mm"}) j.set(key, number_field(r, key));
+    // search_*: the search, if one ran (search_first: the plan chose it, the vision error past the shift's reach).
+    for (const char* key : {"attempts", "searches", "searches_found", "retries", "search_first", "search_s", "search_mm",
+                            "search_reach_mm"}) {
+      j.set(key, number_field(r, key));
+    }
     const auto failed = r.values.find("failed_stage");
     j.set("failed_stage", failed == r.values.end() || failed->second == "-" ? Json{} : Json::of(failed->second));
     for (const char* key : {"time_s", "peak_force_N", "depth_mm", "tilt_deg", "yaw_deg", "lateral_mm"}) {

@@ -16,26 +16,20 @@
 ;;; (armmon truth) (tests/scheme/test-truth.scm checks it, as for the strategy).
 (define-module (armmon bayonet)
   #:use-module (armmon core)
+  #:use-module (armmon strategy-support)
   #:use-module ((armmon strategy) #:select (strategy-plan plan-ref approach orient-1 orient-2))
   #:use-module (ice-9 optargs)
   #:export (bayonet-plan bayonet-insert bayonet-stages seat-pins find-entry push-to-foot turn-to-stop confirm-lock))
 
-(define pi 3.141592653589793)
-(define (deg->rad d) (* d (/ pi 180)))
-(define (rad->deg r) (* r (/ 180 pi)))
-(define (cell-ref key) (assq-ref (cell-info) key))
-
 ;; The forces and torques the bayonet works with: physical choices for these parts, as the strategy's press.
 (define press 5.0)            ; N: the light press while searching and turning
 (define seat-force 15.0)      ; N: the pins on the top face, or on the foot, push back (the strategy's insert force)
-(define stop-force 40.0)      ; N: the protective limit on the press axis
 (define torque-stop 600.0)    ; N·mm: the slot's end (37 N on a pin 16 mm out; friction turning is ~25 N·mm)
 (define pull-force 10.0)      ; N: the lock holds a pull past the payload's friction in the bore
 (define wrist-limit 266.0)    ; deg: the PUMA's joint 6 (+-266)
 (define wrist-margin 5.0)     ; deg kept from it
 (define segment 25.0)         ; deg: one MCOMPLY turns at most this (under the 28.6 deg deviation limit)
 
-(define (watchdog seconds) (+ 10 (* 3 seconds)))
 
 (define* (bayonet-plan #:key (vision-error '(6.35 5)))
   "(bayonet-plan [#:vision-error (MM DEG)]): every parameter of the bayonet insertion, from cell-info's bayonet and

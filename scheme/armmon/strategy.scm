@@ -27,14 +27,12 @@
 ;;; spiral search before part 1, the rest planned for the search's residual error; docs/strategy.md, "Search first").
 (define-module (armmon strategy)
   #:use-module (armmon core)
+  #:use-module (armmon strategy-support)
   #:use-module (ice-9 optargs)
   #:use-module (srfi srfi-11)
   #:export (strategy-plan oriented-insert approach orient-1 orient-2 insert strategy-stages
             plan-ref point-in-outline? transfer spiral-search spiral-points back-off estimate-readings))
 
-(define pi 3.141592653589793)
-(define (deg->rad d) (* d (/ pi 180)))
-(define (rad->deg r) (* r (/ 180 pi)))
 (define (vx v) (vector-ref v 0))
 (define (vy v) (vector-ref v 1))
 (define (vz v) (vector-ref v 2))
@@ -56,7 +54,6 @@
 (define corner-force (* 1.6 press)) ; the corner is reached (above press + friction)
 (define rotate-force 20.0)          ; half the 40 N stop on the press axis
 (define insert-force 15.0)          ; the bottom (the paper used 30 N at 10 mm/s)
-(define stop-force 40.0)            ; the protective limit on the press axis: a third of the sensor's 120 N range
 
 ;; The share of the ALTER port's step guard (cell-info's alter-step-limit, a speed) a bias may take: the other half
 ;; is left to the compliant terms (gain x force), which add to the bias in the same offset, before the guard
@@ -72,16 +69,9 @@
   "The speed (mm/s) whose start rings the payload on the spring K (N/mm) by ring-share of FORCE (N)."
   (* 1000 (/ (* ring-share force) (sqrt (* k 1000 (cell-ref 'payload-mass))))))
 
-;; A command's time limit is a watchdog, not a pace: three times its nominal duration, plus 10 s for the slow
-;; starts of the dashpot loop (its time constant is 2 delays, 0.1 s under paper timing). Only a stuck command
-;; (one that cannot reach its end condition) meets it.
-(define (watchdog seconds) (+ 10 (* 3 seconds)))
-
 (define (plan-ref plan key)
   (let ((e (assq key plan)))
     (if e (cdr e) (error "plan-ref: no such parameter" key))))
-
-(define (cell-ref key) (assq-ref (cell-info) key))
 
 (define* (strategy-plan shape #:key (clearance #f) (vision-error '(6.35 5)))
   "(strategy-plan SHAPE [#:clearance MM] [#:vision-error (MM DEG)]): every parameter of the oriented insertion of
@@ -107,7 +97,7 @@ period. Raises `bad-shape` for a self-intersecting or degenerate shape or one wi
     (let*-values (((delay) (loop-delay))
                   ((k-axial k-lateral k-torsion k-tilt) (tip-stiffness))
                   ((chamfer) (cell-ref 'hole-chamfer))
-                  ((e-assumed) (+ e-pos (* r-target (sin (deg->rad e-yaw)))))
+                  ((e-assumed) (target-error r-target e-pos e-yaw))
                   ((search-first e-plan) (search-first? r-target alpha min-width clearance e-pos e-yaw chamfer))
                   ((e-target shift) (target-shift r-target alpha min-width clearance e-plan e-yaw
                                                   (and search-first e-pos)))
@@ -199,16 +189,31 @@ drops the unit conversion's last bits."
          (k-lateral (/ 1 (+ (/ 1 (min (vx k) (vy k))) (/ (* lever lever) k-tilt)))))
     (values (round (vz k)) (round k-lateral) (round (per-rad 5)) (round k-tilt))))
 
+(define (target-error r-target e-pos e-yaw)
+  "The target point's position error (mm): the vision's E-POS plus the yaw error E-YAW swinging it about the centre."
+  (+ e-pos (* r-target (sin (deg->rad e-yaw)))))
+
+(define (needed-shift r-target alpha clearance e-pos e-yaw)
+  "The shift (mm) along the target point's direction that puts it surely inside the hole (see target-shift)."
+  (/ (+ (target-error r-target e-pos e-yaw) inside-margin clearance) (sin (deg->rad (/ (min alpha 180) 2)))))
+
+(define (shift-reach r-target min-width)
+  "The largest shift (mm) the section takes: the target point stays on the section's own side of its centre."
+  (* 0.95 (+ r-target (/ min-width 2))))
+
+(define (search-pitch chamfer clearance)
+  "The spiral's pitch (mm): the hole's capture width under the press, its chamfer plus the clearance."
+  (+ chamfer clearance))
+
 (define* (target-shift r-target alpha min-width clearance e-pos e-yaw #:optional searched)
   "Errors and shift (mm): the target point's position error, the vision's plus the yaw error swinging it about
 the centre, and the shift along its direction that puts it surely inside the hole: a point at distance s inside
 a corner of interior angle alpha along its bisector is s sin(alpha/2) from both edges; on a smooth end, s from
 the boundary (s below twice the radius). Raises `bad-shape` when the section cannot take that shift; SEARCHED, if
 given, is the vision's position error (mm) when E-POS is the search's residual one (search-first?), for the message."
-  (let* ((e-target (+ e-pos (* r-target (sin (deg->rad e-yaw)))))
-         (half (deg->rad (/ (min alpha 180) 2)))
-         (shift (/ (+ e-target inside-margin clearance) (sin half))))
-    (when (> shift (* 0.95 (+ r-target (/ min-width 2))))
+  (let ((e-target (target-error r-target e-pos e-yaw))
+        (shift (needed-shift r-target alpha clearance e-pos e-yaw)))
+    (when (> shift (shift-reach r-target min-width))
       (if searched
           (throw 'bad-shape "strategy-plan"
                  "the target point cannot be placed surely inside the hole: the vision error (~a mm, ~a deg) is past the shift's reach, and even after a search (its residual error, the pitch: ~a mm) it needs a shift of ~a mm, more than the section allows"
@@ -225,11 +230,8 @@ the shift and tilt are planned for the error the search leaves: the spiral's pit
 clearance), since the search ends with the target point over the hole's chamfer, within a pitch of the hole's
 edge, and part 1 then finds the corner from anywhere in the hole (corner-travel). When even that error cannot
 be covered, target-shift raises `bad-shape` with both errors in its message."
-  (let* ((e-target (+ e-pos (* r-target (sin (deg->rad e-yaw)))))
-         (half (deg->rad (/ (min alpha 180) 2)))
-         (shift (/ (+ e-target inside-margin clearance) (sin half)))
-         (pitch (+ chamfer clearance)))
-    (if (and (> shift (* 0.95 (+ r-target (/ min-width 2)))) (> e-pos pitch))
+  (let ((pitch (search-pitch chamfer clearance)))
+    (if (and (> (needed-shift r-target alpha clearance e-pos e-yaw) (shift-reach r-target min-width)) (> e-pos pitch))
         (values #t pitch)
         (values #f e-pos))))
 
@@ -336,7 +338,7 @@ point stiffly across the face under the press, so its start's ring (start-speed)
 which may take up to the press (a coefficient up to 1 for dry metal): the ring gets ring-share of the catch less
 the press. The whole spiral is pi radius^2 / pitch of way (search-path) and takes that over the speed
 (search-time): the longest a search can take, less the stops at its signals."
-  (let* ((pitch (+ chamfer clearance))
+  (let* ((pitch (search-pitch chamfer clearance))
          (drop (/ chamfer 4))
          (radius (+ e-target inside-margin clearance))
          (speed (min v-corner (/ (* g-z press pitch) drop) (start-speed (- contact-force press) k-lateral)))
