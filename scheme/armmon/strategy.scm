@@ -743,7 +743,8 @@ force stop along z), the arm's depth is the hole's nominal depth (within seated-
 
 (define (back-off plan hole)
   "After a failed self-check: clear a latched protective stop (backing off along the force), then straight up
-along the hole's axis until the tip is 10 mm above the top face. Returns the completions."
+along the hole's axis until the tip is 10 mm above the top face. Returns the completions; the last one ends in a
+protective stop when the stop could not be cleared (its cause is still there)."
   (set-stage! 'back-off)
   ;; Back off along the force at most 5 mm (past any wrist deflection under the 120 N range), then up at 20 mm/s
   ;; (a slow free move out of the hole, the peg still between the walls) to 10 mm over the face, clear of it.
@@ -868,10 +869,16 @@ attempt's, in order) and plan-offset (#(x y): where the search moved the estimat
                    (name (assq-ref r 'stage))
                    (again (lambda (done searches)
                             ;; Back off and try the trial again from the approach, while attempts are left.
+                            ;; A back-off that ends stopped left a stop latched whose cause stays (the sensor
+                            ;; silent, a wrench past the range that backing off does not relieve): every retry
+                            ;; would be refused at once, so the trial ends here, blamed on the stage that met it.
                             (if (< n (plan-ref plan 'attempts))
-                                (let ((b (back-off plan hole)))
-                                  (attempt (+ n 1) hole (cons (note (command-result 'back-off #t b)) done)
-                                           searches (cons name retries)))
+                                (let* ((b (back-off plan hole))
+                                       (held (stopped? (car (last-pair b))))
+                                       (done (cons (note (command-result 'back-off (not held) b)) done)))
+                                  (if held
+                                      (finish 'failed name (reverse done) start n searches retries)
+                                      (attempt (+ n 1) hole done searches (cons name retries))))
                                 (finish 'failed name (reverse done) start n searches retries)))))
               (cond
                ((assq-ref r 'ok) (loop (cdr stages) (cons r done) searches hole))

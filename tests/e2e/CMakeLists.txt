@@ -29,6 +29,11 @@ foreach(fault dropout:sensor-dropout stuck:sensor-stuck spike:sensor-spike nan:s
   set_tests_properties(scheme/fault-${kind} PROPERTIES LABELS sim PASS_REGULAR_EXPRESSION " 0 failed"
                        FAIL_REGULAR_EXPRESSION "FAIL:" ENVIRONMENT "GUILE_AUTO_COMPILE=0")
 endforeach()
+# A stop whose cause stays (the sensor silent from 40 s, in orientation part 1) ends the trial at that stage.
+add_test(NAME scheme/stop-persists
+         COMMAND ${ARMMON} run --pace fast --inject-fault dropout@40 ${SCHEME_TESTS}/test-stop-persists.scm)
+set_tests_properties(scheme/stop-persists PROPERTIES LABELS sim PASS_REGULAR_EXPRESSION " 0 failed"
+                     FAIL_REGULAR_EXPRESSION "FAIL:" ENVIRONMENT "GUILE_AUTO_COMPILE=0")
 add_test(NAME cli/inject-fault-bad COMMAND ${ARMMON} eval --inject-fault melt@1 "1")
 set_tests_properties(cli/inject-fault-bad PROPERTIES LABELS quick WILL_FAIL TRUE)
 
