@@ -869,12 +869,14 @@ attempt's, in order) and plan-offset (#(x y): where the search moved the estimat
                    (name (assq-ref r 'stage))
                    (again (lambda (done searches)
                             ;; Back off and try the trial again from the approach, while attempts are left.
-                            ;; A back-off that ends stopped left a stop latched whose cause stays (the sensor
-                            ;; silent, a wrench past the range that backing off does not relieve): every retry
-                            ;; would be refused at once, so the trial ends here, blamed on the stage that met it.
+                            ;; A back-off that ends stopped twice left a stop latched whose cause stays (the
+                            ;; sensor silent, a wrench past the range that backing off does not relieve): every
+                            ;; retry would be refused at once, so the trial ends here, blamed on the stage that
+                            ;; met it. (Twice: a sensor-range stop's wrench may relax once the first has moved.)
                             (if (< n (plan-ref plan 'attempts))
-                                (let* ((b (back-off plan hole))
-                                       (held (stopped? (car (last-pair b))))
+                                (let* ((held? (lambda (b) (stopped? (car (last-pair b)))))
+                                       (b (let ((b (back-off plan hole))) (if (held? b) (append b (back-off plan hole)) b)))
+                                       (held (held? b))
                                        (done (cons (note (command-result 'back-off (not held) b)) done)))
                                   (if held
                                       (finish 'failed name (reverse done) start n searches retries)
