@@ -14,6 +14,68 @@ constexpr double kEdgeCosine = 0.97;
 constexpr double kSameNormalCosine = 0.95;
 // m: what the temporal culling's bounds keep in hand against rounding (far below any distance that matters).
 constexpr double kBoundSlack = 1e-12;
+// m: an edge crossing's kink is bracketed to this (rounding, not physics: far below any distance that matters).
+constexpr double kKinkBracket = 1e-9;
+
+struct End {
+  Vec3 at, normal;
+  double phi;
+};
+
+// A chord that crosses a convex edge of the other body inside it is an edge pressing an edge: the two faces' plane
+// distances, max(phi_a, phi_b) along the chord, meet at a kink, the chord's deepest point. Moving the other body by
+// u changes that kink's depth by (lambda n_a + (1 - lambda) n_b) . u, the combination n_c of the faces' normals
+// perpendicular to the chord (lambda from their slopes along it): n_c / |n_c| is the edges' common normal and
+// depth / |n_c| their separation along it. Reporting instead the nearer face's normal at the kink (whichever face
+// wins by rounding) gives a normal up to half the edge's angle off, which flips between the two faces from step
+// to step; two such contacts on opposite sides of a peg (a leaning peg across both flanks of a rim) then read as a
+// squeeze between nearly opposite walls, and the solver's impulses grow without resolving it (issue #11's round
+// trial 7). Brackets the kink (regula falsi on the faces' planes, bisection when one end sticks), from ends a on
+// the first face and b on the second; false when the crossing is not such a kink (a third face, a re-entrant
+// edge, not penetrating): the caller keeps the point's own distance and normal then.
+template <class Query>
+bool edge_kink(End a, End b, const Query& query, int* queries, End* out) {
+  const Vec3 chord = b.at - a.at;
+  const double length = chord.norm();
+  if (!(length > 0)) return false;
+  const Vec3 d = chord / length;
+  const Vec3 n_a = a.normal, n_b = b.normal;
+  if (!(n_a.dot(d) < 0 && n_b.dot(d) > 0)) return false;  // a re-entrant edge: the ends are the deepest
+  int stuck = 0;  // +: a kept its place that many times in a row, -: b
+  for (int k = 0; k < 64 && (b.at - a.at).norm() > kKinkBracket; ++k) {
+    const double span = (b.at - a.at).norm();
+    const double da = a.normal.dot(d), db = b.normal.dot(d);
+    double s = 0.5 * span;
+    if (std::abs(stuck) < 2 && da < 0 && db > 0) {
+      const double t = (b.phi - a.phi - db * span) / (da - db);
+      if (t > 0 && t < span) s = t;
+    }
+    End x{a.at + s * d, Vec3::Zero(), 0};
+    x.phi = query(x.at, &x.normal);
+    ++*queries;
+    const double ca = x.normal.dot(n_a), cb = x.normal.dot(n_b);
+    if (ca <= kEdgeCosine && cb <= kEdgeCosine) return false;  // a third face between
+    if (ca >= cb) {
+      a = x;
+      stuck = stuck < 0 ? stuck - 1 : -1;
+    } else {
+      b = x;
+      stuck = stuck > 0 ? stuck + 1 : 1;
+    }
+  }
+  const double da = a.normal.dot(d), db = b.normal.dot(d);
+  if (!(da < 0 && db > 0)) return false;
+  const double depth = std::max(a.phi, b.phi);
+  if (!(depth < 0)) return false;
+  const double lambda = db / (db - da);
+  const Vec3 n_c = lambda * a.normal + (1 - lambda) * b.normal;
+  const double n = n_c.norm();
+  if (!(n > 0)) return false;
+  out->at = 0.5 * (a.at + b.at);
+  out->normal = n_c / n;
+  out->phi = depth / n;
+  return true;
+}
 
 }  // namespace
 
@@ -151,10 +213,6 @@ void PegHoleContact::sweep(Side& side, const Eigen::Isometry3d& X_other_self, co
       if (side.stamp[i] != stamp_) evaluate(i);
       if (side.normal[h].dot(side.normal[i]) > kEdgeCosine) continue;
       if (std::min(side.phi[h], side.phi[i]) > reach + (side.at[i] - side.at[h]).norm()) continue;
-      struct End {
-        Vec3 at, normal;
-        double phi;
-      };
       struct Piece {
         End a, b;
         int depth;
@@ -163,6 +221,7 @@ void PegHoleContact::sweep(Side& side, const Eigen::Isometry3d& X_other_self, co
       int top = 0;
       stack[top++] = {{side.at[h], side.normal[h], side.phi[h]}, {side.at[i], side.normal[i], side.phi[i]}, 0};
       End best{Vec3::Zero(), Vec3::Zero(), INFINITY};
+      End best_a = best, best_b = best;  // the piece the deepest crossing came from
       while (top > 0) {
         const Piece piece = stack[--top];
         const Vec3 chord = piece.b.at - piece.a.at;
@@ -176,12 +235,21 @@ void PegHoleContact::sweep(Side& side, const Eigen::Isometry3d& X_other_self, co
         End x{piece.a.at + s * d, Vec3::Zero(), 0};
         x.phi = query(x.at, &x.normal);
         ++queries_;
-        if (x.phi < best.phi) best = x;
+        if (x.phi < best.phi) {
+          best = x;
+          best_a = piece.a;
+          best_b = piece.b;
+        }
         if (piece.depth < 2 && x.normal.dot(piece.a.normal) <= kEdgeCosine && x.normal.dot(piece.b.normal) <= kEdgeCosine &&
             top + 2 <= 4) {
           stack[top++] = {piece.a, x, piece.depth + 1};
           stack[top++] = {x, piece.b, piece.depth + 1};
         }
+      }
+      // Penetrating on one of its piece's two faces: an edge against an edge (edge_kink).
+      if (best.phi < 0 && (best.normal.dot(best_a.normal) > kEdgeCosine || best.normal.dot(best_b.normal) > kEdgeCosine)) {
+        End kink;
+        if (edge_kink(best_a, best_b, query, &queries_, &kink)) best = kink;
       }
       if (best.phi < reach) emit(side.refine_base + h, best.at, best.phi, best.normal);
     }
