@@ -32,6 +32,12 @@ foreach(peg round square rectangle triangle equilateral pentagon hexagon ellipse
                        PASS_REGULAR_EXPRESSION "self-judged inserted [0-9]+/2 runs, false successes 0"
                        FAIL_REGULAR_EXPRESSION "ERROR \\(|FALSE SUCCESS")
 endforeach()
+# The exact backend's campaign trial whose leaning peg sat across both flanks of the hole's lower rim in orientation
+# part 2 (round trial 7, ideal timing; docs/contact.md): edge against edge there, it is turned upright and inserts.
+add_test(NAME insert/round-exact-leaning COMMAND ${ARMMON} insert --peg round --trials 8 --seed 1 --vision-model gaussian
+                                                 --perturb nominal --contact exact --only 7 --timing ideal)
+set_tests_properties(insert/round-exact-leaning PROPERTIES LABELS sim TIMEOUT 600
+                     PASS_REGULAR_EXPRESSION "round: inserted 1/1 \\(ideal 1/1\\)")
 # The exact contact backend (sim/contact), beside the hull's: a smooth end and a sharp corner.
 foreach(peg round triangle)
   add_test(NAME insert/${peg}-exact COMMAND ${ARMMON} insert --peg ${peg} --contact exact --trials 2 --jobs 2 --seed 7)
