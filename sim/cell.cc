@@ -16,6 +16,7 @@
 #include "sim/contact/peg_block_algorithm.h"
 #include "sim/contact/peg_hole_contact.h"
 #include "sim/contact/solver_settings.h"
+#include "sim/contact/threaded_hole.h"
 #include "sim/spatial.h"
 #include "sim/wrist_spring.h"
 
@@ -168,6 +169,13 @@ Cell::Cell(const CellSettings& given)
     bayonet_ = bayonet_geometry(*settings.bayonet, BayonetFit{&peg_.section, peg_.length, peg_.tip_chamfer,
                                                               settings.clearance, hole_.depth, hole_.chamfer});
   }
+  if (settings.thread) {
+    if (settings.contact != ContactBackend::exact)
+      throw std::invalid_argument("thread: needs --contact exact (the hull backend has no thread)");
+    if (settings.bayonet) throw std::invalid_argument("thread: a peg takes a bayonet or a thread, not both");
+    thread_ = thread_geometry(*settings.thread, ThreadFit{&peg_.section, peg_.length, settings.clearance, hole_.depth,
+                                                          hole_.block_half_width});
+  }
   configure_bullet_once();
 
   // Frames. T sits at the peg's tip with the flange's axes; E (the sensing element) at the flange.
@@ -268,7 +276,10 @@ void Cell::build_world() {
     const Section hole_section = peg_.section.offset(settings_.clearance);
     const Eigen::Vector2d shift = hole_section.centroid_offset() - peg_.section.centroid_offset();
     std::shared_ptr<const contact::HoleDistance> hole;
-    if (bayonet_) {
+    if (thread_) {
+      hole = std::make_shared<contact::ThreadedHole>(thread_->hole_wave, hole_.depth, thread_->countersink,
+                                                     hole_.block_half_width, hole_.block_height);
+    } else if (bayonet_) {
       hole = std::make_shared<contact::BayonetHole>(0.5 * hole_section.min_width(), hole_.depth, hole_.chamfer,
                                                     hole_.block_half_width, hole_.block_height, bayonet_->slots);
     } else {
@@ -288,6 +299,7 @@ void Cell::build_world() {
     // A bayonet's pins are the engine's alone: the peg's compound (for the table) stays the plain peg.
     contact_engine_ = std::make_unique<contact::PegHoleContact>(hole, peg_.section, peg_.length, peg_.tip_chamfer,
                                                                 bayonet_ ? bayonet_->pins : contact::PegPins{},
+                                                                thread_ ? thread_->peg : contact::PegThread{},
                                                                 engine_settings);
     contact_registration_ = std::make_unique<contact::ContactEngineRegistration>(*dispatcher_, peg_body_.get(),
                                                                                  to_bt(X_BT_), *contact_engine_);

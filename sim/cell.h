@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "sim/bayonet.h"
+#include "sim/thread.h"
 #include "sim/collision_geometry.h"
 #include "sim/puma_arm.h"
 #include "sim/puma_kinematics.h"
@@ -102,6 +103,9 @@ struct CellSettings {
   double contact_spacing = 1.0e-3;
   /// A bayonet: pins on the (round) peg, L-slots in the hole (sim/bayonet.h); exact backend only.
   std::optional<BayonetSpec> bayonet;
+  /// A screw thread: an external thread on the (round) peg, the internal thread in the hole (sim/thread.h); exact
+  /// backend only.
+  std::optional<ThreadSpec> thread;
   ComplianceSettings compliance;
   WristSensorSettings sensor;
   bool random_sensor_phase = true;  ///< draw the sensor's phase from the cell's generator
@@ -204,6 +208,8 @@ class Cell {
   const contact::PegHoleContact* contact_engine() const { return contact_engine_.get(); }
   /// The bayonet's validated geometry (pins on the peg, slots in the hole) when the cell has one.
   const std::optional<BayonetGeometry>& bayonet() const { return bayonet_; }
+  /// The thread's validated geometry when the cell has one.
+  const std::optional<ThreadGeometry>& thread() const { return thread_; }
   /// How often the peg has come down onto the hole's bottom (from not touching it); bounces are this minus one.
   int bottom_touches() const { return bottom_touches_; }
   /// Simulated time of the first touch of the bottom, s; -1 before it.
@@ -236,6 +242,7 @@ class Cell {
   VisionSystem vision_;  // its own streams: the sensor's draws depend on the timing, the vision error must not
   PegGeometry peg_;
   std::optional<BayonetGeometry> bayonet_;  // validated from settings_.bayonet
+  std::optional<ThreadGeometry> thread_;    // validated from settings_.thread
   HoleGeometry hole_;
   Pose X_FT_, X_FE_, X_BE_, X_BT_, X_WH_, X_WK_;
   JointVector q_start_;

@@ -23,6 +23,7 @@
 #include "daemon/control/timing_options.h"
 #include "daemon/guile/shell.h"
 #include "sim/bayonet.h"
+#include "sim/thread.h"
 #include "sim/drawing/drawing.h"
 
 using namespace armmon;
@@ -48,6 +49,11 @@ const char* kCellHelp =
     "                       key=value,... in mm and degrees: pins, pin (diameter), length, height (above\n"
     "                       the tip), slot (width), foot (depth), turn; or default (docs/contact.md)\n"
     "                       [pins=3,pin=3,length=4,height=10,slot=3.5,foot=14,turn=30]\n"
+    "  --thread SPEC        an ISO metric thread on the (round) peg's end below a shoulder, the matching\n"
+    "                       internal thread in the hole; --contact exact only. SPEC is MDxP (e.g. M24x3)\n"
+    "                       or key=value,... in mm: pitch, major (diameter), length (of thread),\n"
+    "                       countersink; or default (docs/thread.md)\n"
+    "                       [pitch=3,major=24,length=6,countersink=1]\n"
     "  --seed N             seed of every random draw in the cell                [1]\n"
     "  --timing NAME        paper (28 ms VAL II, 16 ms sensor, random phases, 2 ms delay), ideal (1 ms,\n"
     "                       synchronous) or modern (1 ms ALTER, 1 kHz sensor, 1 ms transport; docs/timing.md)\n"
@@ -99,7 +105,7 @@ const char* kUsage =
     "armmon --version the version. A mistake on the command line exits 2.\n";
 
 // The cell options (repl, run, eval, serve), each taking a value.
-const std::vector<std::string> kCellOptions = {"--peg",   "--peg-file", "--clearance", "--depth",        "--contact",      "--bayonet", "--seed",
+const std::vector<std::string> kCellOptions = {"--peg",   "--peg-file", "--clearance", "--depth",        "--contact",      "--bayonet", "--thread", "--seed",
                                                "--timing", "--alter-period", "--sensor-period", "--sensor-delay",
                                                "--pace",  "--rt-priority", "--trace",       "--start",        "--block",
                                                "--vision-error", "--vision-model", "--perturb",
@@ -124,6 +130,12 @@ double parse_number(const std::string& option, const char* text) { return number
 // sim::bayonet's messages start "bayonet: "; under --bayonet that is said once.
 std::string without_bayonet_prefix(const std::string& message) {
   const std::string prefix = "bayonet: ";
+  return message.rfind(prefix, 0) == 0 ? message.substr(prefix.size()) : message;
+}
+
+// sim::thread's messages start "thread: "; under --thread that is said once.
+std::string without_thread_prefix(const std::string& message) {
+  const std::string prefix = "thread: ";
   return message.rfind(prefix, 0) == 0 ? message.substr(prefix.size()) : message;
 }
 
@@ -173,6 +185,12 @@ std::vector<std::string> parse_cell_options(const std::vector<std::string>& args
         options.robot.cell.bayonet = sim::parse_bayonet(value());
       } catch (const std::exception& e) {
         throw UsageError{"--bayonet: " + without_bayonet_prefix(e.what()), 1};
+      }
+    } else if (a == "--thread") {
+      try {
+        options.robot.cell.thread = sim::parse_thread(value());
+      } catch (const std::exception& e) {
+        throw UsageError{"--thread: " + without_thread_prefix(e.what()), 1};
       }
     } else if (a == "--seed") {
       const char* text = value();
@@ -256,6 +274,22 @@ std::vector<std::string> parse_cell_options(const std::vector<std::string>& args
                                                            cell.clearance, cell.hole_depth, cell.hole_chamfer});
     } catch (const std::exception& e) {
       throw UsageError{"--bayonet: " + without_bayonet_prefix(e.what()), 1};
+    }
+  }
+  if (options.robot.cell.thread) {
+    const sim::CellSettings& cell = options.robot.cell;
+    if (cell.contact != sim::ContactBackend::exact)
+      throw UsageError{"--thread: needs --contact exact (the hull backend has no thread)", 1};
+    if (cell.bayonet) throw UsageError{"--thread: a peg takes a bayonet or a thread, not both", 1};
+    try {
+      const sim::Section peg = sim::Section::make(cell.peg_shape);
+      // The block's half-width as the cell would choose it when left at 0: ample for any countersink that fits
+      // the peg (the cell checks it again once built).
+      const double half_width = cell.block_half_width > 0 ? cell.block_half_width : 0.060;
+      sim::thread_geometry(*cell.thread,
+                           sim::ThreadFit{&peg, cell.peg_length, cell.clearance, cell.hole_depth, half_width});
+    } catch (const std::exception& e) {
+      throw UsageError{"--thread: " + without_thread_prefix(e.what()), 1};
     }
   }
   if (overrides.any()) options.robot.timing = with_overrides(options.robot.timing, overrides);

@@ -522,6 +522,15 @@ SCM bayonet_to_scm(const sim::BayonetSpec& b) {
                 {"foot-depth", scm_from_double(to_mm(b.foot_depth))},
                 {"turn", scm_from_double(b.turn * 180 / M_PI)}});
 }
+SCM thread_to_scm(const sim::ThreadSpec& s, const sim::ThreadGeometry& g) {
+  return alist({{"pitch", scm_from_double(to_mm(s.pitch))},
+                {"major-diameter", scm_from_double(to_mm(s.major_diameter))},
+                {"minor-diameter", scm_from_double(to_mm(2 * g.peg.wave.minor_radius()))},
+                {"thread-depth", scm_from_double(to_mm(g.peg.wave.depth()))},
+                {"length", scm_from_double(to_mm(s.length))},
+                {"countersink", scm_from_double(to_mm(s.countersink))},
+                {"seated-depth", scm_from_double(to_mm(g.seated_depth))}});
+}
 }  // namespace
 
 ARMMON_DEFINE(scm_armmon_cell_info, "cell-info", kCell | kSandbox, 0, 0, 0, (), "",
@@ -535,17 +544,22 @@ ARMMON_DEFINE(scm_armmon_cell_info, "cell-info", kCell | kSandbox, 0, 0, 0, (), 
               "takes it), contact (the block's collision model: hull or exact), and bayonet: #f, or the nominal "
               "bayonet as an alist of pins, pin-diameter, pin-length, pin-height (the pins' axes above the tip), "
               "slot-width, foot-depth (the slots' floor below the top face), all mm, and turn (deg, the locking "
-              "turn, positive about the tool's z: clockwise seen from above).") {
+              "turn, positive about the tool's z: clockwise seen from above), and thread: #f, or the nominal screw thread "
+              "(right-handed, single start: screwing in is positive about the tool's z) as an alist of pitch, "
+              "major-diameter and minor-diameter (the peg's; the hole's are the clearance wider), thread-depth (the "
+              "profile's), length (of thread, tip to shoulder), countersink, seated-depth (the tip below the top "
+              "face with the shoulder seated), all mm.") {
   struct Info {
     sim::CellSettings cell;
     std::string timing, pace;
     double alter_period, sensor_period;
     Vector6 alter_step_speed;  // m/s and rad/s
+    std::optional<sim::ThreadGeometry> thread;
   };
   const Info info = on_control_thread([](World& w) {
     return Info{w.cell.settings(), w.settings.timing.name, std::string(to_string(w.settings.pace)),
                 w.controller.period(), w.cell.sensor().settings().period,
-                w.controller.alter_step_limit() / w.controller.period()};
+                w.controller.alter_step_limit() / w.controller.period(), w.cell.thread()};
   });
   return alist({{"seed", scm_from_uint64(info.cell.seed)},
                 {"timing", symbol(info.timing.c_str())},
@@ -564,7 +578,8 @@ ARMMON_DEFINE(scm_armmon_cell_info, "cell-info", kCell | kSandbox, 0, 0, 0, (), 
                 {"stiffness", vector6_to_scm(to_paper_stiffness(info.cell.compliance.stiffness))},
                 {"payload-mass", scm_from_double(info.cell.payload_mass)},
                 {"contact", symbol(sim::to_string(info.cell.contact))},
-                {"bayonet", info.cell.bayonet ? bayonet_to_scm(*info.cell.bayonet) : SCM_BOOL_F}});
+                {"bayonet", info.cell.bayonet ? bayonet_to_scm(*info.cell.bayonet) : SCM_BOOL_F},
+                {"thread", info.cell.thread && info.thread ? thread_to_scm(*info.cell.thread, *info.thread) : SCM_BOOL_F}});
 }
 
 }  // namespace armmon::daemon

@@ -15,7 +15,14 @@ PegDistance::PegDistance(const Section& section, double length, double tip_chamf
   pins_ = pins;
 }
 
+PegDistance::PegDistance(const Section& section, double length, double tip_chamfer, const PegPins& pins,
+                         const PegThread& thread)
+    : PegDistance(section, length, tip_chamfer, pins) {
+  thread_ = thread;
+}
+
 double PegDistance::distance(const Eigen::Vector3d& p_P, Eigen::Vector3d* normal_P) const {
+  if (thread_.threaded()) return threaded_peg_distance(thread_, p_P, normal_P);
   const OutlineDistance d2 = outline_.distance(p_P.head<2>());
   // In (w, z), w = -d: going deeper into the outline is going against its outward normal.
   const ProfileDistance d = peg_profile(-d2.distance, p_P.z(), length_, chamfer_);

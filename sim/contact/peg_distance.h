@@ -13,6 +13,7 @@
 
 #include "sim/contact/outline.h"
 #include "sim/contact/peg_pins.h"
+#include "sim/contact/threaded_peg.h"
 
 namespace armmon::sim::contact {
 
@@ -25,6 +26,8 @@ class PegDistance {
   /// and inside either part except within a pin's radius of its root, where the part's own surface buried in the
   /// other is nearer than the union's; 1-Lipschitz everywhere.
   PegDistance(const Section& section, double length, double tip_chamfer, const PegPins& pins);
+  /// A threaded peg (threaded_peg.h; thread.threaded() false: the plain peg): its distance replaces the body's.
+  PegDistance(const Section& section, double length, double tip_chamfer, const PegPins& pins, const PegThread& thread);
 
   /// Signed distance (m) at p_P, positive outside, and its unit gradient (out of the peg). No allocation.
   double distance(const Eigen::Vector3d& p_P, Eigen::Vector3d* normal_P) const;
@@ -33,11 +36,13 @@ class PegDistance {
   double length() const { return length_; }
   double tip_chamfer() const { return chamfer_; }
   const PegPins& pins() const { return pins_; }
+  const PegThread& thread() const { return thread_; }
 
  private:
   Outline outline_;
   double length_, chamfer_;
   PegPins pins_;
+  PegThread thread_;
 };
 
 }  // namespace armmon::sim::contact

@@ -24,13 +24,20 @@ PegHoleContact::PegHoleContact(std::shared_ptr<const HoleDistance> hole, const S
 PegHoleContact::PegHoleContact(std::shared_ptr<const HoleDistance> hole, const Section& peg_section,
                                double peg_length, double peg_tip_chamfer, const PegPins& pins,
                                const ContactSettings& settings)
-    : hole_(std::move(hole)), peg_(peg_section, peg_length, peg_tip_chamfer, pins), settings_(settings) {
+    : PegHoleContact(std::move(hole), peg_section, peg_length, peg_tip_chamfer, pins, PegThread{}, settings) {}
+
+PegHoleContact::PegHoleContact(std::shared_ptr<const HoleDistance> hole, const Section& peg_section,
+                               double peg_length, double peg_tip_chamfer, const PegPins& pins,
+                               const PegThread& thread, const ContactSettings& settings)
+    : hole_(std::move(hole)), peg_(peg_section, peg_length, peg_tip_chamfer, pins, thread), settings_(settings) {
   if (!(settings.sample_spacing > 0)) throw ShapeError("contact: sample_spacing must be positive");
   if (!(settings.threshold >= 0)) throw ShapeError("contact: threshold must not be negative");
   if (!(settings.straight_spacing >= settings.sample_spacing))
     throw ShapeError("contact: straight_spacing must be at least sample_spacing");
-  const PegSamples peg =
-      sample_peg(peg_section, peg_length, peg_tip_chamfer, settings.sample_spacing, settings.straight_spacing, pins);
+  PegSamples peg =
+      thread.threaded()
+          ? sample_threaded_peg(thread, settings.sample_spacing, settings.straight_spacing)
+          : sample_peg(peg_section, peg_length, peg_tip_chamfer, settings.sample_spacing, settings.straight_spacing, pins);
   build_side(&peg_side_, peg.points_P, peg.chains);
   std::vector<Vec3> block;
   std::vector<Chain> block_chains;

@@ -70,6 +70,10 @@ class PegHoleContact {
   /// The same with a bayonet's pins on the peg (peg_pins.h).
   PegHoleContact(std::shared_ptr<const HoleDistance> hole, const Section& peg_section, double peg_length,
                  double peg_tip_chamfer, const PegPins& pins, const ContactSettings& settings);
+  /// The same with a screw thread on the peg (threaded_peg.h: its distance and samples replace the body's).
+  PegHoleContact(std::shared_ptr<const HoleDistance> hole, const Section& peg_section, double peg_length,
+                 double peg_tip_chamfer, const PegPins& pins, const PegThread& thread,
+                 const ContactSettings& settings);
 
   /// The contacts for the peg at X_KP, grouped by normal (a candidate joins the first group, deepest first, whose
   /// normal is within ~18° of its own; beyond kMaxManifolds groups, the nearest) and each group reduced to at most
