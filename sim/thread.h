@@ -13,13 +13,13 @@
 
 namespace armmon::sim {
 
-/// The defaults: M24x3 (ISO 261's coarse pitch for 24 mm) on the cell's 25 mm peg, 6 mm of thread below a
-/// 0.5 mm shoulder, a 1 mm countersink. Seated after about 1.1 turns from the thread's start: within one stroke
-/// of the PUMA's wrist (docs/thread.md says why).
+/// The defaults: M20x2.5 (ISO 261's coarse pitch for 20 mm) on the cell's 25 mm peg, 5 mm of thread below a
+/// 2.5 mm shoulder that seats on the top face beside a 1 mm countersink. Seated about one turn after the thread's
+/// start: within one stroke of the PUMA's wrist (docs/thread.md says why).
 struct ThreadSpec {
-  double pitch = 3e-3;           ///< m per turn (right-handed, single start)
-  double major_diameter = 24e-3;  ///< m, the peg's thread (the hole's is grown by the cell's clearance)
-  double length = 6e-3;          ///< m of thread from the tip face to the shoulder
+  double pitch = 2.5e-3;         ///< m per turn (right-handed, single start)
+  double major_diameter = 20e-3;  ///< m, the peg's thread (the hole's is grown by the cell's clearance)
+  double length = 5e-3;          ///< m of thread from the tip face to the shoulder
   double countersink = 1e-3;     ///< m, the hole's 45° countersink (radial and axial)
 };
 
@@ -44,9 +44,9 @@ struct ThreadFit {
 /// countersink of no size or beyond the block, a seat that would stand the tip on the hole's bottom.
 ThreadGeometry thread_geometry(const ThreadSpec& spec, const ThreadFit& fit);
 
-/// The spec as `pitch=3,major=24,length=6,countersink=1` (mm), as parse_thread reads.
+/// The spec as `pitch=2.5,major=20,length=5,countersink=1` (mm), as parse_thread reads.
 std::string describe_thread(const ThreadSpec& spec);
-/// Reads `MDxP` (e.g. M24x3: the rest default), or `key=value,...` (mm; pitch, major, length, countersink; any
+/// Reads `MDxP` (e.g. M20x2.5: the rest default), or `key=value,...` (mm; pitch, major, length, countersink; any
 /// subset, the rest default), or `default` / empty; throws ShapeError for an unknown key or a value that is not a
 /// number.
 ThreadSpec parse_thread(const std::string& text);
