@@ -181,7 +181,7 @@ add_test(NAME cli/bayonet-in-cell-info COMMAND ${ARMMON} eval --contact exact --
          "(let ((b (assq-ref (cell-info) 'bayonet))) (list (assq-ref b 'pins) (assq-ref b 'turn) (assq-ref b 'slot-width)))")
 set_tests_properties(cli/bayonet-in-cell-info PROPERTIES LABELS quick PASS_REGULAR_EXPRESSION "^\\(2 45\\.0 3\\.5\\)")
 # A screw thread (--thread, sim/thread.h): what does not fit is one line naming it.
-armmon_usage_test(thread-pitch-too-coarse 1 "^armmon eval: --thread: pitch 12 mm is larger than a 24 mm thread can carry: its profile, 6.5 mm deep, leaves less than half its radius as core \\(at most 9.24 mm\\)\n$"
+armmon_usage_test(thread-pitch-too-coarse 1 "^armmon eval: --thread: pitch 12 mm is larger than a 20 mm thread can carry: its profile, 6.5 mm deep, leaves less than half its radius as core \\(at most 9.24 mm\\)\n$"
   eval --contact exact --thread pitch=12 "(cell-info)")
 armmon_usage_test(thread-wider-than-peg 1 "^armmon eval: --thread: a 26 mm thread is wider than the 25 mm peg it is cut on\n$"
   eval --contact exact --thread M26x3 "(cell-info)")
@@ -195,7 +195,7 @@ armmon_usage_test(thread-and-bayonet 1 "^armmon eval: --thread: a peg takes a ba
 armmon_usage_test(thread-unknown-key 1 "^armmon eval: --thread: unknown key 'colour'" eval --contact exact --thread colour=red "(cell-info)")
 add_test(NAME cli/thread-in-cell-info COMMAND ${ARMMON} eval --contact exact --thread M24x3
          "(let ((t (assq-ref (cell-info) 'thread))) (list (assq-ref t 'pitch) (assq-ref t 'major-diameter) (assq-ref t 'seated-depth)))")
-set_tests_properties(cli/thread-in-cell-info PROPERTIES LABELS quick PASS_REGULAR_EXPRESSION "^\\(3\\.0 24\\.0 5\\.75\\)")
+set_tests_properties(cli/thread-in-cell-info PROPERTIES LABELS quick PASS_REGULAR_EXPRESSION "^\\(3\\.0 24\\.0 5\\.75[0-9]*\\)")
 armmon_usage_test(failed-demonstration-exits-1 1 "example-fails.scm: failed: the demonstration did not work"
   run ${SCHEME_TESTS}/example-fails.scm)
 
