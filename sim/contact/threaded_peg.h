@@ -18,12 +18,12 @@
 namespace armmon::sim::contact {
 
 struct PegThread {
-  ThreadProfile wave;        ///< the bolt's thread; wave.pitch == 0: a plain peg
-  double length = 0;         ///< m: the threaded length from the tip face to the shoulder
+  ThreadProfile wave;        ///< the bolt's thread
+  double length = 0;         ///< m: the threaded length from the tip face to the shoulder; 0: a plain peg
   double tip_radius = 0;     ///< m: the tip face's radius (the tip cone starts there)
   double shank_radius = 0;   ///< m: the round peg's radius above the thread
   double peg_length = 0;     ///< m: the whole peg
-  bool threaded() const { return wave.pitch > 0; }
+  bool threaded() const { return length > 0; }
 };
 
 /// Signed distance (m) at p_P to the threaded peg, positive outside, and its unit gradient. No allocation.
