@@ -16,8 +16,8 @@
 // lead angle about the radial direction), and its depth to first order. It is exact on the surface (value 0 and
 // normal), and off it within O(k^2 d) (the axial section is not perpendicular to a flank that leans by the lead
 // angle) and O(d^2 / r) (the helicoid's curvature): at M24x3, k <= 0.046 at the root (r = 10.4 mm; 0.045 for
-// the default M20x2.5), so
-// 0.1 % of the depth; a 0.1 mm penetration is off by under 1 um. Lipschitz within 1 + k^2 / 2 (0.1 %), not 1.
+// the default M20x2.5), so 0.1 % of the depth; a 0.1 mm penetration is off by under 1 um. Lipschitz within
+// 1 + k^2 / 2 (0.1 %), not 1.
 #pragma once
 
 #include <Eigen/Core>
