@@ -113,6 +113,10 @@ TEST_CASE("non-convex pegs: the L rests on the bottom pushed up, and slides unti
   // Sliding along the tool's +x, -x, +y and -y in turn, pressed down lightly: the tip moves until the walls facing
   // that way stop it (across the hole and back is twice the clearance: the hole is the L grown by it), and each side
   // contact pushes straight back against the push or lies on a wall the peg slides along (its normal across it).
+  // Where each push ends: the peg's frame line (parallel to its axis) at the height of the wall contacts that
+  // stopped it. The walls are vertical, so between two such points the play is twice the clearance whatever the
+  // peg's tilt; the tip alone would count the tilt over the height at which it touched (the +x push at the cell's
+  // friction ends tilted 2.4 mrad, touching the lower rim 23 mm above the tip: 55 um).
   std::array<Eigen::Vector3d, 4> ends;
   for (int push = 0; push < 4; ++push) {
     Vector6 bias = Vector6::Zero();
@@ -120,10 +124,10 @@ TEST_CASE("non-convex pegs: the L rests on the bottom pushed up, and slides unti
     bias[push / 2] = push % 2 == 0 ? 0.005 : -0.005;
     bias[2] = 0.00125;
     comply(world, bias, 1.0);
-    ends[static_cast<std::size_t>(push)] = world.cell.X_WT_peg().translation();
     const Eigen::Vector3d direction = world.cell.X_WT_peg().rotation() * bias.head<3>().cwiseProduct(Eigen::Vector3d(1, 1, 0)).normalized();
     const sim::ContactSummary& c = world.cell.contact();
     int pushing_back = 0;
+    double stop_height = 0;
     for (int k = 0; k < c.stored; ++k) {
       const sim::ContactPoint& p = c.points[static_cast<std::size_t>(k)];
       if (p.normal_W.z() > 0.99) continue;  // the bottom
@@ -135,7 +139,16 @@ TEST_CASE("non-convex pegs: the L rests on the bottom pushed up, and slides unti
       CHECK(p.normal_W.z() < std::sqrt(0.5) + 1e-6);
       const double along = -across.normalized().dot(direction);
       CHECK((along > 0.98 || std::abs(along) < 0.1));
-      pushing_back += along > 0.98;
+      if (along > 0.98) {
+        ++pushing_back;
+        stop_height += p.p_W.z();
+      }
+    }
+    {
+      const Pose& X_WT = world.cell.X_WT_peg();
+      const double height = pushing_back > 0 ? stop_height / pushing_back : X_WT.translation().z();
+      const double s_T = (height - X_WT.translation().z()) / X_WT.rotation()(2, 2);
+      ends[static_cast<std::size_t>(push)] = X_WT * Eigen::Vector3d(0, 0, s_T);
     }
     INFO("push " << push);
     CHECK(pushing_back > 0);
@@ -146,7 +159,7 @@ TEST_CASE("non-convex pegs: the L rests on the bottom pushed up, and slides unti
     Eigen::Vector3d play = ends[static_cast<std::size_t>(2 * axis)] - ends[static_cast<std::size_t>(2 * axis + 1)];
     play.z() = 0;
     INFO("axis " << axis << ": play " << play.norm() * 1e3 << " mm");
-    CHECK(play.norm() == Approx(2 * clearance).margin(0.2 * clearance));
+    CHECK(play.norm() == Approx(2 * clearance).margin(0.1 * clearance));
   }
 }
 
