@@ -7,6 +7,7 @@
 ;;;   (bayonet-insert HOLE-ESTIMATE [#:vision-error (MM DEG)])  -> alist: outcome (self-judged: locked or failed),
 ;;;                                                                 failed-stage, reason, time, stages
 ;;;   (bayonet-plan [#:vision-error (MM DEG)])                  -> every derived parameter
+;;;   (seat-verdict plan DEPTH)                                 -> where seat-pins' stop puts the pins
 ;;;   (seat-pins plan H) (find-entry plan H) (push-to-foot plan H) (turn-to-stop plan H) (confirm-lock plan H)
 ;;;   bayonet-stages                                            -> the five pin stages, in order
 ;;;
@@ -19,7 +20,7 @@
   #:use-module (armmon strategy-support)
   #:use-module ((armmon strategy) #:select (strategy-plan plan-ref approach orient-1 orient-2))
   #:use-module (ice-9 optargs)
-  #:export (bayonet-plan bayonet-insert bayonet-stages seat-pins find-entry push-to-foot turn-to-stop confirm-lock))
+  #:export (bayonet-plan bayonet-insert bayonet-stages seat-verdict seat-pins find-entry push-to-foot turn-to-stop confirm-lock))
 
 ;; The forces and torques the bayonet works with: physical choices for these parts, as the strategy's press.
 (define press 5.0)            ; N: the light press while searching and turning
@@ -101,19 +102,31 @@ seat-force."
              (vector 0 0 v 0 0 0) (vector 0 0 (plan-ref plan 'seat-force) 0 0 0) (vector 0 0 (max travel 1) 0 0 0)
              #:timeout (watchdog (/ travel v)))))
 
+(define (seat-verdict plan d)
+  "(seat-verdict PLAN DEPTH): where the arm's tip DEPTH (mm below the estimate's top face) puts the pins after
+seat-pins' descent stopped on its force: `on-face` (face-tip-depth within 1 mm), `on-edge` (deeper, down to the pins'
+diameter and 1 mm more: hanging on an entry's edge), `on-foot` (foot-tip-depth within 1 mm), `part-way` (between
+an edge and the foot: the pins' centres are below the top face, so the pins are in the entries, jammed on the way
+down), else `neither`."
+  (let ((face (plan-ref plan 'face-tip-depth)) (foot (plan-ref plan 'foot-tip-depth)))
+    (cond ((< (abs (- d face)) 1) 'on-face)
+          ((< (abs (- d foot)) 1) 'on-foot)
+          ((and (> d face) (<= d (+ face (plan-ref plan 'pin-diameter) 1))) 'on-edge)
+          ((and (> d face) (< d foot)) 'part-way)
+          (else 'neither))))
+
 (define (seat-pins plan hole)
-  "Seat the pins: from the bore's mouth, down until something pushes back. Self-check: the arm's depth says the
-pins rest on the top face (face-tip-depth, within 1 mm), or hang on an entry's edge (deeper, down to the pins'
-diameter below the face: `on-edge`), or already stand on the slots' foot (foot-tip-depth, within 1 mm). On an
-edge or on the foot the pins are at an entry: find-entry is skipped (push-to-foot frees a pin on an edge)."
+  "Seat the pins: from the bore's mouth, down until something pushes back. Self-check (seat-verdict): the arm's
+depth says the pins rest on the top face (face-tip-depth, within 1 mm), or hang on an entry's edge (deeper, down to
+the pins' diameter below the face: `on-edge`), or stand in the entries part of the way down (`part-way`: jammed),
+or already on the slots' foot (foot-tip-depth, within 1 mm). On an edge or part-way the pins are at an entry:
+find-entry is skipped (push-to-foot, compliant in yaw, frees them); on the foot push-to-foot is skipped too."
   (set-stage! 'seat-pins)
-  (let* ((c (descend plan hole)) (d (depth hole)) (face (plan-ref plan 'face-tip-depth))
-         (on-face (< (abs (- d face)) 1))
-         (on-edge (and (not on-face) (> d face) (<= d (+ face (plan-ref plan 'pin-diameter) 1))))
-         (on-foot (< (abs (- d (plan-ref plan 'foot-tip-depth))) 1)))
-    (stage 'seat-pins (and (eq? (completion-reason c) 'force) (or on-face on-edge on-foot))
-           (cond (on-face 'on-face) (on-edge 'on-edge) (on-foot 'on-foot) (else 'neither)) (list c)
-           (cons 'tip-depth d) (cons 'in-entries on-foot) (cons 'at-entry on-edge))))
+  (let* ((c (descend plan hole)) (d (depth hole)) (where (seat-verdict plan d)))
+    (stage 'seat-pins (and (eq? (completion-reason c) 'force) (not (eq? where 'neither)))
+           where (list c)
+           (cons 'tip-depth d) (cons 'in-entries (eq? where 'on-foot))
+           (cons 'at-entry (and (memq where '(on-edge part-way)) #t)))))
 
 (define (room-to-turn? plan sign angle)
   "Has the wrist's joint 6 room to turn ANGLE degrees the way SIGN (+1: about the tool's z), with wrist-margin?"
@@ -293,7 +306,8 @@ failed), failed-stage (#f or its name), reason (the failed stage's why), time (s
                   ;; The pins fell into the entries as the peg came down: nothing to find.
                   ((and (eq? name 'seat-pins) (assq-ref r 'in-entries))
                    (loop (cdr (cdr (cdr steps))) (cons r done)))
-                  ;; A pin hangs on an entry's edge: the entry is found; push it down.
+                  ;; A pin hangs on an entry's edge, or the pins jammed part of the way down the entries: the entry is found;
+                  ;; push them down.
                   ((and (eq? name 'seat-pins) (assq-ref r 'at-entry))
                    (loop (cdr (cdr steps)) (cons r done)))
                   (else (loop (cdr steps) (cons r done)))))))))

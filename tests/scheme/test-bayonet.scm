@@ -1,6 +1,6 @@
 ;;; SPDX-License-Identifier: Apache-2.0
-;;; The bayonet's strategy (scheme/armmon/bayonet.scm): its plan from the nominal cell, and the wrist's limit
-;;; refused before any motion.
+;;; The bayonet's strategy (scheme/armmon/bayonet.scm): its plan from the nominal cell, where seat-pins' stop puts
+;;; the pins, and the wrist's limit refused before any motion.
 ;;;   armmon run --contact exact --bayonet default tests/scheme/test-bayonet.scm
 (add-to-load-path (dirname (cadr (command-line))))
 (use-modules (check) (armmon bayonet) ((armmon strategy) #:select (plan-ref)))
@@ -22,6 +22,15 @@
 (check-true "plan: the turn's overshoot is half the stop at most"
             (<= (* (plan-ref plan 'turn-rate) (plan-ref plan 'delay) (vector-ref (assq-ref info 'stiffness) 5))
                 (* 0.5001 (plan-ref plan 'torque-stop))))
+
+;; Where seat-pins' stop puts the pins, from the arm's depth alone (docs/bayonet.md, "The one failure"): seed 63's
+;; stop 15.5 mm down, the pins jammed half-way down the entries, is at the entries (push-to-foot goes on), not
+;; `neither`; a stop above the top face's depth or past the foot is neither.
+(for-each (lambda (case)
+            (check-equal (format #f "seat-verdict: ~a mm is ~a" (car case) (cadr case)) (cadr case)
+                         (seat-verdict plan (car case))))
+          '((8.5 on-face) (9.2 on-face) (11.0 on-edge) (12.4 on-edge) (15.5 part-way) (21.0 part-way) (22.5 on-foot)
+            (6.0 neither) (25.0 neither)))
 
 ;; The wrist's joint 6 near its +266 degree stop: both turning stages refuse before moving.
 (define q (joint-angles))
