@@ -3,7 +3,10 @@
 # A bayonet campaign (issue #16): trials of scheme/examples/bayonet-insert.scm, seeds FIRST.., under one timing, in
 # the campaigns' world (docs/results.md: Gaussian vision error, --perturb nominal, start at home, the block drawn),
 # one result line per trial appended to OUT, until the trial count or the stop time (UTC, HH:MM: no trial starts
-# after it) is reached. The header names the command, the commit and the seeds.
+# after it) is reached. The header names the command, the commit and the seeds. Seeds are FIRST, FIRST+1, ...
+# themselves (the first campaign's, docs/data/bayonet/*.txt); campaigns now are `armmon insert --bayonet SPEC
+# --results FILE` (JSON Lines, docs/campaigns.md), whose trial k runs seed derive_seed(--seed, k). This script
+# stays for re-running given seeds (docs/bayonet.md).
 #   tools/bayonet_campaign.sh ARMMON TIMING FIRST COUNT STOP OUT
 set -eu
 armmon=$1 timing=$2 first=$3 count=$4 stop=$5 out=$6

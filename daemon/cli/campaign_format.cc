@@ -463,6 +463,7 @@ std::string rerun_command(const Json& header, const Shard& shard, const std::str
   // Files from before the header named it were made with the cell's default then, the hull backend, unless their
   // page says otherwise (the non-convex campaigns ran on the exact one).
   if (!member(c, "contact").is_null()) cmd += " --contact " + member(c, "contact").as_string();
+  if (!member(c, "bayonet").is_null()) cmd += " --bayonet " + quoted(member(c, "bayonet").as_string());
   for (const auto& [key, value] : member(c, "timing_settings").members) {  // {"alter-period_ms": 4}: --alter-period 4
     cmd += " --" + key.substr(0, key.size() - 3) + " " + value.dump();
   }
@@ -581,8 +582,13 @@ std::string comparable(const CampaignFile& file) {
   return out;
 }
 
+std::string goal(const Json& header) {
+  return member(member(header, "campaign"), "bayonet").is_null() ? "inserted" : "locked";
+}
+
 Summary summarise(const Json& header, const std::vector<Json>& trials) {
   Summary s;
+  const std::string reached = goal(header);
   for (const Json& t : member(member(header, "campaign"), "timings").items) s.timings.push_back(t.as_string());
   s.per_timing.assign(s.timings.size(), 0);
   s.trials = trials.size();
@@ -595,11 +601,11 @@ Summary summarise(const Json& header, const std::vector<Json>& trials) {
     for (const Json& r : runs.items) {
       const std::string self = member(r, "self_judged").as_string();
       if (self.empty()) continue;
-      const bool seated = member(r, "outcome").as_string() == "inserted";
+      const bool seated = member(r, "outcome").as_string() == reached;
       ++s.judged_runs;
-      if (self == "inserted") ++s.self_inserted;
-      if (self == "inserted" && !seated) ++s.false_successes;
-      if (self != "inserted" && seated) ++s.false_alarms;
+      if (self == reached) ++s.self_inserted;
+      if (self == reached && !seated) ++s.false_successes;
+      if (self != reached && seated) ++s.false_alarms;
       const double searches = member(r, "searches").as_number(), found = member(r, "searches_found").as_number(),
                    retries = member(r, "retries").as_number();
       if (std::isfinite(searches)) s.searches += static_cast<std::size_t>(searches);
@@ -622,7 +628,11 @@ std::string summary_line(const Json& header, const Summary& s) {
   }
   const Json& clearance = member(c, "clearance_mm");
   const Json& peg_file = member(c, "peg_file");  // a drawn peg by its file: its polygon is long
-  std::string line = (peg_file.is_null() ? member(c, "peg") : peg_file).as_string() + ": inserted " + std::to_string(s.inserted) + "/" +
+  const Json& bayonet = member(c, "bayonet");
+  const std::string reached = goal(header);
+  std::string line = (peg_file.is_null() ? member(c, "peg") : peg_file).as_string() +
+                     (bayonet.is_null() ? std::string() : " with bayonet " + bayonet.as_string()) + ": " + reached +
+                     " " + std::to_string(s.inserted) + "/" +
                      std::to_string(s.trials) + " (" + by_timing + ")  time median " + fixed(median(s.times), 2) +
                      " s worst " + fixed(worst(s.times), 2) + " s  peak force median " + fixed(median(s.peaks), 1) +
                      " N worst " + fixed(worst(s.peaks), 1) + " N  (" + (s.timings.empty() ? "-" : s.timings.front()) +
@@ -636,7 +646,7 @@ std::string summary_line(const Json& header, const Summary& s) {
   }
   line += ")";
   if (s.judged_runs > 0) {
-    line += "  self-judged inserted " + std::to_string(s.self_inserted) + "/" + std::to_string(s.judged_runs) +
+    line += "  self-judged " + reached + " " + std::to_string(s.self_inserted) + "/" + std::to_string(s.judged_runs) +
             " runs, false successes " + std::to_string(s.false_successes) + ", false alarms " +
             std::to_string(s.false_alarms) + ", searches " + std::to_string(s.searches) + " (found " +
             std::to_string(s.searches_found) + "), retries " + std::to_string(s.retries);

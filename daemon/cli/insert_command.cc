@@ -30,6 +30,7 @@
 #include "daemon/control/shape_syntax.h"
 #include "daemon/control/timing_options.h"
 #include "daemon/control/units.h"
+#include "sim/bayonet.h"
 #include "sim/cell.h"
 #include "sim/drawing/drawing.h"
 #include "sim/rng.h"
@@ -42,7 +43,8 @@ namespace {
 using campaign::Json;
 
 const char* kInsertUsage =
-    "usage: armmon insert --peg SHAPE|--peg-file FILE [--clearance MM] [--contact hull|exact] [--trials N] [--seed S] [--jobs J]\n"
+    "usage: armmon insert --peg SHAPE|--peg-file FILE|--bayonet SPEC [--clearance MM] [--contact hull|exact] [--trials N]\n"
+    "                     [--seed S] [--jobs J]\n"
     "                     [--vision-error MM,DEG] [--assumed-error MM,DEG] [--vision-model uniform|gaussian]\n"
     "                     [--perturb none|nominal|wide] [--start home|over-hole] [--block drawn|fixed]\n"
     "                     [--timing paper|ideal|modern|both|A,B] [--json FILE] [--trace-dir DIR]\n"
@@ -57,6 +59,9 @@ const char* kInsertUsage =
     "  the bottom with a tilt under 1 degree. Self-judged inserted and not seated is a false success, the reverse a\n"
     "  false alarm; the summary counts both. Prints a line per trial and a summary `inserted K/N`; exit 0 when all\n"
     "  inserted, 1 when some failed, 2 on a usage error.\n"
+    "  --bayonet SPEC runs bayonet insertions instead (scheme/armmon/bayonet.scm, docs/bayonet.md): the round peg\n"
+    "  with pins (SPEC as armmon run's --bayonet; default the round peg, --contact exact); a trial counts when both\n"
+    "  the strategy and the truth say locked.\n"
     "  --peg-file FILE takes the peg's section from a drawing, an SVG path or a DXF polyline (docs/drawing.md),\n"
     "  flattened within 0.01 mm; the trials run it as the polygon it gives (the campaign file keeps both).\n"
     "  --only K re-runs trial K alone and writes its traces (to --trace-dir, default insert-traces).\n"
@@ -70,6 +75,7 @@ const char* kInsertUsage =
 
 struct Run {  // one child: one trial under one timing
   std::string timing;
+  std::string goal = "inserted";  // the outcome that counts: inserted, or locked for a bayonet
   bool ran = false;          // the child printed its result line
   std::map<std::string, std::string> values;
   std::vector<std::pair<std::string, std::string>> in_order;  // the same, as printed
@@ -77,8 +83,8 @@ struct Run {  // one child: one trial under one timing
   std::string error;         // the child's error output when it did not
   bool drawn_block = false;  // the campaign drew the block's pose
   // The truth's verdict (outcome=) and the strategy's own (self_judged=).
-  bool seated() const { return ran && values.count("outcome") && values.at("outcome") == "inserted"; }
-  bool self_inserted() const { return ran && values.count("self_judged") && values.at("self_judged") == "inserted"; }
+  bool seated() const { return ran && values.count("outcome") && values.at("outcome") == goal; }
+  bool self_inserted() const { return ran && values.count("self_judged") && values.at("self_judged") == goal; }
   bool inserted() const { return seated() && self_inserted(); }
   bool false_success() const { return self_inserted() && !seated(); }
   bool false_alarm() const { return ran && !self_inserted() && seated(); }
@@ -109,6 +115,7 @@ struct Trial {
 struct Options {
   std::string peg;
   std::string peg_file;  // --peg-file as given; peg is then the drawing's polygon
+  std::string bayonet;   // --bayonet as given: bayonet insertions (empty: oriented ones)
   std::string clearance;  // as given (mm), empty: the cell's default
   std::string contact;    // the contact backend as given, empty: the cell's default
   int trials = 10;
@@ -153,9 +160,9 @@ std::string self_path() {
   return path;
 }
 
-std::string script_path() {
+std::string script_path(const std::string& name) {
   const char* overridden = std::getenv("ARMMON_SCHEME_DIR");
-  return std::string(overridden && *overridden ? overridden : ARMMON_SCHEME_DIR) + "/examples/oriented-insert.scm";
+  return std::string(overridden && *overridden ? overridden : ARMMON_SCHEME_DIR) + "/examples/" + name;
 }
 
 double number_option(const std::string& option, const std::string& text) { return number_value(option, text); }
@@ -171,6 +178,28 @@ long integer_option(const std::string& option, const std::string& text, long low
   return v;
 }
 
+// --bayonet: the exact backend (the cell's default when --contact is not given), the round peg unless another is
+// named, and the spec fitted to the peg and hole as `armmon run` fits it, so what does not fit is one line here.
+void check_bayonet(Options& o) {
+  if (o.contact == "hull") throw UsageError{"--bayonet: needs --contact exact (the hull backend has no slots)"};
+  o.contact = "exact";
+  if (o.peg.empty()) o.peg = "round";
+  const std::string prefix = "bayonet: ";  // sim::bayonet's messages say it; --bayonet says it once
+  try {
+    const sim::BayonetSpec spec = sim::parse_bayonet(o.bayonet);
+    sim::CellSettings cell;
+    if (!o.clearance.empty()) cell.clearance = from_mm(number_option("--clearance", o.clearance));
+    const sim::Section peg = sim::Section::make(parse_shape(o.peg));
+    sim::bayonet_geometry(spec, sim::BayonetFit{&peg, cell.peg_length, cell.peg_tip_chamfer, cell.clearance,
+                                                cell.hole_depth, cell.hole_chamfer});
+  } catch (const UsageError&) {
+    throw;
+  } catch (const std::exception& e) {
+    const std::string m = e.what();
+    throw UsageError{"--bayonet: " + (m.rfind(prefix, 0) == 0 ? m.substr(prefix.size()) : m)};
+  }
+}
+
 Options parse(const std::vector<std::string>& args) {
   Options o;
   for (std::size_t i = 0; i < args.size(); ++i) {
@@ -184,6 +213,9 @@ Options parse(const std::vector<std::string>& args) {
     } else if (a == "--peg-file") {
       o.peg_file = value();
       if (o.peg_file.empty()) throw UsageError{"--peg-file: expected a file name"};
+    } else if (a == "--bayonet") {
+      o.bayonet = value();
+      if (o.bayonet.empty()) throw UsageError{"--bayonet: expected a spec (default, or pins=3,slot=3.5,...)"};
     } else if (a == "--clearance") {
       o.clearance = value();
       if (number_option(a, o.clearance) < 0) throw UsageError{"--clearance: must not be negative"};
@@ -280,6 +312,7 @@ Options parse(const std::vector<std::string>& args) {
       throw UsageError{std::string("--peg-file: ") + e.what()};
     }
   }
+  if (!o.bayonet.empty()) check_bayonet(o);
   if (o.peg.empty()) throw UsageError{"insert: which peg? (--peg SHAPE or --peg-file FILE)"};
   for (const std::string& name : o.timings) {  // every profile with the free settings must run
     TimingOverrides overrides;
@@ -325,10 +358,14 @@ std::string child_command(const Options& o, const std::string& timing, std::uint
   for (const auto& [option, text] : o.timing_settings) c += " " + option + " " + quote(text);
   if (!o.clearance.empty()) c += " --clearance " + quote(o.clearance);
   if (!o.contact.empty()) c += " --contact " + o.contact;
+  if (!o.bayonet.empty()) c += " --bayonet " + quote(o.bayonet);
   if (!trace.empty()) c += " --trace " + quote(trace);
   c += " --start " + o.start + " --block " + o.block + " --vision-error " + o.vision_mm + "," + o.vision_deg +
        " --vision-model " + o.vision_model + " --perturb " + o.perturb;
-  c += " " + quote(script_path()) + " " + quote(o.peg) + " " + quote(o.assumed_mm) + " " + quote(o.assumed_deg);
+  // The bayonet's trial takes the round peg from the cell: its arguments are the assumed error only.
+  if (o.bayonet.empty()) c += " " + quote(script_path("oriented-insert.scm")) + " " + quote(o.peg);
+  else c += " " + quote(script_path("bayonet-insert.scm"));
+  c += " " + quote(o.assumed_mm) + " " + quote(o.assumed_deg);
   if (check) c += " check";
   return c;
 }
@@ -336,6 +373,7 @@ std::string child_command(const Options& o, const std::string& timing, std::uint
 Run run_trial_under(const Options& o, const Trial& t, const std::string& timing) {
   Run r;
   r.timing = timing;
+  if (!o.bayonet.empty()) r.goal = "locked";
   r.drawn_block = o.block == "drawn";
   std::string trace;
   if (!o.trace_dir.empty()) trace = o.trace_dir + "/trial-" + std::to_string(t.index) + "-" + timing + ".csv";
@@ -375,14 +413,15 @@ std::string trial_line(const Trial& t) {
   const Run& r = t.reported();
   std::string s = "trial " + std::to_string(t.index) + " seed " + std::to_string(t.seed) + ": ";
   if (t.inserted()) {
-    s += "inserted";
+    s += r.goal;
   } else if (!r.ran) {
     s += "ERROR (" + r.timing + ": " + r.error + ")";
     return s;
   } else if (r.false_success()) {
-    s += "FALSE SUCCESS (" + r.timing + ": judged inserted, not seated)";
+    s += "FALSE SUCCESS (" + r.timing + ": judged " + r.goal + ", not " + (r.goal == "locked" ? "locked" : "seated") + ")";
   } else if (r.false_alarm()) {
-    s += "FALSE ALARM at " + r.values.at("failed_stage") + " (" + r.timing + ": seated, judged failed)";
+    s += "FALSE ALARM at " + r.values.at("failed_stage") + " (" + r.timing + ": " +
+         (r.goal == "locked" ? "locked" : "seated") + ", judged failed)";
   } else {
     s += "FAILED at " + r.values.at("failed_stage") + " (" + r.timing + ")";
   }
@@ -539,6 +578,8 @@ Json header_record(const Options& o) {
   Json c = Json::object();
   c.set("peg", Json::of(o.peg));
   if (!o.peg_file.empty()) c.set("peg_file", Json::of(o.peg_file));  // only then, so other campaigns keep their header
+  // A bayonet campaign: its spec as given and as the cell reads it (every key), only then.
+  if (!o.bayonet.empty()) c.set("bayonet", Json::of(sim::describe_bayonet(sim::parse_bayonet(o.bayonet))));
   c.set("clearance_mm", o.clearance.empty() ? Json{} : Json::number(o.clearance));
   c.set("vision_error_mm", Json::number(o.vision_mm));
   c.set("vision_error_deg", Json::number(o.vision_deg));

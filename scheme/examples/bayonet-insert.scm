@@ -1,20 +1,30 @@
 ;;; SPDX-License-Identifier: Apache-2.0
 ;;; A bayonet insertion, one trial: the round peg with pins into the hole with L-slots ((armmon bayonet)).
-;;;   armmon run --contact exact --bayonet SPEC [--seed S] [--timing T] scheme/examples/bayonet-insert.scm [MM DEG]
-;;; MM DEG are the vision error the STRATEGY assumes (default the paper's 6.35 mm and 5 degrees). Prints one line of
-;;; key=value pairs: the strategy's self-judged outcome (self_judged=, from the arm's pose and the force sensor) and,
-;;; read after it returned, the truth's (outcome=, (armmon truth)): locked when the tip stands at the slots' foot
-;;; (within the turn's play) and the peg has turned the slot's turn (within 2.5 degrees, modulo the pins' spacing).
-;;; Exits 1 when not locked (by either), 2 on bad arguments. With BAYONET_DEBUG set in the environment it also writes
+;;;   armmon run --contact exact --bayonet SPEC [--seed S] [--timing T] scheme/examples/bayonet-insert.scm [MM DEG [check]]
+;;; MM DEG are the vision error the STRATEGY assumes (default the paper's 6.35 mm and 5 degrees); `check` derives the
+;;; plan and stops (what `armmon insert --bayonet` tries first). Prints one line of key=value pairs: the strategy's
+;;; self-judged outcome (self_judged=, from the arm's pose and the force sensor) and, read after it returned, the
+;;; truth's (outcome=, (armmon truth)): locked when the tip stands at the slots' foot (within the turn's play) and
+;;; the peg has turned the slot's turn (within 2.5 degrees, modulo the pins' spacing); then the world the trial drew
+;;; and each stage as STAGE=END/TIME/YAW/DWELLS/CHECK, as scheme/examples/oriented-insert.scm prints them (the
+;;; per-trial campaign file's, docs/campaigns.md). Exits 1 when not locked (by either), 2 on bad arguments. With BAYONET_DEBUG set in the environment it also writes
 ;;; the strategy's whole result (every stage's) first.
 (use-modules (armmon bayonet) ((armmon strategy) #:select (plan-ref)) (armmon truth) (armmon example) (ice-9 format))
 
-(define args (example-arguments "armmon run --contact exact --bayonet SPEC [--seed S] scheme/examples/bayonet-insert.scm [MM DEG]"))
-(unless (memv (length args) '(0 2)) (usage-error "expected no arguments or MM DEG; got ~a" (length args)))
+(define args (example-arguments "armmon run --contact exact --bayonet SPEC [--seed S] scheme/examples/bayonet-insert.scm [MM DEG [check]]"))
+(unless (memv (length args) '(0 2 3)) (usage-error "expected no arguments, MM DEG or MM DEG check; got ~a" (length args)))
+(when (and (= (length args) 3) (not (string=? (caddr args) "check")))
+  (usage-error "the third argument can only be `check`, got ~s" (caddr args)))
 (unless (assq-ref (cell-info) 'bayonet) (usage-error "the cell has no bayonet: armmon run --contact exact --bayonet default ..."))
-(define vision (if (= (length args) 2)
+(define vision (if (>= (length args) 2)
                    (list (number-argument (car args) "MM") (number-argument (cadr args) "DEG"))
                    '(6.35 5)))
+
+(when (= (length args) 3)
+  (let ((plan (bayonet-plan #:vision-error vision)))
+    (format #t "plan pins=~a turn_deg=~,1f turn_rate=~,3f search_rate=~,3f\n" (plan-ref plan 'pins) (plan-ref plan 'turn)
+            (plan-ref plan 'turn-rate) (plan-ref plan 'search-rate))
+    (exit 0)))
 
 (define result (bayonet-insert (locate-hole) #:vision-error vision))
 (when (getenv "BAYONET_DEBUG") (write result) (newline))
@@ -31,9 +41,34 @@
                     (< (abs yaw-off) 2.5)))
 (define self-judged (assq-ref result 'outcome))
 (define (fmt x) (if (real? x) (format #f "~,3f" x) (format #f "~a" x)))
-(format #t "outcome=~a self_judged=~a failed_stage=~a reason=~a time_s=~a depth_mm=~a yaw_deg=~a yaw_from_lock_deg=~a tilt_deg=~a stages=~a\n"
+(format #t "outcome=~a self_judged=~a failed_stage=~a reason=~a time_s=~a depth_mm=~a yaw_deg=~a yaw_from_lock_deg=~a tilt_deg=~a stages=~a"
         (if locked 'locked 'failed) self-judged (or (assq-ref result 'failed-stage) "-") (or (assq-ref result 'reason) "-")
         (fmt (assq-ref result 'time)) (fmt depth) (fmt yaw) (fmt yaw-off) (fmt (assq-ref truth 'tilt))
         (string-join (map (lambda (s) (format #f "~a:~a" (assq-ref s 'stage) (if (assq-ref s 'ok) "ok" "no")))
                           (assq-ref result 'stages)) ","))
+;; The world the trial drew (ground truth, after the strategy returned), as oriented-insert.scm prints it.
+(let* ((drawn (drawn-world)) (b (assq-ref drawn 'block)) (v (assq-ref drawn 'vision-error))
+       (p (assq-ref drawn 'perturbation)) (c (assq-ref drawn 'clocks))
+       (vec (lambda (x) (string-join (map fmt (vector->list x)) ","))))
+  (format #t " lateral_mm=~a vision_x_mm=~a vision_y_mm=~a vision_yaw_deg=~a hole_x_mm=~a hole_y_mm=~a hole_yaw_deg=~a clearance_mm=~a"
+          (fmt (assq-ref truth 'lateral)) (fmt (assq-ref v 'x)) (fmt (assq-ref v 'y)) (fmt (assq-ref v 'yaw))
+          (fmt (assq-ref b 'x)) (fmt (assq-ref b 'y)) (fmt (assq-ref b 'yaw))
+          (format #f "~,4f" (assq-ref (cell-info) 'clearance)))
+  (format #t " perturb=~a friction=~a compliance_scale=~a payload_mass_scale=~a com_offset_mm=~a sensor_gain=~a"
+          (assq-ref p 'level) (fmt (assq-ref p 'friction)) (fmt (assq-ref p 'compliance-scale))
+          (fmt (assq-ref p 'payload-mass-scale)) (vec (assq-ref p 'com-offset)) (format #f "~{~,4f~^,~}" (vector->list (assq-ref p 'sensor-gain))))
+  (format #t " sensor_crosstalk=~a bias_drift=~a converter_bits=~a hole_chamfer_mm=~a sensor_clock_ppm=~a controller_clock_ppm=~a"
+          (format #f "~,4f" (assq-ref p 'sensor-crosstalk)) (format #f "~{~,6f~^,~}" (vector->list (assq-ref p 'bias-drift)))
+          (assq-ref p 'converter-bits) (fmt (assq-ref p 'hole-chamfer))
+          (fmt (assq-ref c 'sensor-ppm)) (fmt (assq-ref c 'controller-ppm))))
+;; Each stage as STAGE=END/TIME/YAW/DWELLS/CHECK: how it ended (the round peg's stages: their last command's
+;; reason; the pins' stages: their own why), its time, no yaw (`-`: the bayonet's scorer observes none), its dwells
+;; (push-to-foot's count, the orientation's list) and its self-check.
+(for-each (lambda (s)
+            (let ((dwells (assq-ref s 'dwells)))
+              (format #t " ~a=~a/~a/-/~a/~a" (assq-ref s 'stage) (or (assq-ref s 'why) (assq-ref s 'reason))
+                      (fmt (assq-ref s 'time)) (cond ((list? dwells) (length dwells)) ((number? dwells) dwells) (else 0))
+                      (if (assq-ref s 'ok) "ok" "failed"))))
+          (assq-ref result 'stages))
+(newline)
 (finish-example (and locked (eq? self-judged 'locked)) "the bayonet did not lock (or the strategy's judgement disagrees)")

@@ -175,7 +175,7 @@ armmon_usage_test(bayonet-square-peg 1 "^armmon eval: --bayonet: the peg must be
 armmon_usage_test(bayonet-needs-exact 1 "^armmon eval: --bayonet: needs --contact exact" eval --bayonet default "(cell-info)")
 armmon_usage_test(bayonet-unknown-key 1 "^armmon eval: --bayonet: unknown key 'colour'" eval --contact exact --bayonet colour=red "(cell-info)")
 armmon_usage_test(bayonet-example-needs-a-bayonet 2 "bayonet-insert.scm: the cell has no bayonet" run ${EXAMPLES}/bayonet-insert.scm)
-armmon_usage_test(bayonet-example-arguments 2 "bayonet-insert.scm: expected no arguments or MM DEG; got 1"
+armmon_usage_test(bayonet-example-arguments 2 "bayonet-insert.scm: expected no arguments, MM DEG or MM DEG check; got 1"
   run --contact exact --bayonet default ${EXAMPLES}/bayonet-insert.scm 3)
 add_test(NAME cli/bayonet-in-cell-info COMMAND ${ARMMON} eval --contact exact --bayonet pins=2,turn=45
          "(let ((b (assq-ref (cell-info) 'bayonet))) (list (assq-ref b 'pins) (assq-ref b 'turn) (assq-ref b 'slot-width)))")

@@ -81,6 +81,25 @@ add_test(NAME insert/bad-perturb COMMAND ${CMAKE_COMMAND} -DARMMON=${ARMMON} -DE
 set_tests_properties(insert/no-peg insert/non-convex insert/self-intersecting insert/no-target-point insert/clearance-too-small insert/bad-jobs
                      insert/bad-assumed-error insert/bad-perturb PROPERTIES LABELS quick)
 
+# Bayonet campaigns (docs/bayonet.md): `armmon insert --bayonet SPEC` writes the per-trial file of the others; its
+# header names the bayonet, each run's outcome and self-judgement say locked, the stages are the bayonet's; the
+# file reads back (`armmon campaign summary`) to the same count. Bad input is one line, exit 2.
+add_test(NAME insert/bayonet-campaign-file COMMAND sh -c
+         "${ARMMON} insert --bayonet default --trials 1 --seed 1 --timing ideal --results ${CMAKE_CURRENT_BINARY_DIR}/bayonet.jsonl > /dev/null; cat ${CMAKE_CURRENT_BINARY_DIR}/bayonet.jsonl; ${ARMMON} campaign summary ${CMAKE_CURRENT_BINARY_DIR}/bayonet.jsonl")
+set_tests_properties(insert/bayonet-campaign-file PROPERTIES LABELS sim TIMEOUT 300
+  PASS_REGULAR_EXPRESSION "\"campaign\":\\{\"peg\":\"round\",\"bayonet\":\"pins=3,pin=3,length=4,height=10,slot=3.5,foot=14,turn=30\".*\"contact\":\"exact\".*\"outcome\":\"locked\",\"inserted\":true,\"self_judged\":\"locked\".*\"stage\":\"seat-pins\",\"end\":\"on-face\".*\"stage\":\"find-entry\",\"end\":\"dropped\".*\"stage\":\"push-to-foot\".*\"stage\":\"turn-to-stop\",\"end\":\"torque-stop\".*\"stage\":\"confirm-lock\",\"end\":\"pull-resisted\".*round with bayonet pins=3[^:]*: locked 1/1 \\(ideal 1/1\\).*self-judged locked 1/1 runs, false successes 0, false alarms 0"
+  FAIL_REGULAR_EXPRESSION "ERROR \\(|FALSE SUCCESS")
+add_test(NAME insert/bayonet-hull COMMAND ${CMAKE_COMMAND} -DARMMON=${ARMMON} -DEXPECT_STATUS=2
+         "-DEXPECT_STDERR=^armmon: --bayonet: needs --contact exact \\(the hull backend has no slots\\) \\(armmon insert --help for usage\\)\n$"
+         "-DARGS=insert;--bayonet;default;--contact;hull" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect.cmake)
+add_test(NAME insert/bayonet-square-peg COMMAND ${CMAKE_COMMAND} -DARMMON=${ARMMON} -DEXPECT_STATUS=2
+         "-DEXPECT_STDERR=^armmon: --bayonet: the peg must be round [^\n]*\n$"
+         "-DARGS=insert;--bayonet;default;--peg;square" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect.cmake)
+add_test(NAME insert/bayonet-no-pins COMMAND ${CMAKE_COMMAND} -DARMMON=${ARMMON} -DEXPECT_STATUS=2
+         "-DEXPECT_STDERR=^armmon: --bayonet: no pins \\(a bayonet needs 1 to 6\\)[^\n]*\n$"
+         "-DARGS=insert;--bayonet;pins=0" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect.cmake)
+set_tests_properties(insert/bayonet-hull insert/bayonet-square-peg insert/bayonet-no-pins PROPERTIES LABELS quick)
+
 # The world's vision error apart from the strategy's assumption (issue #13.6): both in the header, the world's
 # drawn within its own bound, the strategy told the paper's.
 add_test(NAME insert/world-and-assumed-error COMMAND sh -c
