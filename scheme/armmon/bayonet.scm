@@ -4,8 +4,8 @@
 ;;; the pins: find the entries by turning under a light press until the pins drop, push to the slots' foot, turn
 ;;; until the torque stop, and confirm the lock by a pull that meets resistance. See docs/strategy.md, "A bayonet".
 ;;;
-;;;   (bayonet-insert HOLE-ESTIMATE [#:vision-error (MM DEG)])  -> alist: outcome (self-judged: locked or failed),
-;;;                                                                 failed-stage, reason, time, stages
+;;;   (bayonet-insert HOLE-ESTIMATE [#:vision-error (MM DEG)] [#:observe PROC]) -> alist: outcome (self-judged:
+;;;                                                  locked or failed), failed-stage, reason, time, stages
 ;;;   (bayonet-plan [#:vision-error (MM DEG)])                  -> every derived parameter
 ;;;   (seat-verdict plan DEPTH)                                 -> where seat-pins' stop puts the pins
 ;;;   (seat-pins plan H) (find-entry plan H) (push-to-foot plan H) (turn-to-stop plan H) (confirm-lock plan H)
@@ -85,9 +85,12 @@ bring the tip into the bore). Raises `no-bayonet` when the cell has none."
 (define (q6) (vector-ref (joint-angles) 5))
 
 (define (stage name ok why completions . extra)
+  "A stage's result: its name, self-check, why it ended, its commands' time, EXTRA, and the wrench (in C, N and
+N·mm) of the sample that ended its last command (an EXTRA `wrench` comes first: confirm-lock's is the pull's)."
   `((stage . ,name) (ok . ,ok) (why . ,why)
     (time . ,(apply + (map (lambda (c) (or (completion-ref c 'time) 0)) completions)))
-    ,@extra))
+    ,@extra
+    (wrench . ,(and (pair? completions) (completion-ref (car (last-pair completions)) 'wrench)))))
 
 (define (gains plan yaw)
   "Compliant laterally and along z; in yaw with gain YAW (deg/s per N·mm; 0: stiff)."
@@ -270,18 +273,22 @@ is let go (the press again, briefly)."
          (release (mcomply (gains plan 0) (vector 0 0 (* (plan-ref plan 'gain-z) press) 0 0 0)
                            (vector 0 0 stop-force 0 0 0) (vector 0 0 0 0 0 0)
                            #:timeout (* 10 (plan-ref plan 'delay)))))
-    (stage 'confirm-lock held (if held 'pull-resisted (completion-reason c)) (list c release) (cons 'tip-depth d))))
+    (stage 'confirm-lock held (if held 'pull-resisted (completion-reason c)) (list c release) (cons 'tip-depth d)
+           (cons 'wrench (completion-ref c 'wrench)))))
 
 ;; The pin stages in order, after the round peg's own approach and orientation.
 (define bayonet-stages (list seat-pins find-entry push-to-foot turn-to-stop confirm-lock))
 
-(define* (bayonet-insert hole #:key (vision-error '(6.35 5)))
-  "(bayonet-insert HOLE-ESTIMATE [#:vision-error (MM DEG)]): the bayonet insertion into the hole estimated at HOLE
-(a pose in W, from locate-hole): the round peg's approach and orientation ((armmon strategy)), then seat-pins,
-find-entry (skipped when the pins fell straight into the entries), push-to-foot, turn-to-stop and confirm-lock,
-each judging itself from the arm's pose and the force sensor. Returns an alist: outcome (self-judged: locked or
-failed), failed-stage (#f or its name), reason (the failed stage's why), time (s) and stages (each result)."
-  (let* ((plan (bayonet-plan #:vision-error vision-error)) (start (sim-time)))
+(define* (bayonet-insert hole #:key (vision-error '(6.35 5)) (observe #f))
+  "(bayonet-insert HOLE-ESTIMATE [#:vision-error (MM DEG)] [#:observe PROC]): the bayonet insertion into the hole
+estimated at HOLE (a pose in W, from locate-hole): the round peg's approach and orientation ((armmon strategy)),
+then seat-pins, find-entry (skipped when the pins fell straight into the entries), push-to-foot, turn-to-stop and
+confirm-lock, each judging itself from the arm's pose and the force sensor. OBSERVE, if given, is called with each
+stage's result as it ends and returns an alist kept under `observed` in it (the drawings' truth, as
+oriented-insert's; the strategy never reads it). Returns an alist: outcome (self-judged: locked or failed),
+failed-stage (#f or its name), reason (the failed stage's why), time (s) and stages (each result)."
+  (let* ((plan (bayonet-plan #:vision-error vision-error)) (start (sim-time))
+         (note (lambda (r) (if observe (append r (list (cons 'observed (observe r)))) r))))
     (define (finish outcome failed why stages)
       (set-stage! #f)
       `((outcome . ,outcome) (failed-stage . ,failed) (reason . ,why) (time . ,(- (sim-time) start))
@@ -301,7 +308,7 @@ failed), failed-stage (#f or its name), reason (the failed stage's why), time (s
       (if (null? steps)
           (finish 'locked #f #f done)
           (let* ((h (if (memq (car steps) (list approach orient-1 orient-2)) (pose* hole (make-pose 0 0 0 0 0 half)) hole))
-                 (r ((car steps) plan h)) (name (assq-ref r 'stage)))
+                 (r (note ((car steps) plan h))) (name (assq-ref r 'stage)))
             (cond ((not (assq-ref r 'ok)) (finish 'failed name (or (assq-ref r 'why) (assq-ref r 'reason)) (cons r done)))
                   ;; The pins fell into the entries as the peg came down: nothing to find.
                   ((and (eq? name 'seat-pins) (assq-ref r 'in-entries))

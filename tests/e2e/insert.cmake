@@ -51,6 +51,18 @@ add_test(NAME insert/stage-drawings COMMAND python3 ${CMAKE_SOURCE_DIR}/tools/st
          --peg triangle --seed 2 --out ${CMAKE_CURRENT_BINARY_DIR}/stage-drawings)
 set_tests_properties(insert/stage-drawings PROPERTIES LABELS sim TIMEOUT 300
                      PASS_REGULAR_EXPRESSION "approach force.*stage-approach.png.*orient-1 force.*stage-orient-1.png.*orient-2 constraint.*stage-orient-2.png.*insert force: tip 2[45][.][0-9] mm deep, tilt 0[.].*stage-insert.png")
+# The search's drawings (issue #15 task 2): the round peg at four times the paper's error searches first; the
+# search's drawing comes from the run's trace (the target point's way over the face), the later stages as above.
+add_test(NAME insert/search-stage-drawings COMMAND python3 ${CMAKE_SOURCE_DIR}/tools/strategy_figures.py --armmon ${ARMMON}
+         --strategy search --peg round --seed 7 --timing ideal --out ${CMAKE_CURRENT_BINARY_DIR}/search-stage-drawings)
+set_tests_properties(insert/search-stage-drawings PROPERTIES LABELS "sim;slow" TIMEOUT 600
+                     PASS_REGULAR_EXPRESSION "approach force.*stage-approach.png.*search force: [0-9]+ mm of way, reach [0-9.]+ mm, found at .*stage-search.png.*orient-1.*stage-orient-1.png.*orient-2.*stage-orient-2.png.*insert force: tip 2[45][.][0-9] mm deep.*stage-insert.png.*result: truth inserted strategy inserted")
+# The bayonet's drawings (issue #16): one per pin stage, each with the sensor's sample that ended it; seed 1 of the
+# campaigns' world under ideal timing lands its pins on the top face, so every pin stage runs.
+add_test(NAME insert/bayonet-stage-drawings COMMAND python3 ${CMAKE_SOURCE_DIR}/tools/strategy_figures.py --armmon ${ARMMON}
+         --strategy bayonet --seed 1 --timing ideal --campaign-world --out ${CMAKE_CURRENT_BINARY_DIR}/bayonet-stage-drawings)
+set_tests_properties(insert/bayonet-stage-drawings PROPERTIES LABELS sim TIMEOUT 300
+                     PASS_REGULAR_EXPRESSION "seat-pins on-face: tip (8[.][5-9]|9[.][0-4]) mm deep.*stage-seat-pins.png.*find-entry dropped.*stage-find-entry.png.*push-to-foot force: tip 22[.][0-9] mm deep.*stage-push-to-foot.png.*turn-to-stop torque-stop: .*tz -[67][0-9][0-9] N mm.*stage-turn-to-stop.png.*confirm-lock pull-resisted: .*fz 1[0-9][.][0-9] N.*stage-confirm-lock.png.*result: truth locked strategy locked")
 
 # Usage errors: exit 2 and a message that says what is wrong.
 add_test(NAME insert/no-peg COMMAND ${CMAKE_COMMAND} -DARMMON=${ARMMON} -DEXPECT_STATUS=2
