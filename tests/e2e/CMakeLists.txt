@@ -257,6 +257,14 @@ foreach(timing paper ideal)
                        PASS_REGULAR_EXPRESSION "outcome=locked self_judged=locked"
                        ENVIRONMENT "GUILE_AUTO_COMPILE=0" TIMEOUT 600)
 endforeach()
+# docs/bayonet.md, "The one failure": seed 63 of the campaigns' world under ideal timing, whose pins jam part-way
+# down the entries in seat-pins' descent; judged `neither` (failed) before seat-verdict took such a stop as at the
+# entries, it now goes on with push-to-foot and locks.
+add_test(NAME insert/bayonet-seed-63 COMMAND ${ARMMON} run --contact exact --bayonet default --seed 63 --timing ideal
+         --vision-model gaussian --perturb nominal --start home --block drawn ${CMAKE_SOURCE_DIR}/scheme/examples/bayonet-insert.scm)
+set_tests_properties(insert/bayonet-seed-63 PROPERTIES LABELS sim
+                     PASS_REGULAR_EXPRESSION "outcome=locked self_judged=locked .* seat-pins=part-way/[^ ]*/ok push-to-foot=force/"
+                     ENVIRONMENT "GUILE_AUTO_COMPILE=0" TIMEOUT 600)
 # The worked example on the L (scheme/examples/nonconvex-insert.scm): its derivation printed, one trial inserted.
 add_test(NAME insert/nonconvex-example COMMAND ${ARMMON} run --contact exact --peg l-shape --seed 3
          ${CMAKE_SOURCE_DIR}/scheme/examples/nonconvex-insert.scm)
