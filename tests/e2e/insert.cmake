@@ -57,6 +57,18 @@ add_test(NAME insert/stage-drawings COMMAND python3 ${CMAKE_SOURCE_DIR}/tools/st
          --peg triangle --seed 2 --out ${CMAKE_CURRENT_BINARY_DIR}/stage-drawings)
 set_tests_properties(insert/stage-drawings PROPERTIES LABELS sim TIMEOUT 300
                      PASS_REGULAR_EXPRESSION "approach force.*stage-approach.png.*orient-1 force.*stage-orient-1.png.*orient-2 constraint.*stage-orient-2.png.*insert force: tip 2[45][.][0-9] mm deep, tilt 0[.].*stage-insert.png")
+# The search's drawings (issue #15 task 2): the round peg at four times the paper's error searches first; the
+# search's drawing comes from the run's trace (the target point's way over the face), the later stages as above.
+add_test(NAME insert/search-stage-drawings COMMAND python3 ${CMAKE_SOURCE_DIR}/tools/strategy_figures.py --armmon ${ARMMON}
+         --strategy search --peg round --seed 7 --timing ideal --out ${CMAKE_CURRENT_BINARY_DIR}/search-stage-drawings)
+set_tests_properties(insert/search-stage-drawings PROPERTIES LABELS "sim;slow" TIMEOUT 600
+                     PASS_REGULAR_EXPRESSION "approach force.*stage-approach.png.*search force: [0-9]+ mm of way, reach [0-9.]+ mm, found at .*stage-search.png.*orient-1.*stage-orient-1.png.*orient-2.*stage-orient-2.png.*insert force: tip 2[45][.][0-9] mm deep.*stage-insert.png.*result: truth inserted strategy inserted")
+# The bayonet's drawings (issue #16): one per pin stage, each with the sensor's sample that ended it; seed 1 of the
+# campaigns' world under ideal timing lands its pins on the top face, so every pin stage runs.
+add_test(NAME insert/bayonet-stage-drawings COMMAND python3 ${CMAKE_SOURCE_DIR}/tools/strategy_figures.py --armmon ${ARMMON}
+         --strategy bayonet --seed 1 --timing ideal --campaign-world --out ${CMAKE_CURRENT_BINARY_DIR}/bayonet-stage-drawings)
+set_tests_properties(insert/bayonet-stage-drawings PROPERTIES LABELS sim TIMEOUT 300
+                     PASS_REGULAR_EXPRESSION "seat-pins on-face: tip (8[.][5-9]|9[.][0-4]) mm deep.*stage-seat-pins.png.*find-entry dropped.*stage-find-entry.png.*push-to-foot force: tip 22[.][0-9] mm deep.*stage-push-to-foot.png.*turn-to-stop torque-stop: .*tz -[67][0-9][0-9] N mm.*stage-turn-to-stop.png.*confirm-lock pull-resisted: .*fz 1[0-9][.][0-9] N.*stage-confirm-lock.png.*result: truth locked strategy locked")
 
 # Usage errors: exit 2 and a message that says what is wrong.
 add_test(NAME insert/no-peg COMMAND ${CMAKE_COMMAND} -DARMMON=${ARMMON} -DEXPECT_STATUS=2
@@ -86,6 +98,25 @@ add_test(NAME insert/bad-perturb COMMAND ${CMAKE_COMMAND} -DARMMON=${ARMMON} -DE
          -P ${CMAKE_CURRENT_SOURCE_DIR}/expect.cmake)
 set_tests_properties(insert/no-peg insert/non-convex insert/self-intersecting insert/no-target-point insert/clearance-too-small insert/bad-jobs
                      insert/bad-assumed-error insert/bad-perturb PROPERTIES LABELS quick)
+
+# Bayonet campaigns (docs/bayonet.md): `armmon insert --bayonet SPEC` writes the per-trial file of the others; its
+# header names the bayonet, each run's outcome and self-judgement say locked, the stages are the bayonet's; the
+# file reads back (`armmon campaign summary`) to the same count. Bad input is one line, exit 2.
+add_test(NAME insert/bayonet-campaign-file COMMAND sh -c
+         "${ARMMON} insert --bayonet default --trials 1 --seed 1 --timing ideal --results ${CMAKE_CURRENT_BINARY_DIR}/bayonet.jsonl > /dev/null; cat ${CMAKE_CURRENT_BINARY_DIR}/bayonet.jsonl; ${ARMMON} campaign summary ${CMAKE_CURRENT_BINARY_DIR}/bayonet.jsonl")
+set_tests_properties(insert/bayonet-campaign-file PROPERTIES LABELS sim TIMEOUT 300
+  PASS_REGULAR_EXPRESSION "\"campaign\":\\{\"peg\":\"round\",\"bayonet\":\"pins=3,pin=3,length=4,height=10,slot=3.5,foot=14,turn=30\".*\"contact\":\"exact\".*\"outcome\":\"locked\",\"inserted\":true,\"self_judged\":\"locked\".*\"stage\":\"seat-pins\",\"end\":\"on-face\".*\"stage\":\"find-entry\",\"end\":\"dropped\".*\"stage\":\"push-to-foot\".*\"stage\":\"turn-to-stop\",\"end\":\"torque-stop\".*\"stage\":\"confirm-lock\",\"end\":\"pull-resisted\".*round with bayonet pins=3[^:]*: locked 1/1 \\(ideal 1/1\\).*self-judged locked 1/1 runs, false successes 0, false alarms 0"
+  FAIL_REGULAR_EXPRESSION "ERROR \\(|FALSE SUCCESS")
+add_test(NAME insert/bayonet-hull COMMAND ${CMAKE_COMMAND} -DARMMON=${ARMMON} -DEXPECT_STATUS=2
+         "-DEXPECT_STDERR=^armmon: --bayonet: needs --contact exact \\(the hull backend has no slots\\) \\(armmon insert --help for usage\\)\n$"
+         "-DARGS=insert;--bayonet;default;--contact;hull" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect.cmake)
+add_test(NAME insert/bayonet-square-peg COMMAND ${CMAKE_COMMAND} -DARMMON=${ARMMON} -DEXPECT_STATUS=2
+         "-DEXPECT_STDERR=^armmon: --bayonet: the peg must be round [^\n]*\n$"
+         "-DARGS=insert;--bayonet;default;--peg;square" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect.cmake)
+add_test(NAME insert/bayonet-no-pins COMMAND ${CMAKE_COMMAND} -DARMMON=${ARMMON} -DEXPECT_STATUS=2
+         "-DEXPECT_STDERR=^armmon: --bayonet: no pins \\(a bayonet needs 1 to 6\\)[^\n]*\n$"
+         "-DARGS=insert;--bayonet;pins=0" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect.cmake)
+set_tests_properties(insert/bayonet-hull insert/bayonet-square-peg insert/bayonet-no-pins PROPERTIES LABELS quick)
 
 # The world's vision error apart from the strategy's assumption (issue #13.6): both in the header, the world's
 # drawn within its own bound, the strategy told the paper's.
