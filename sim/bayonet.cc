@@ -3,9 +3,11 @@
 
 #include <algorithm>
 #include <cmath>
-#include <iterator>
 #include <cstdio>
 #include <cstdlib>
+#include <iterator>
+
+#include "sim/spec_pairs.h"
 
 namespace armmon::sim {
 namespace {
@@ -94,22 +96,14 @@ std::string describe_bayonet(const BayonetSpec& s) {
 BayonetSpec parse_bayonet(const std::string& text) {
   BayonetSpec s;
   if (text.empty() || text == "default") return s;
-  std::size_t from = 0;
-  while (from <= text.size()) {
-    const std::size_t comma = std::min(text.find(',', from), text.size());
-    const std::string item = text.substr(from, comma - from);
-    from = comma + 1;
-    const std::size_t eq = item.find('=');
-    if (eq == std::string::npos) fail("expected key=value, got '" + item + "'");
-    const std::string key = item.substr(0, eq), value = item.substr(eq + 1);
-    static const char* const keys[] = {"pins", "pin", "length", "height", "slot", "foot", "turn"};
-    if (std::find(std::begin(keys), std::end(keys), key) == std::end(keys))
-      fail("unknown key '" + key + "' (pins, pin, length, height, slot, foot, turn)");
-    char* end = nullptr;
-    const double v = std::strtod(value.c_str(), &end);
-    if (value.empty() || *end != '\0' || !std::isfinite(v)) fail(key + ": expected a number, got '" + value + "'");
+  for (const auto& [key, v] :
+       read_spec_pairs("bayonet", text, {"pins", "pin", "length", "height", "slot", "foot", "turn"})) {
     if (key == "pins") {
-      if (v != std::floor(v)) fail("pins: expected a whole number, got '" + value + "'");
+      if (v != std::floor(v)) {
+        char got[32];
+        std::snprintf(got, sizeof got, "%g", v);
+        fail(std::string("pins: expected a whole number, got '") + got + "'");
+      }
       s.pins = static_cast<int>(std::max(-1.0, std::min(v, 1000.0)));
     } else if (key == "pin") {
       s.pin_diameter = v * 1e-3;
@@ -121,10 +115,8 @@ BayonetSpec parse_bayonet(const std::string& text) {
       s.slot_width = v * 1e-3;
     } else if (key == "foot") {
       s.foot_depth = v * 1e-3;
-    } else if (key == "turn") {
-      s.turn = v * M_PI / 180;
     } else {
-      fail("unknown key '" + key + "' (pins, pin, length, height, slot, foot, turn)");
+      s.turn = v * M_PI / 180;
     }
   }
   return s;

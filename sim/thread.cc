@@ -8,6 +8,7 @@
 #include <iterator>
 
 #include "sim/bayonet.h"  // kGripperJawLength
+#include "sim/spec_pairs.h"
 
 namespace armmon::sim {
 namespace {
@@ -92,18 +93,9 @@ ThreadSpec parse_thread(const std::string& text) {
     s.pitch = number("pitch", text.substr(x + 1)) * 1e-3;
     return s;
   }
-  std::size_t from = 0;
-  while (from <= text.size()) {
-    const std::size_t comma = std::min(text.find(',', from), text.size());
-    const std::string item = text.substr(from, comma - from);
-    from = comma + 1;
-    const std::size_t eq = item.find('=');
-    if (eq == std::string::npos) fail("expected key=value or MDxP, got '" + item + "'");
-    const std::string key = item.substr(0, eq), value = item.substr(eq + 1);
-    static const char* const keys[] = {"pitch", "major", "length", "countersink"};
-    if (std::find(std::begin(keys), std::end(keys), key) == std::end(keys))
-      fail("unknown key '" + key + "' (pitch, major, length, countersink)");
-    const double v = number(key, value) * 1e-3;
+  for (const auto& [key, value] : read_spec_pairs("thread", text, {"pitch", "major", "length", "countersink"},
+                                                 "key=value or MDxP")) {
+    const double v = value * 1e-3;
     if (key == "pitch") {
       s.pitch = v;
     } else if (key == "major") {
