@@ -236,12 +236,15 @@ at foot-tip-depth within 1 mm; `short-of-foot` otherwise."
 plus the pins' play (stop-play), within stop-tolerance. It starts by letting the yaw go (a pin pressed on an
 entry's wall by the search holds a torque that would read as the stop). A stop far short (under half the turn) is turning the wrong
 way (an entry's side): the turn is tried the other way once, and reported (`reversed`). No stop by turn + 10
-degrees, or a stop at another angle, is a failure; so is a wrist with no room (joint 6)."
+degrees (`no-torque-stop`), a stop at another angle, or a turn ended by the force along z (`axial-force-stop`) is a
+failure; so is a wrist with no room (joint 6)."
   (set-stage! 'turn-to-stop)
   ;; First let the yaw go, compliant in it for 10 delays (the dashpot's time constant is 2): a pin left pressed
-  ;; against an entry's wall by the search holds a torque that would read as the stop at once.
+  ;; against an entry's wall by the search holds a torque that would read as the stop at once. No force stop on z
+  ;; here: this also eases the axial force back to the press, and push-to-foot's stop on the foot may leave more
+  ;; than stop-force (41 N under paper timing, its loop's delay: a stop on it ended this and the turn at once).
   (mcomply (gains plan (plan-ref plan 'gain-yaw-pins)) (vector 0 0 (* (plan-ref plan 'gain-z) press) 0 0 0)
-           (vector 0 0 stop-force 0 0 0) (vector 0 0 0 0 0 segment) #:timeout (* 10 (plan-ref plan 'delay)))
+           (vector 0 0 0 0 0 0) (vector 0 0 0 0 0 segment) #:timeout (* 10 (plan-ref plan 'delay)))
   (let* ((turn (plan-ref plan 'turn)) (expected (+ turn (plan-ref plan 'stop-play)))
          (room (- (plan-ref plan 'wrist-limit) (plan-ref plan 'wrist-margin))))
     (define (try sign reversed earlier)
@@ -256,6 +259,10 @@ degrees, or a stop at another angle, is a failure; so is a wrist with no room (j
                        (try (- sign) #t all))
                       (stopped (stage 'turn-to-stop #f 'stop-at-wrong-angle all (cons 'turned (* sign angle))
                                       (cons 'reversed reversed)))
+                      ((let ((c (car (last-pair cs))))
+                         (and (eq? (completion-reason c) 'force) (eqv? (completion-ref c 'axis) 2)))
+                       (stage 'turn-to-stop #f 'axial-force-stop all (cons 'turned (* sign angle))
+                              (cons 'reversed reversed)))
                       (else (stage 'turn-to-stop #f 'no-torque-stop all (cons 'turned (* sign angle))
                                    (cons 'reversed reversed)))))))))
     (try 1 #f '())))

@@ -19,6 +19,7 @@ armmon_scheme_test(compiled test-compiled.scm quick)
 armmon_scheme_test(search-plan test-search-plan.scm quick)
 armmon_scheme_test(recovery test-recovery.scm sim --pace fast)
 armmon_scheme_test(bayonet test-bayonet.scm sim --contact exact --bayonet default)
+armmon_scheme_test(bayonet-pressed test-bayonet-pressed.scm sim --contact exact --bayonet default)
 armmon_scheme_test(thread-cell-ideal test-thread-cell.scm sim --contact exact --thread default --timing ideal)
 armmon_scheme_test(thread-cell-paper test-thread-cell.scm sim --contact exact --thread default --timing paper)
 # Faults in the cell (docs/faults.md): one run per injected fault, the expected cause as the script's argument.
