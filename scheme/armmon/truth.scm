@@ -9,7 +9,8 @@
 (define-module (armmon truth)
   #:use-module (armmon core)
   #:use-module (armmon primitives)
-  #:export (tool-in-hole point-in-hole truth-summary seated? truth-names))
+  #:use-module (ice-9 format)
+  #:export (tool-in-hole point-in-hole truth-summary seated? truth-names drawn-world-fields))
 
 (module-re-export! (current-module) (%primitive-names 'public 'truth))
 
@@ -43,3 +44,25 @@ the top face)."
 depth) with a tilt under 1 degree."
   (let ((t (peg-in-hole)))
     (and (> (assq-ref t 'depth) (- (assq-ref (cell-info) 'depth) 1)) (< (assq-ref t 'tilt) 1))))
+
+(define (drawn-world-fields)
+  "(drawn-world-fields): the world the trial drew, as the ` key=value` fields of a trial's line that `armmon insert`
+reads into the campaign file (docs/campaigns.md): the vision system's persistent error (in the block's frame), the
+block's pose, the clearance, the perturbation and the clocks. Ground truth: for the scorer, after the strategy."
+  (let* ((fmt (lambda (x) (if (real? x) (format #f "~,3f" x) (format #f "~a" x))))
+         (drawn (drawn-world)) (b (assq-ref drawn 'block)) (v (assq-ref drawn 'vision-error))
+         (p (assq-ref drawn 'perturbation)) (c (assq-ref drawn 'clocks))
+         (vec (lambda (x) (string-join (map fmt (vector->list x)) ","))))
+    (string-append
+     (format #f " vision_x_mm=~a vision_y_mm=~a vision_yaw_deg=~a hole_x_mm=~a hole_y_mm=~a hole_yaw_deg=~a clearance_mm=~a"
+             (fmt (assq-ref v 'x)) (fmt (assq-ref v 'y)) (fmt (assq-ref v 'yaw))
+             (fmt (assq-ref b 'x)) (fmt (assq-ref b 'y)) (fmt (assq-ref b 'yaw))
+             (format #f "~,4f" (assq-ref (cell-info) 'clearance)))
+     (format #f " perturb=~a friction=~a compliance_scale=~a payload_mass_scale=~a com_offset_mm=~a sensor_gain=~a"
+             (assq-ref p 'level) (fmt (assq-ref p 'friction)) (fmt (assq-ref p 'compliance-scale))
+             (fmt (assq-ref p 'payload-mass-scale)) (vec (assq-ref p 'com-offset))
+             (format #f "~{~,4f~^,~}" (vector->list (assq-ref p 'sensor-gain))))
+     (format #f " sensor_crosstalk=~a bias_drift=~a converter_bits=~a hole_chamfer_mm=~a sensor_clock_ppm=~a controller_clock_ppm=~a"
+             (format #f "~,4f" (assq-ref p 'sensor-crosstalk)) (format #f "~{~,6f~^,~}" (vector->list (assq-ref p 'bias-drift)))
+             (assq-ref p 'converter-bits) (fmt (assq-ref p 'hole-chamfer))
+             (fmt (assq-ref c 'sensor-ppm)) (fmt (assq-ref c 'controller-ppm))))))

@@ -47,20 +47,7 @@
         (string-join (map (lambda (s) (format #f "~a:~a" (assq-ref s 'stage) (if (assq-ref s 'ok) "ok" "no")))
                           (assq-ref result 'stages)) ","))
 ;; The world the trial drew (ground truth, after the strategy returned), as oriented-insert.scm prints it.
-(let* ((drawn (drawn-world)) (b (assq-ref drawn 'block)) (v (assq-ref drawn 'vision-error))
-       (p (assq-ref drawn 'perturbation)) (c (assq-ref drawn 'clocks))
-       (vec (lambda (x) (string-join (map fmt (vector->list x)) ","))))
-  (format #t " lateral_mm=~a vision_x_mm=~a vision_y_mm=~a vision_yaw_deg=~a hole_x_mm=~a hole_y_mm=~a hole_yaw_deg=~a clearance_mm=~a"
-          (fmt (assq-ref truth 'lateral)) (fmt (assq-ref v 'x)) (fmt (assq-ref v 'y)) (fmt (assq-ref v 'yaw))
-          (fmt (assq-ref b 'x)) (fmt (assq-ref b 'y)) (fmt (assq-ref b 'yaw))
-          (format #f "~,4f" (assq-ref (cell-info) 'clearance)))
-  (format #t " perturb=~a friction=~a compliance_scale=~a payload_mass_scale=~a com_offset_mm=~a sensor_gain=~a"
-          (assq-ref p 'level) (fmt (assq-ref p 'friction)) (fmt (assq-ref p 'compliance-scale))
-          (fmt (assq-ref p 'payload-mass-scale)) (vec (assq-ref p 'com-offset)) (format #f "~{~,4f~^,~}" (vector->list (assq-ref p 'sensor-gain))))
-  (format #t " sensor_crosstalk=~a bias_drift=~a converter_bits=~a hole_chamfer_mm=~a sensor_clock_ppm=~a controller_clock_ppm=~a"
-          (format #f "~,4f" (assq-ref p 'sensor-crosstalk)) (format #f "~{~,6f~^,~}" (vector->list (assq-ref p 'bias-drift)))
-          (assq-ref p 'converter-bits) (fmt (assq-ref p 'hole-chamfer))
-          (fmt (assq-ref c 'sensor-ppm)) (fmt (assq-ref c 'controller-ppm))))
+(format #t " lateral_mm=~a~a" (fmt (assq-ref truth 'lateral)) (drawn-world-fields))
 ;; Each stage as STAGE=END/TIME/YAW/DWELLS/CHECK: how it ended (the round peg's stages: their last command's
 ;; reason; the pins' stages: their own why), its time, no yaw (`-`: the bayonet's scorer observes none), its dwells
 ;; (push-to-foot's count, the orientation's list) and its self-check.

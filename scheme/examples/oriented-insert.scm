@@ -62,22 +62,8 @@
   (format #t " search_first=~a search_s=~a search_mm=~a search_reach_mm=~a"
           (if (plan-ref (strategy-plan shape #:vision-error vision) 'search-first) 1 0)
           (if s (fmt (assq-ref s 'time)) "-") (if s (fmt (assq-ref s 'path)) "-") (if s (fmt (assq-ref s 'farthest)) "-")))
-;; The world the trial drew (ground truth, after the strategy returned), for the per-trial campaign file: the
-;; block's pose, the vision system's persistent error (in the block's frame), the perturbation, the clocks.
-(let* ((drawn (drawn-world)) (b (assq-ref drawn 'block)) (v (assq-ref drawn 'vision-error))
-       (p (assq-ref drawn 'perturbation)) (c (assq-ref drawn 'clocks))
-       (vec (lambda (x) (string-join (map fmt (vector->list x)) ","))))
-  (format #t " vision_x_mm=~a vision_y_mm=~a vision_yaw_deg=~a hole_x_mm=~a hole_y_mm=~a hole_yaw_deg=~a clearance_mm=~a"
-          (fmt (assq-ref v 'x)) (fmt (assq-ref v 'y)) (fmt (assq-ref v 'yaw))
-          (fmt (assq-ref b 'x)) (fmt (assq-ref b 'y)) (fmt (assq-ref b 'yaw))
-          (format #f "~,4f" (assq-ref (cell-info) 'clearance)))
-  (format #t " perturb=~a friction=~a compliance_scale=~a payload_mass_scale=~a com_offset_mm=~a sensor_gain=~a"
-          (assq-ref p 'level) (fmt (assq-ref p 'friction)) (fmt (assq-ref p 'compliance-scale))
-          (fmt (assq-ref p 'payload-mass-scale)) (vec (assq-ref p 'com-offset)) (format #f "~{~,4f~^,~}" (vector->list (assq-ref p 'sensor-gain))))
-  (format #t " sensor_crosstalk=~a bias_drift=~a converter_bits=~a hole_chamfer_mm=~a sensor_clock_ppm=~a controller_clock_ppm=~a"
-          (format #f "~,4f" (assq-ref p 'sensor-crosstalk)) (format #f "~{~,6f~^,~}" (vector->list (assq-ref p 'bias-drift)))
-          (assq-ref p 'converter-bits) (fmt (assq-ref p 'hole-chamfer))
-          (fmt (assq-ref c 'sensor-ppm)) (fmt (assq-ref c 'controller-ppm))))
+;; The world the trial drew (ground truth, after the strategy returned), for the per-trial campaign file.
+(display (drawn-world-fields))
 ;; Each stage as stage=END/TIME/YAW/DWELLS/CHECK: how its last command ended, its time, the true yaw at its end
 ;; (the scorer's observation), its dwells and its self-check (ok or failed). Retried stages appear again.
 (for-each (lambda (s)
