@@ -28,7 +28,8 @@ def options_in(path, pattern=r'(?:a|args\[i\]) == "(--?[a-z][a-z-]*)"'):
 
 cell = set(re.findall(r'"(--[a-z-]+)"', re.search(r"kCellOptions = \{([^}]*)\}",
                                                     open(ROOT + "/daemon/cli/main.cc").read()).group(1)))
-check("the cell options were found", len(cell) == 21, str(cell))
+# The regex found the list, not a fragment of it: a few options every cell has are in it (the count grows).
+check("the cell options were found", {"--seed", "--timing", "--contact", "--peg", "--trace"} <= cell, str(cell))
 accepted = {
     "repl": cell | {"--connect", "--quiet"},
     "run": cell,
