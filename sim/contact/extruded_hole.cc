@@ -18,8 +18,11 @@ ExtrudedHole::ExtrudedHole(Outline outline_K, double depth, double chamfer, doub
     throw ShapeError("hole.block_half_width: the chamfer's top outline leaves the block");
 }
 
-double ExtrudedHole::distance(const Vec3& p_K, Vec3* normal_K) const {
+double ExtrudedHole::distance(const Vec3& p_K, Vec3* normal_K) const { return distance(p_K, normal_K, nullptr); }
+
+double ExtrudedHole::distance(const Vec3& p_K, Vec3* normal_K, OutlineDistance* outline_K) const {
   const OutlineDistance d2 = outline_.distance(p_K.head<2>());
+  if (outline_K) *outline_K = d2;
   const ProfileDistance d = hole_profile(d2.distance, p_K.z(), depth_, chamfer_);
   if (normal_K) {
     normal_K->x() = d.gradient.x() * d2.normal.x();

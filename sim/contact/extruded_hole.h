@@ -28,6 +28,9 @@ class ExtrudedHole final : public HoleDistance {
   ExtrudedHole(Outline outline_K, double depth, double chamfer, double block_half_width, double block_height);
 
   double distance(const Vec3& p_K, Vec3* normal_K) const override;
+  /// The same distance and normal, bit for bit, and the outline's 2-D distance at p_K's xy that it came from (the
+  /// contact engine's bounds: the material lies where that distance is >= 0 or below the bottom).
+  double distance(const Vec3& p_K, Vec3* normal_K, OutlineDistance* outline_K) const;
   std::vector<EdgeChain> convex_edges(double spacing, double straight_spacing) const override;
   void bounds(Vec3* lo_K, Vec3* hi_K) const override;
 

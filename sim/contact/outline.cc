@@ -220,6 +220,8 @@ Outline::Outline(std::vector<Edge> edges, double offset) : edges_(std::move(edge
   bounding_radius_ = reach + std::max(0.0, offset_);
   circle_ = n == 1 && edges_[0].kind == Edge::Kind::kCircularArc && edges_[0].sweep >= kTwoPi;
   polygon_ = std::all_of(edges_.begin(), edges_.end(), [](const Edge& e) { return e.kind == Edge::Kind::kSegment; });
+  convex_ = std::all_of(corners_.begin(), corners_.end(), [](const Corner& c) { return c.interior_angle <= M_PI; }) &&
+            std::all_of(edges_.begin(), edges_.end(), [](const Edge& e) { return e.kind == Edge::Kind::kSegment || e.sweep > 0; });
 }
 
 OutlineDistance Outline::polygon_distance(const Vec2& p) const {

@@ -75,6 +75,9 @@ class Outline {
   const std::vector<Corner>& corners() const { return corners_; }
   /// Radius (m) of a circle about the origin containing the outline (offset included).
   double bounding_radius() const { return bounding_radius_; }
+  /// The region is convex (no reflex corner, every arc counter-clockwise): its signed distance is then a convex
+  /// function of the point (the contact engine's chord bounds rely on it).
+  bool convex() const { return convex_; }
 
  private:
   OutlineDistance polygon_distance(const Vec2& p) const;
@@ -82,6 +85,7 @@ class Outline {
   std::vector<Edge> edges_;
   // Fast paths: one full circle; every edge a segment (no per-edge dispatch).
   bool circle_ = false, polygon_ = false;
+  bool convex_ = false;
   std::vector<Vec2> pseudo_normals_;  // at edge i's start: the sum of the unit normals meeting there
   std::vector<Corner> corners_;
   double offset_ = 0;

@@ -22,8 +22,13 @@ PegDistance::PegDistance(const Section& section, double length, double tip_chamf
 }
 
 double PegDistance::distance(const Eigen::Vector3d& p_P, Eigen::Vector3d* normal_P) const {
+  return distance(p_P, normal_P, nullptr);
+}
+
+double PegDistance::distance(const Eigen::Vector3d& p_P, Eigen::Vector3d* normal_P, OutlineDistance* outline_P) const {
   if (thread_.threaded()) return threaded_peg_distance(thread_, p_P, normal_P);
   const OutlineDistance d2 = outline_.distance(p_P.head<2>());
+  if (outline_P) *outline_P = d2;
   // In (w, z), w = -d: going deeper into the outline is going against its outward normal.
   const ProfileDistance d = peg_profile(-d2.distance, p_P.z(), length_, chamfer_);
   if (normal_P) {

@@ -31,6 +31,11 @@ class PegDistance {
 
   /// Signed distance (m) at p_P, positive outside, and its unit gradient (out of the peg). No allocation.
   double distance(const Eigen::Vector3d& p_P, Eigen::Vector3d* normal_P) const;
+  /// The same distance and normal, bit for bit, and for a plain peg (plain()) the outline's 2-D distance at p_P's
+  /// xy that it came from (the contact engine's bounds: the peg lies where that distance is <= 0).
+  double distance(const Eigen::Vector3d& p_P, Eigen::Vector3d* normal_P, OutlineDistance* outline_P) const;
+  /// No pins, no thread: the body alone, its distance the outline's extruded with the profile.
+  bool plain() const { return pins_.count == 0 && !thread_.threaded(); }
 
   const Outline& outline() const { return outline_; }
   double length() const { return length_; }

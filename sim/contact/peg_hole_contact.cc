@@ -51,7 +51,7 @@ bool edge_kink(End a, End b, const Query& query, int* queries, End* out) {
       if (t > 0 && t < span) s = t;
     }
     End x{a.at + s * d, Vec3::Zero(), 0};
-    x.phi = query(x.at, &x.normal);
+    x.phi = query(x.at, &x.normal, nullptr);
     ++*queries;
     const double ca = x.normal.dot(n_a), cb = x.normal.dot(n_b);
     if (ca <= kEdgeCosine && cb <= kEdgeCosine) return false;  // a third face between
@@ -109,6 +109,17 @@ PegHoleContact::PegHoleContact(std::shared_ptr<const HoleDistance> hole, const S
     block_chains.push_back({begin, static_cast<int>(block.size()), e.closed});
   }
   build_side(&block_side_, block, block_chains);
+  extruded_ = dynamic_cast<const ExtrudedHole*>(hole_.get());
+  if (extruded_) {
+    peg_side_.split = Side::Split::kHole;
+    peg_side_.split_chords = extruded_->outline().convex();
+    peg_side_.height_ref = extruded_->depth();
+  }
+  if (peg_.plain()) {
+    block_side_.split = Side::Split::kPeg;
+    block_side_.split_chords = peg_.outline().convex();
+    block_side_.height_ref = peg_.length();
+  }
   const int np = static_cast<int>(peg_side_.points.size()), nb = static_cast<int>(block_side_.points.size());
   // Persistent ids: peg samples, then chords refined on the peg, then the block's samples, then its chords.
   peg_side_.id_base = 0;
@@ -165,8 +176,32 @@ void PegHoleContact::build_side(Side* side, const std::vector<Vec3>& points, con
       hi = hi.cwiseMax(p);
     }
     side->centre = (lo + hi) / 2;
-    for (const Vec3& p : points) side->extent = std::max(side->extent, (p - side->centre).norm());
+    for (const Vec3& p : points) {
+      side->extent = std::max(side->extent, (p - side->centre).norm());
+      side->extent_flat = std::max(side->extent_flat, (p - side->centre).head<2>().norm());
+      side->extent_height = std::max(side->extent_height, std::abs(p.z() - side->centre.z()));
+    }
   }
+  side->flat.assign(n, 0);
+  side->flat_normal.assign(n, Vec2::Zero());
+  side->flat_bound.assign(n, -INFINITY);
+  side->height_bound.assign(n, -INFINITY);
+  side->chord_flat.assign(side->order.size(), -INFINITY);
+  side->chunk_flat.assign(side->chunks.size(), -INFINITY);
+  side->chunk_height.assign(side->chunks.size(), -INFINITY);
+}
+
+double PegHoleContact::split_lower(const Side& side, double flat_bound, double height_bound) {
+  const double flat = flat_bound - side.travel_flat, height = height_bound - side.travel_height;
+  switch (side.split) {
+    case Side::Split::kPeg:
+      return std::max(flat, height);
+    case Side::Split::kHole:
+      return std::min(flat, height);
+    case Side::Split::kNone:
+      break;
+  }
+  return -INFINITY;
 }
 
 template <class Query, class Emit>
@@ -175,39 +210,134 @@ void PegHoleContact::sweep(Side& side, const Eigen::Isometry3d& X_other_self, co
   // How far any point of this side can have moved in the other body's frame since the last step: its bounding
   // sphere's centre's displacement plus the rotation's change (Frobenius norm, above the spectral) times its radius.
   if (side.moved_before) {
-    side.travel += (X_other_self * side.centre - side.last * side.centre).norm() +
-                   (X_other_self.linear() - side.last.linear()).norm() * side.extent;
+    const Vec3 shift = X_other_self * side.centre - side.last * side.centre;
+    const Eigen::Matrix3d turn = X_other_self.linear() - side.last.linear();
+    side.travel += shift.norm() + turn.norm() * side.extent;
+    // The same split into the other's xy and z: the rows of the rotation's change, their columns acting on a
+    // point's own xy (at most extent_flat from the centre) and z (extent_height) apart.
+    side.travel_flat += shift.head<2>().norm() + turn.topLeftCorner<2, 2>().norm() * side.extent_flat +
+                        turn.topRightCorner<2, 1>().norm() * side.extent_height;
+    side.travel_height += std::abs(shift.z()) + turn.bottomLeftCorner<1, 2>().norm() * side.extent_flat +
+                          std::abs(turn(2, 2)) * side.extent_height;
   }
   side.last = X_other_self;
   side.moved_before = true;
   if (!settings_.temporal_culling) {
     std::fill(side.bound.begin(), side.bound.end(), -INFINITY);
     std::fill(side.chunk_bound.begin(), side.chunk_bound.end(), -INFINITY);
+    std::fill(side.flat_bound.begin(), side.flat_bound.end(), -INFINITY);
+    std::fill(side.height_bound.begin(), side.height_bound.end(), -INFINITY);
+    std::fill(side.chord_flat.begin(), side.chord_flat.end(), -INFINITY);
+    std::fill(side.chunk_flat.begin(), side.chunk_flat.end(), -INFINITY);
+    std::fill(side.chunk_height.begin(), side.chunk_height.end(), -INFINITY);
   }
   const double travel = side.travel;
+  const bool split = side.split != Side::Split::kNone;
+  // The height part of a split side's bound at a point of the other's frame (Side::Split).
+  auto height = [&](const Vec3& at) {
+    return side.split == Side::Split::kPeg ? std::max(at.z(), -side.height_ref - at.z()) : at.z() + side.height_ref;
+  };
   // A lower bound on a point's distance this step (its distance if evaluated).
-  auto lower = [&](int i) { return side.stamp[i] == stamp_ ? side.phi[i] : side.bound[i] - travel; };
+  auto lower = [&](int i) {
+    if (side.stamp[i] == stamp_) return side.phi[i];
+    const double b = side.bound[i] - travel;
+    return split ? std::max(b, split_lower(side, side.flat_bound[i], side.height_bound[i])) : b;
+  };
   auto evaluate = [&](int i) {
     side.stamp[i] = stamp_;
     side.at[i] = X_other_self * side.points[i];
-    side.phi[i] = query(side.at[i], &side.normal[i]);
+    FlatPart flat;
+    side.phi[i] = query(side.at[i], &side.normal[i], split ? &flat : nullptr);
     side.bound[i] = side.phi[i] + travel;
+    if (split) {
+      side.flat[i] = flat.value;
+      side.flat_normal[i] = flat.normal;
+      side.flat_bound[i] = flat.value + side.travel_flat;
+      side.height_bound[i] = height(side.at[i]) + side.travel_height;
+    }
     ++queries_;
     if (side.phi[i] < reach) emit(side.id_base + i, side.at[i], side.phi[i], side.normal[i]);
   };
+  // kPeg on a convex peg: a chord's flat bound from its two ends, both evaluated this step. The outline's signed
+  // distance is convex, so above both ends' tangent lines along the chord's xy.
+  const bool tangents = side.split == Side::Split::kPeg && side.split_chords;
+  auto bound_chord = [&](int entry, int h, int i) {
+    const double fa = side.flat[h], fb = side.flat[i];
+    const Vec2 ab = side.at[i].head<2>() - side.at[h].head<2>();
+    const double length = ab.norm();
+    double least = std::min(fa, fb);
+    if (length > 0) {
+      const Vec2 e = ab / length;
+      const double sa = side.flat_normal[h].dot(e), sb = side.flat_normal[i].dot(e);
+      // max(fa + sa t, fb - sb (length - t)) over t in [0, length]: least at an end or where the lines cross.
+      least = std::min(std::max(fa, fb - sb * length), std::max(fa + sa * length, fb));
+      if (sa != sb) {
+        const double t = (fb - sb * length - fa) / (sa - sb);
+        if (t > 0 && t < length) least = std::min(least, fa + sa * t);
+      }
+    }
+    side.chord_flat[entry] = least + side.travel_flat;
+  };
+  // A chord's split bounds (flat, height; Side::Split), from its ends' and what the chord itself keeps: 1-Lipschitz,
+  // no point of it lies below (a + b - L) / 2; kHole, the depth inside a convex outline is concave and the height
+  // linear along the chord, so their least values are at the ends; kPeg, the tangent lines' bound.
+  auto chord_split = [&](int entry, int h, int i, double* flat, double* height) {
+    const double half = 0.5 * side.link[entry];
+    if (side.split == Side::Split::kHole) {
+      *flat = side.split_chords ? std::min(side.flat_bound[h], side.flat_bound[i])
+                                : 0.5 * (side.flat_bound[h] + side.flat_bound[i]) - half;
+      *height = std::min(side.height_bound[h], side.height_bound[i]);
+      return;
+    }
+    *flat = 0.5 * (side.flat_bound[h] + side.flat_bound[i]) - half;
+    if (tangents) *flat = std::max(*flat, side.chord_flat[entry]);
+    *height = 0.5 * (side.height_bound[h] + side.height_bound[i]) - half;
+  };
+  if (settings_.verify_bounds) {
+    // What the culling below may rely on, against the distances (the stamps are from earlier steps: lower() is
+    // the bound). A bound may exceed the distance by rounding only.
+    auto check = [&](double bound, double phi) {
+      ++bound_checks_;
+      if (bound > phi + kBoundSlack) ++bound_violations_;
+    };
+    for (std::size_t c = 0; c < side.chunks.size(); ++c) {
+      const Chunk& chunk = side.chunks[c];
+      const double chunk_split = split ? split_lower(side, side.chunk_flat[c], side.chunk_height[c]) : -INFINITY;
+      check(side.chunk_bound[c] - travel - chunk.radius, query(X_other_self * chunk.centre, nullptr, nullptr) - chunk.radius);
+      for (int k = 0; k < chunk.count; ++k) {
+        const int i = side.order[chunk.first + k];
+        const double phi_i = query(X_other_self * side.points[i], nullptr, nullptr);
+        check(lower(i), phi_i);
+        check(chunk_split, phi_i);
+        if (k == 0) continue;
+        const int h = side.order[chunk.first + k - 1];
+        double flat = -INFINITY, height = -INFINITY;
+        if (split) chord_split(chunk.first + k, h, i, &flat, &height);
+        const double chord = std::max(0.5 * (lower(h) + lower(i) - side.link[chunk.first + k]), split_lower(side, flat, height));
+        for (int j = 1; j < 16; ++j) {
+          const Vec3 x = X_other_self * (side.points[h] + (side.points[i] - side.points[h]) * (j / 16.0));
+          const double phi_x = query(x, nullptr, nullptr);
+          check(chord, phi_x);
+          check(chunk_split, phi_x);
+        }
+      }
+    }
+  }
   for (std::size_t c = 0; c < side.chunks.size(); ++c) {
     const Chunk& chunk = side.chunks[c];
     // 1-Lipschitz distances: a sphere whose centre is farther than its radius from the other body is clear. Known
     // clear from an earlier step's query and the travel since, it costs no query.
     if (side.chunk_bound[c] - travel > chunk.radius + reach + kBoundSlack) continue;
+    // Every point and chord of the run known out of reach by its split bounds: nothing to do (chunk_flat's notes).
+    if (split && split_lower(side, side.chunk_flat[c], side.chunk_height[c]) > reach + kBoundSlack) continue;
     ++queries_;
-    const double centre_distance = query(X_other_self * chunk.centre, nullptr);
+    const double centre_distance = query(X_other_self * chunk.centre, nullptr, nullptr);
     side.chunk_bound[c] = centre_distance + travel;
     if (centre_distance > chunk.radius + reach) continue;
     for (int k = 0; k < chunk.count; ++k) {
       const int i = side.order[chunk.first + k];
       // A point known to be out of reach is left unevaluated (it could not be reported).
-      if (side.stamp[i] != stamp_ && side.bound[i] - travel < reach + kBoundSlack) evaluate(i);
+      if (side.stamp[i] != stamp_ && lower(i) < reach + kBoundSlack) evaluate(i);
       if (k == 0) continue;
       // The chord from the previous point: where the normal turns, the planes of the two faces cross along it;
       // that crossing is the chord's deepest point against a convex edge (against a re-entrant one the ends are).
@@ -215,9 +345,20 @@ void PegHoleContact::sweep(Side& side, const Eigen::Isometry3d& X_other_self, co
       // most; the deepest crossing is kept. No point of a chord of length L between ends at distances a and b
       // lies nearer than (a + b - L) / 2 (1-Lipschitz): a chord clear by that bound is not refined.
       const int h = side.order[chunk.first + k - 1];
-      if (lower(h) + lower(i) - side.link[chunk.first + k] > 2 * (reach + kBoundSlack)) continue;
+      const int entry = chunk.first + k;
+      bool clear = lower(h) + lower(i) - side.link[entry] > 2 * (reach + kBoundSlack);
+      if (!clear && split) {
+        double flat, height;
+        chord_split(entry, h, i, &flat, &height);
+        clear = split_lower(side, flat, height) > reach + kBoundSlack;
+      }
+      if (clear) {
+        if (tangents && side.stamp[h] == stamp_ && side.stamp[i] == stamp_) bound_chord(entry, h, i);
+        continue;
+      }
       if (side.stamp[h] != stamp_) evaluate(h);  // out of reach: never reported here, only its normal is wanted
       if (side.stamp[i] != stamp_) evaluate(i);
+      if (tangents) bound_chord(entry, h, i);
       if (side.normal[h].dot(side.normal[i]) > kEdgeCosine) continue;
       if (std::min(side.phi[h], side.phi[i]) > reach + (side.at[i] - side.at[h]).norm()) continue;
       struct Piece {
@@ -240,7 +381,7 @@ void PegHoleContact::sweep(Side& side, const Eigen::Isometry3d& X_other_self, co
         const double s = (piece.b.phi - piece.a.phi - db * length) / (da - db);
         if (!(s > 0 && s < length)) continue;
         End x{piece.a.at + s * d, Vec3::Zero(), 0};
-        x.phi = query(x.at, &x.normal);
+        x.phi = query(x.at, &x.normal, nullptr);
         ++queries_;
         if (x.phi < best.phi) {
           best = x;
@@ -260,6 +401,22 @@ void PegHoleContact::sweep(Side& side, const Eigen::Isometry3d& X_other_self, co
       }
       if (best.phi < reach) emit(side.refine_base + h, best.at, best.phi, best.normal);
     }
+    if (split) {
+      // The run's split bounds: the least of its points' and chords'.
+      double flat = INFINITY, height = INFINITY;
+      for (int k = 0; k < chunk.count; ++k) {
+        const int i = side.order[chunk.first + k];
+        flat = std::min(flat, side.flat_bound[i]);
+        height = std::min(height, side.height_bound[i]);
+        if (k == 0) continue;
+        double chord_flat, chord_height;
+        chord_split(chunk.first + k, side.order[chunk.first + k - 1], i, &chord_flat, &chord_height);
+        flat = std::min(flat, chord_flat);
+        height = std::min(height, chord_height);
+      }
+      side.chunk_flat[c] = flat;
+      side.chunk_height[c] = height;
+    }
   }
 }
 
@@ -273,8 +430,16 @@ int PegHoleContact::collide(const Eigen::Isometry3d& X_KP, ContactSet* out) {
   }
   const HoleDistance& hole = *hole_;
   // The peg's samples in K against the block.
+  const ExtrudedHole* extruded = extruded_;
   sweep(
-      peg_side_, X_KP, [&](const Vec3& p_K, Vec3* n_K) { return hole.distance(p_K, n_K); },
+      peg_side_, X_KP,
+      [&](const Vec3& p_K, Vec3* n_K, FlatPart* flat) {
+        if (!flat) return hole.distance(p_K, n_K);
+        OutlineDistance d2;
+        const double phi = extruded->distance(p_K, n_K, &d2);
+        flat->value = -d2.distance;  // the depth inside the hole's outline
+        return phi;
+      },
       [&](int id, const Vec3& p_K, double phi, const Vec3& n_K) {
         ContactPoint c;
         c.id = id;
@@ -288,7 +453,15 @@ int PegHoleContact::collide(const Eigen::Isometry3d& X_KP, ContactSet* out) {
   const Eigen::Isometry3d X_PK = X_KP.inverse();
   const Eigen::Matrix3d& R_KP = X_KP.linear();
   sweep(
-      block_side_, X_PK, [&](const Vec3& p_P, Vec3* n_P) { return peg_.distance(p_P, n_P); },
+      block_side_, X_PK,
+      [&](const Vec3& p_P, Vec3* n_P, FlatPart* flat) {
+        if (!flat) return peg_.distance(p_P, n_P);
+        OutlineDistance d2;
+        const double phi = peg_.distance(p_P, n_P, &d2);
+        flat->value = d2.distance;
+        flat->normal = d2.normal;
+        return phi;
+      },
       [&](int id, const Vec3& p_P, double phi, const Vec3& n_P) {
         ContactPoint c;
         c.id = id;

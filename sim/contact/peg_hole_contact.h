@@ -12,6 +12,7 @@
 
 #include <Eigen/Geometry>
 
+#include "sim/contact/extruded_hole.h"
 #include "sim/contact/hole_distance.h"
 #include "sim/contact/peg_distance.h"
 #include "sim/contact/peg_samples.h"
@@ -34,6 +35,10 @@ struct ContactSettings {
   /// of reach (the distances are 1-Lipschitz): the same contacts with fewer queries. Off: every step starts afresh
   /// (tests compare the two).
   bool temporal_culling = true;
+  /// Tests only: before each sweep, check every bound the culling may use this step against the distances it
+  /// bounds (every point, 16 points along every chord), counting the checks and the bounds found above
+  /// (bound_violations()). Costs a query per point and 16 per chord; off in the cell.
+  bool verify_bounds = false;
 };
 
 /// One contact: the block's surface point, the peg's, the normal out of the block towards the peg.
@@ -88,6 +93,9 @@ class PegHoleContact {
   int candidates() const { return static_cast<int>(candidates_.size()); }
   /// Distance queries made by the last collide() (diagnostics, benchmarks).
   int queries() const { return queries_; }
+  /// With settings().verify_bounds: the bounds checked and those found above the distance, over every collide().
+  long bound_checks() const { return bound_checks_; }
+  long bound_violations() const { return bound_violations_; }
   const PegDistance& peg() const { return peg_; }
   const HoleDistance& hole() const { return *hole_; }
   const ContactSettings& settings() const { return settings_; }
@@ -124,14 +132,40 @@ class PegHoleContact {
     bool moved_before = false;
     double travel = 0;
     int id_base = 0, refine_base = 0;
+    // Split bounds, sharper where the other body is an extrusion along its z: a point's distance is bounded below
+    // by a flat part, from the other's 2-D outline at its xy (moving with `travel_flat`, how far any point has moved
+    // in the other's xy), and a height part, from its z (moving with `travel_height`); see split_lower(). kPeg: the
+    // other is a plain peg, inside its outline's prism: distance >= max(outline distance, height above the tip or
+    // below the back). kHole: the other is an extruded hole, its material outside the outline or under the bottom:
+    // distance >= min(depth inside the outline, height above the bottom). A chord's from its ends' (1-Lipschitz;
+    // sharper for a convex outline, whose signed distance is convex: sweep's chord_split).
+    enum class Split { kNone, kPeg, kHole };
+    Split split = Split::kNone;
+    bool split_chords = false;
+    double height_ref = 0;  // kPeg: the peg's length; kHole: the hole's depth
+    std::vector<double> flat, flat_bound, height_bound;  // per point: this step's flat part; the bounds + travel
+    std::vector<Vec2> flat_normal;                       // per point: this step's 2-D gradient of the flat part
+    std::vector<double> chord_flat;  // per entry of order, kPeg on a convex peg: the chord's tangent bound + travel
+    // Per chunk: the least of its points' and chords' split bounds, a bound for every one of them (the least of
+    // each part bounds both the smaller and the larger of the two parts' combinations).
+    std::vector<double> chunk_flat, chunk_height;
+    double extent_flat = 0, extent_height = 0;  // the largest |xy| and |z| of a point from centre, own frame
+    double travel_flat = 0, travel_height = 0;
+  };
+  // The flat part of a point's distance for a split side (Split's notes), from the query.
+  struct FlatPart {
+    double value = 0;
+    Vec2 normal = Vec2::Zero();
   };
   static void build_side(Side* side, const std::vector<Vec3>& points, const std::vector<Chain>& chains);
+  static double split_lower(const Side& side, double flat_bound, double height_bound);
   template <class Query, class Emit>
   void sweep(Side& side, const Eigen::Isometry3d& X_other_self, const Query& query, const Emit& emit);
   int reduce(ContactSet* out);
   bool was_chosen(int id) const;
 
   std::shared_ptr<const HoleDistance> hole_;
+  const ExtrudedHole* extruded_ = nullptr;  // hole_ when it is an extrusion (the peg side's split bounds)
   PegDistance peg_;
   ContactSettings settings_;
   Side peg_side_, block_side_;
@@ -145,6 +179,7 @@ class PegHoleContact {
   std::vector<int> members_;    // the candidates' indices by group, each group's in index order (reserved)
   std::uint32_t stamp_ = 0;
   int queries_ = 0;
+  long bound_checks_ = 0, bound_violations_ = 0;
 };
 
 }  // namespace armmon::sim::contact

@@ -281,3 +281,74 @@ TEST_CASE("engine: temporal culling gives the same contacts, bit for bit, with f
     CHECK(queries_culled < queries_fresh);
   }
 }
+
+TEST_CASE("engine: the culling's bounds, split into the outline's and the height's, never exceed the distance",
+          "[quick][contact]") {
+  // Every bound the sweeps may cull by (a point's, 16 points along every chord, a run's) checked against the
+  // distance at every step (settings.verify_bounds), over a random walk of the peg: down through the opening
+  // towards the bottom, drifting and tilting, yawing, with jumps; convex pegs (chord bounds from the outline's
+  // convexity) and a non-convex one (the 1-Lipschitz chord bounds only). Then the same walk with and without the
+  // culling: the same contacts bit for bit, fewer queries.
+  const std::vector<ShapeSpec> specs = {
+      Circle{0.025}, Polygon{{{0, 0}, {0.030, 0}, {0.015, 0.055}}}, Ellipse{0.050, 0.030}, DShape{0.040, 0.050},
+      Polygon{{{0, 0}, {0.030, 0}, {0.030, 0.012}, {0.012, 0.012}, {0.012, 0.030}, {0, 0.030}}}};
+  for (const ShapeSpec& spec : specs) {
+    const Section peg = Section::make(spec);
+    const Section hole_section = peg.offset(0.25e-3);
+    const Vec2 shift = hole_section.centroid_offset() - peg.centroid_offset();
+    auto hole = std::make_shared<ExtrudedHole>(
+        Outline::from_section(hole_section).mirrored_y(Vec2(shift.x(), -shift.y())), 0.025, 0.002, 0.08, 0.05);
+    ContactSettings settings;
+    settings.threshold = 0.25e-3 / 4;
+    settings.verify_bounds = true;
+    PegHoleContact verified(hole, peg, 0.08, 0.0015, settings);
+    settings.verify_bounds = false;
+    PegHoleContact culled(hole, peg, 0.08, 0.0015, settings);
+    settings.temporal_culling = false;
+    PegHoleContact fresh(hole, peg, 0.08, 0.0015, settings);
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> unit(-1, 1);
+    double x = 0, y = 0, z = 0.003, tilt_x = 0, tilt_y = 0, yaw = 0;
+    int touching = 0;
+    long queries_culled = 0, queries_fresh = 0;
+    for (int step = 0; step < 1200; ++step) {
+      z = std::max(-0.0252, z - 25e-6 + 5e-6 * unit(rng));
+      if (step % 300 == 299) z += 0.004 * (1 + unit(rng));  // a jump back up
+      x = std::clamp(x + 4e-6 * unit(rng), -0.5e-3, 0.5e-3);
+      y = std::clamp(y + 4e-6 * unit(rng), -0.5e-3, 0.5e-3);
+      tilt_x = std::clamp(tilt_x + 2e-4 * unit(rng), -0.02, 0.02);
+      tilt_y = std::clamp(tilt_y + 2e-4 * unit(rng), -0.02, 0.02);
+      yaw = std::clamp(yaw + 2e-4 * unit(rng), -0.02, 0.02);
+      if (step % 97 == 0) x += 2e-4 * unit(rng);  // a lateral kick
+      const Eigen::Isometry3d X_KP = Eigen::Translation3d(x, y, z) * Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
+                                     Eigen::AngleAxisd(tilt_x, Eigen::Vector3d::UnitX()) *
+                                     Eigen::AngleAxisd(tilt_y, Eigen::Vector3d::UnitY()) *
+                                     Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX());
+      ContactSet a, b, c;
+      verified.collide(X_KP, &c);
+      const int na = culled.collide(X_KP, &a), nb = fresh.collide(X_KP, &b);
+      queries_culled += culled.queries();
+      queries_fresh += fresh.queries();
+      touching += na > 0;
+      INFO("step " << step);
+      REQUIRE(na == nb);
+      REQUIRE(a.manifolds == b.manifolds);
+      for (int g = 0; g < a.manifolds; ++g) {
+        REQUIRE(a.count[g] == b.count[g]);
+        for (int k = 0; k < a.count[g]; ++k) {
+          const ContactPoint &p = a.points[g][k], &q = b.points[g][k];
+          REQUIRE(p.id == q.id);
+          REQUIRE(p.distance == q.distance);
+          REQUIRE(p.on_peg_K == q.on_peg_K);
+          REQUIRE(p.normal_K == q.normal_K);
+        }
+      }
+    }
+    INFO("checks " << verified.bound_checks() << ", touching " << touching << ", queries culled " << queries_culled
+                   << ", fresh " << queries_fresh);
+    CHECK(verified.bound_checks() > 1000000);
+    CHECK(verified.bound_violations() == 0);
+    CHECK(touching > 300);
+    CHECK(queries_culled < queries_fresh);
+  }
+}
