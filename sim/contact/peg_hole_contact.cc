@@ -132,6 +132,8 @@ PegHoleContact::PegHoleContact(std::shared_ptr<const HoleDistance> hole, const S
   chosen_before_.reserve(candidates_.capacity());
   position_.reserve(candidates_.capacity());
   members_.reserve(candidates_.capacity());
+  remaining_.reserve(candidates_.capacity());
+  id_chosen_.assign(2 * static_cast<std::size_t>(np + nb), 0);
 }
 
 void PegHoleContact::build_side(Side* side, const std::vector<Vec3>& points, const std::vector<Chain>& chains) {
@@ -475,17 +477,18 @@ int PegHoleContact::collide(const Eigen::Isometry3d& X_KP, ContactSet* out) {
   return reduce(out);
 }
 
-bool PegHoleContact::was_chosen(int id) const {
-  for (int k = 0; k < previous_count_; ++k)
-    if (previous_ids_[k] == id) return true;
-  return false;
+void PegHoleContact::remember_chosen(const std::array<int, kMaxContactPoints * kMaxManifolds>& ids, int count) {
+  for (int k = 0; k < previous_count_; ++k) id_chosen_[previous_ids_[k]] = 0;
+  previous_ids_ = ids;
+  previous_count_ = count;
+  for (int k = 0; k < previous_count_; ++k) id_chosen_[previous_ids_[k]] = 1;
 }
 
 int PegHoleContact::reduce(ContactSet* out) {
   const int n = static_cast<int>(candidates_.size());
   out->manifolds = 0;
   if (n == 0) {
-    previous_count_ = 0;
+    remember_chosen({}, 0);
     return 0;
   }
   const double keep = settings_.hysteresis;
@@ -494,20 +497,23 @@ int PegHoleContact::reduce(ContactSet* out) {
   depth_.resize(n);
   position_.resize(n);
   for (int i = 0; i < n; ++i) {
-    chosen_before_[i] = was_chosen(candidates_[i].id);
+    chosen_before_[i] = id_chosen_[candidates_[i].id];
     depth_[i] = candidates_[i].distance - (chosen_before_[i] ? keep : 0);
     position_[i] = 0.5 * (candidates_[i].on_peg_K + candidates_[i].on_block_K);
   }
   auto depth = [&](int i) { return depth_[i]; };
-  // Group by normal, deepest first: each group's first member (its deepest) stands for its normal.
+  // Group by normal, deepest first: each group's first member (its deepest) stands for its normal. The candidates
+  // not yet in a group, in index order (ties go to the lower index).
   group_.assign(n, -1);
+  remaining_.resize(n);
+  for (int i = 0; i < n; ++i) remaining_[i] = i;
+  int left = n;
   std::array<int, kMaxManifolds> leader{};
   int groups = 0;
-  for (;;) {
-    int best = -1;
-    for (int i = 0; i < n; ++i)
-      if (group_[i] < 0 && (best < 0 || depth(i) < depth(best))) best = i;
-    if (best < 0) break;
+  while (left > 0) {
+    int best = remaining_[0];
+    for (int r = 1; r < left; ++r)
+      if (depth(remaining_[r]) < depth(best)) best = remaining_[r];
     // Join the first group with this normal, else found one, else (all groups taken) join the nearest normal.
     int g = -1;
     double nearest = -2;
@@ -526,9 +532,19 @@ int PegHoleContact::reduce(ContactSet* out) {
     }
     if (g < 0) g = nearest_group;
     group_[best] = g;
-    // Everyone else with this group's normal joins now (the leader is the deepest of them).
-    for (int i = 0; i < n; ++i)
-      if (group_[i] < 0 && candidates_[leader[g]].normal_K.dot(candidates_[i].normal_K) > kSameNormalCosine) group_[i] = g;
+    // Everyone else with this group's normal joins now (the leader is the deepest of them); the rest stay.
+    const Vec3& normal = candidates_[leader[g]].normal_K;
+    int kept = 0;
+    for (int r = 0; r < left; ++r) {
+      const int i = remaining_[r];
+      if (i == best) continue;
+      if (normal.dot(candidates_[i].normal_K) > kSameNormalCosine) {
+        group_[i] = g;
+      } else {
+        remaining_[kept++] = i;
+      }
+    }
+    left = kept;
   }
   auto position = [&](int i) -> const Vec3& { return position_[i]; };
   int total = 0;
@@ -547,11 +563,7 @@ int PegHoleContact::reduce(ContactSet* out) {
     std::array<int, kMaxContactPoints> chosen{};
     int count = 0;
     chosen[count++] = leader[g];
-    auto taken = [&](int i) {
-      for (int k = 0; k < count; ++k)
-        if (chosen[k] == i) return true;
-      return false;
-    };
+    auto taken = [&](int i) { return i == chosen[0] || (count > 1 && i == chosen[1]) || (count > 2 && i == chosen[2]); };
     // Spread over the patch: the farthest point, the largest triangle, the largest quadrilateral.
     while (count < kMaxContactPoints) {
       int best = -1;
@@ -559,7 +571,7 @@ int PegHoleContact::reduce(ContactSet* out) {
       // What depends only on the points chosen so far, once per pass.
       const Vec3 a = position(chosen[0]);
       const Vec3 b = count >= 2 ? position(chosen[1]) : a, c = count >= 3 ? position(chosen[2]) : a;
-      const Vec3 ab = b - a, normal = ab.cross(c - a);
+      const Vec3 ab = b - a, normal = ab.cross(c - a), bc = c - b, ca = a - c;
       for (int m = begin[g]; m < begin[g + 1]; ++m) {
         const int i = members_[m];
         if (taken(i)) continue;
@@ -571,13 +583,11 @@ int PegHoleContact::reduce(ContactSet* out) {
           score = ab.cross(p - a).norm() / 1e-3;
         } else {
           // The area this point adds outside the triangle: the largest triangle it makes with one of its sides.
-          const double s0 = (b - a).cross(p - a).dot(normal), s1 = (c - b).cross(p - b).dot(normal),
-                       s2 = (a - c).cross(p - c).dot(normal);
-          if (!(s0 >= 0 && s1 >= 0 && s2 >= 0)) {  // inside the triangle it adds nothing
-            for (int k = 0; k < 3; ++k) {
-              const Vec3 u = position(chosen[k]), v = position(chosen[(k + 1) % 3]);
-              score = std::max(score, (v - u).cross(p - u).norm() / 1e-3);
-            }
+          const Vec3 e0 = ab.cross(p - a), e1 = bc.cross(p - b), e2 = ca.cross(p - c);
+          if (!(e0.dot(normal) >= 0 && e1.dot(normal) >= 0 && e2.dot(normal) >= 0)) {  // inside it adds nothing
+            score = std::max(score, e0.norm() / 1e-3);
+            score = std::max(score, e1.norm() / 1e-3);
+            score = std::max(score, e2.norm() / 1e-3);
           }
         }
         if (chosen_before_[i]) score *= 1.25;
@@ -597,8 +607,7 @@ int PegHoleContact::reduce(ContactSet* out) {
     total += count;
   }
   out->manifolds = groups;
-  previous_ids_ = chosen_ids;
-  previous_count_ = previous;
+  remember_chosen(chosen_ids, previous);
   return total;
 }
 

@@ -162,7 +162,8 @@ class PegHoleContact {
   template <class Query, class Emit>
   void sweep(Side& side, const Eigen::Isometry3d& X_other_self, const Query& query, const Emit& emit);
   int reduce(ContactSet* out);
-  bool was_chosen(int id) const;
+  // Last step's chosen ids, flagged in id_chosen_.
+  void remember_chosen(const std::array<int, kMaxContactPoints * kMaxManifolds>& ids, int count);
 
   std::shared_ptr<const HoleDistance> hole_;
   const ExtrudedHole* extruded_ = nullptr;  // hole_ when it is an extrusion (the peg side's split bounds)
@@ -177,6 +178,8 @@ class PegHoleContact {
   std::vector<char> chosen_before_;  // per candidate: chosen last step (reserved)
   std::vector<Vec3> position_;  // per candidate: the midpoint of its two surface points (reserved)
   std::vector<int> members_;    // the candidates' indices by group, each group's in index order (reserved)
+  std::vector<int> remaining_;  // the grouping's candidates not yet in a group, in index order (reserved)
+  std::vector<char> id_chosen_;  // per persistent id: chosen last step (previous_ids_ as flags)
   std::uint32_t stamp_ = 0;
   int queries_ = 0;
   long bound_checks_ = 0, bound_violations_ = 0;
