@@ -39,8 +39,8 @@ double along(const Edge& e, double t) {
 }
 bool on_arc(const Edge& e, double t) { return std::abs(e.sweep) >= kTwoPi || along(e, t) <= std::abs(e.sweep); }
 
-EdgeFoot nearer_end(const Edge& e, const Vec2& p) {
-  const Vec2 s = e.start_point(), f = e.end_point();
+EdgeFoot nearer_end(const EdgeEnds& e, const Vec2& p) {
+  const Vec2 s = e.start, f = e.end;
   const double ds = (p - s).norm(), df = (p - f).norm();
   return ds <= df ? EdgeFoot{ds, s, Vec2::Zero(), Foot::kStart} : EdgeFoot{df, f, Vec2::Zero(), Foot::kEnd};
 }
@@ -54,13 +54,17 @@ EdgeFoot segment_foot(const Edge& e, const Vec2& p) {
   return {(p - c).norm(), c, outward(d.normalized()), Foot::kInterior};
 }
 
-EdgeFoot circle_foot(const Edge& e, const Vec2& p) {
-  // No trigonometry: the foot is along the radius through p; the arc's range is checked only for a partial arc.
+EdgeFoot circle_foot(const Edge& e, const EdgeEnds& ends, const Vec2& p) {
+  // No trigonometry: the foot is along the radius through p; the arc's range is checked only for a partial arc,
+  // and by its angle only near the arc's ends (well inside or well outside, the radius's angle from the arc's
+  // middle tells).
   const Vec2 q = p - e.centre;
   const double len = q.norm();
-  if (!(len > 0)) return nearer_end(e, p);
+  if (!(len > 0)) return nearer_end(ends, p);
   const Vec2 radial = q / len;
-  if (std::abs(e.sweep) < kTwoPi && !on_arc(e, std::atan2(q.y(), q.x()))) return nearer_end(e, p);
+  if (std::abs(e.sweep) < kTwoPi && !(q.dot(ends.middle) > len * ends.cos_inside)) {
+    if (q.dot(ends.middle) < len * ends.cos_outside || !on_arc(e, std::atan2(q.y(), q.x()))) return nearer_end(ends, p);
+  }
   return {std::abs(len - e.rx), e.centre + e.rx * radial, e.sweep > 0 ? radial : Vec2(-radial), Foot::kInterior};
 }
 
@@ -70,7 +74,7 @@ double ellipse_slope(const Edge& e, const Vec2& q, double t) {
   return (e.rx * c - q.x()) * (-e.rx * s) + (e.ry * s - q.y()) * (e.ry * c);
 }
 
-EdgeFoot ellipse_arc_foot(const Edge& e, const Vec2& p) {
+EdgeFoot ellipse_arc_foot(const Edge& e, const EdgeEnds& ends, const Vec2& p) {
   const Vec2 q = p - e.centre;
   Vec2 foot;
   const double d = ellipse_foot(e.rx, e.ry, q, &foot);
@@ -83,7 +87,7 @@ EdgeFoot ellipse_arc_foot(const Edge& e, const Vec2& p) {
   if (on_arc(e, t_global)) return {d, foot + e.centre, outward(tangent(e, t_global)), Foot::kInterior};
   // The global foot is off the arc: the nearest point is an end or another local minimum of |E(t) - p| on it
   // (at most four critical points on an ellipse). Bracket the slope's sign changes on 32 pieces, then bisect.
-  EdgeFoot best = nearer_end(e, p);
+  EdgeFoot best = nearer_end(ends, p);
   constexpr int kPieces = 32;
   const double step = e.sweep / kPieces;
   double t0 = e.start, g0 = (e.sweep > 0 ? 1 : -1) * ellipse_slope(e, q, t0);
@@ -107,16 +111,16 @@ EdgeFoot ellipse_arc_foot(const Edge& e, const Vec2& p) {
   return best;
 }
 
-EdgeFoot edge_foot(const Edge& e, const Vec2& p) {
+EdgeFoot edge_foot(const Edge& e, const EdgeEnds& ends, const Vec2& p) {
   switch (e.kind) {
     case Edge::Kind::kSegment:
       return segment_foot(e, p);
     case Edge::Kind::kCircularArc:
-      return circle_foot(e, p);
+      return circle_foot(e, ends, p);
     case Edge::Kind::kEllipticalArc:
       break;
   }
-  return ellipse_arc_foot(e, p);
+  return ellipse_arc_foot(e, ends, p);
 }
 
 // The largest value of the Lagrange parameter's root bracket: Eberly, "Distance from a point to an ellipse".
@@ -218,6 +222,22 @@ Outline::Outline(std::vector<Edge> edges, double offset) : edges_(std::move(edge
     if (e.kind != Edge::Kind::kSegment) reach = std::max(reach, e.centre.norm() + std::max(e.rx, e.ry));
   }
   bounding_radius_ = reach + std::max(0.0, offset_);
+  for (const Edge& e : edges_) {
+    EdgeEnds ends;
+    ends.start = e.start_point();
+    ends.end = e.end_point();
+    // Well inside a circular arc, within its half sweep less 1e-6 rad of its middle, the radius's angle is on the
+    // arc; well outside, beyond the half sweep and 1e-6 rad, it is off (the margin is far beyond the rounding of the
+    // test or of atan2, and clear of the cosine's flat ends).
+    const double half = 0.5 * std::abs(e.sweep);
+    if (e.kind == Edge::Kind::kCircularArc && half < M_PI) {
+      const double middle = e.start + 0.5 * e.sweep;
+      ends.middle = Vec2(std::cos(middle), std::sin(middle));
+      if (half - 1e-6 > 1e-4) ends.cos_inside = std::cos(half - 1e-6);
+      if (half + 1e-6 < M_PI - 1e-4) ends.cos_outside = std::cos(half + 1e-6);
+    }
+    ends_.push_back(ends);
+  }
   circle_ = n == 1 && edges_[0].kind == Edge::Kind::kCircularArc && edges_[0].sweep >= kTwoPi;
   polygon_ = std::all_of(edges_.begin(), edges_.end(), [](const Edge& e) { return e.kind == Edge::Kind::kSegment; });
   convex_ = std::all_of(corners_.begin(), corners_.end(), [](const Corner& c) { return c.interior_angle <= M_PI; }) &&
@@ -407,7 +427,7 @@ OutlineDistance Outline::distance(const Vec2& p) const {
   EdgeFoot best{INFINITY, Vec2::Zero(), Vec2::UnitX(), Foot::kInterior};
   std::size_t best_edge = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const EdgeFoot f = edge_foot(edges_[i], p);
+    const EdgeFoot f = edge_foot(edges_[i], ends_[i], p);
     if (f.distance < best.distance) {
       best = f;
       best_edge = i;

@@ -28,6 +28,15 @@ struct Edge {
   Vec2 end_point() const;
 };
 
+/// An edge's end points, kept (an arc's cost a sine and a cosine each), and for a circular arc its middle's
+/// direction from the centre and the cosines of its half sweep less and plus a margin (Outline::distance's notes).
+struct EdgeEnds {
+  Vec2 start = Vec2::Zero(), end = Vec2::Zero();
+  Vec2 middle = Vec2::UnitX();
+  double cos_inside = 2;    ///< above any cosine: no shortcut
+  double cos_outside = -2;  ///< below any cosine: no shortcut
+};
+
 /// The nearest boundary point of an outline and the signed distance to it.
 struct OutlineDistance {
   double distance = 0;             ///< m, negative inside the region
@@ -83,6 +92,7 @@ class Outline {
   OutlineDistance polygon_distance(const Vec2& p) const;
 
   std::vector<Edge> edges_;
+  std::vector<EdgeEnds> ends_;  // per edge
   // Fast paths: one full circle; every edge a segment (no per-edge dispatch).
   bool circle_ = false, polygon_ = false;
   bool convex_ = false;

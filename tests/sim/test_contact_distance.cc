@@ -159,6 +159,39 @@ TEST_CASE("outline: a non-convex L, signs right at its reflex corner", "[quick][
   }
 }
 
+TEST_CASE("outline: a circular arc's distance matches brute force round its ends, well inside and well outside",
+          "[quick][contact]") {
+  // The arc's range is told from the radius's angle to its middle away from its ends and by atan2 near them
+  // (EdgeEnds): points on both sides of each end, within micro-radians and further, and of the middle.
+  std::mt19937_64 rng(13);
+  std::uniform_real_distribution<double> unit(0, 1);
+  for (const double sweep : {0.3, 1.0, M_PI / 2, M_PI, 2.0, 4.0, 6.0}) {
+    for (const double direction : {1.0, -1.0}) {
+      Edge arc;
+      arc.kind = Edge::Kind::kCircularArc;
+      arc.centre = Vec2(0.002, -0.001);
+      arc.rx = arc.ry = 0.02;
+      arc.start = 2 * M_PI * unit(rng);
+      arc.sweep = direction * sweep;
+      Edge chord;
+      chord.a = arc.end_point();
+      chord.b = arc.start_point();
+      // Counter-clockwise round the region: a clockwise arc's cap is traversed the other way.
+      const Outline cap = direction > 0 ? Outline({arc, chord}) : Outline({arc, chord}).mirrored_y(Vec2::Zero());
+      const Edge& e = cap.edges()[direction > 0 ? 0 : 1];
+      for (const double at : {0.0, 1.0, 0.5}) {
+        for (const double off : {-1e-3, -3e-6, -1e-6, -2e-7, 0.0, 2e-7, 1e-6, 3e-6, 1e-3}) {
+          const double angle = e.start + at * e.sweep + off;
+          const double radius = arc.rx * (0.5 + unit(rng));
+          const Vec2 p = e.centre + radius * Vec2(std::cos(angle), std::sin(angle));
+          INFO("sweep " << e.sweep << " at " << at << " off " << off);
+          CHECK(std::abs(cap.signed_distance(p)) == Approx(brute_distance(cap, p)).margin(1e-12));
+        }
+      }
+    }
+  }
+}
+
 TEST_CASE("hole: wall, bottom, chamfer and top face distances and normals are exact", "[quick][contact]") {
   const double R = 0.01275, depth = 0.025, c = 0.002;
   const ExtrudedHole hole(Outline::from_section(Section::make(Circle{2 * R})), depth, c, 0.06, 0.05);
