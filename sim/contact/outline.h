@@ -28,6 +28,15 @@ struct Edge {
   Vec2 end_point() const;
 };
 
+/// An edge's end points, kept (an arc's cost a sine and a cosine each), and for a circular arc its middle's
+/// direction from the centre and the cosines of its half sweep less and plus a margin (Outline::distance's notes).
+struct EdgeEnds {
+  Vec2 start = Vec2::Zero(), end = Vec2::Zero();
+  Vec2 middle = Vec2::UnitX();
+  double cos_inside = 2;    ///< above any cosine: no shortcut
+  double cos_outside = -2;  ///< below any cosine: no shortcut
+};
+
 /// The nearest boundary point of an outline and the signed distance to it.
 struct OutlineDistance {
   double distance = 0;             ///< m, negative inside the region
@@ -75,13 +84,18 @@ class Outline {
   const std::vector<Corner>& corners() const { return corners_; }
   /// Radius (m) of a circle about the origin containing the outline (offset included).
   double bounding_radius() const { return bounding_radius_; }
+  /// The region is convex (no reflex corner, every arc counter-clockwise): its signed distance is then a convex
+  /// function of the point (the contact engine's chord bounds rely on it).
+  bool convex() const { return convex_; }
 
  private:
   OutlineDistance polygon_distance(const Vec2& p) const;
 
   std::vector<Edge> edges_;
+  std::vector<EdgeEnds> ends_;  // per edge
   // Fast paths: one full circle; every edge a segment (no per-edge dispatch).
   bool circle_ = false, polygon_ = false;
+  bool convex_ = false;
   std::vector<Vec2> pseudo_normals_;  // at edge i's start: the sum of the unit normals meeting there
   std::vector<Corner> corners_;
   double offset_ = 0;
