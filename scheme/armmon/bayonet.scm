@@ -20,6 +20,7 @@
   #:use-module (armmon strategy-support)
   #:use-module ((armmon strategy) #:select (strategy-plan plan-ref approach orient-1 orient-2))
   #:use-module (ice-9 optargs)
+  #:use-module ((srfi srfi-1) #:select (delete-duplicates))
   #:export (bayonet-plan bayonet-insert bayonet-stages seat-verdict seat-pins find-entry push-to-foot turn-to-stop confirm-lock))
 
 ;; The forces and torques the bayonet works with: physical choices for these parts, as the strategy's press.
@@ -311,10 +312,29 @@ failed-stage (#f or its name), reason (the failed stage's why), time (s) and sta
         (vector-set! q 5 (if (> q6 0) (- q6 half) (+ q6 half)))
         (let ((c (move-joints q)))
           (stage 'turn-back (eq? (completion-reason c) 'reached) (completion-reason c) (list c)))))
-    (let loop ((steps (append (list approach orient-1 orient-2 turn-back) bayonet-stages)) (done '()))
+    ;; The yaw the round peg's stages take the estimate at: half the spacing, unless the approach's straight lines
+    ;; were refused as singular there (below).
+    (define turn half)
+    ;; Over some spots of the table the tilted approach pose puts the tool's axis along the forearm's (joint 5 near
+    ;; 0, the wrist's singularity): the controller refuses the straight moves down to the face, and the guarded
+    ;; descent after them, before anything moves (trial 6 of the campaign files: joint 5 at -4 degrees 10 mm over
+    ;; the face; VAL II's joint-interpolated MOVE reaches the 1 mm pose, but the descent must be straight). A pin
+    ;; spacing more either way is the same yaw for the pins, and turns the tilt's direction, and with it the tool's
+    ;; axis, away from the forearm: the approach runs again from there (its transfer lifts the tool first). Only on
+    ;; that refusal: every other trial's moves are unchanged.
+    (define (approach/turned plan hole)
+      (let try ((turns (delete-duplicates (map (lambda (t) (floor-remainder t 360))
+                                               (list half (+ half (plan-ref plan 'period)) (- half (plan-ref plan 'period)))))))
+        (set! turn (car turns))
+        (catch 'singularity
+          (lambda ()
+            (let ((r (approach plan (pose* hole (make-pose 0 0 0 0 0 turn)))))
+              (if (= turn half) r (append r (list (cons 'turned-for-singularity turn))))))
+          (lambda (key . args) (if (null? (cdr turns)) (apply throw key args) (try (cdr turns)))))))
+    (let loop ((steps (append (list approach/turned orient-1 orient-2 turn-back) bayonet-stages)) (done '()))
       (if (null? steps)
           (finish 'locked #f #f done)
-          (let* ((h (if (memq (car steps) (list approach orient-1 orient-2)) (pose* hole (make-pose 0 0 0 0 0 half)) hole))
+          (let* ((h (if (memq (car steps) (list orient-1 orient-2)) (pose* hole (make-pose 0 0 0 0 0 turn)) hole))
                  (r (note ((car steps) plan h))) (name (assq-ref r 'stage)))
             (cond ((not (assq-ref r 'ok)) (finish 'failed name (or (assq-ref r 'why) (assq-ref r 'reason)) (cons r done)))
                   ;; The pins fell into the entries as the peg came down: nothing to find.

@@ -289,6 +289,16 @@ add_test(NAME insert/bayonet-seed-63 COMMAND ${ARMMON} run --contact exact --bay
 set_tests_properties(insert/bayonet-seed-63 PROPERTIES LABELS sim
                      PASS_REGULAR_EXPRESSION "outcome=locked self_judged=locked .* seat-pins=part-way/[^ ]*/ok push-to-foot=force/"
                      ENVIRONMENT "GUILE_AUTO_COMPILE=0" TIMEOUT 600)
+# docs/bayonet.md, "The singular transfer": trial 6 of the campaign files (seed 3503661584745080818), whose tilted
+# approach pose puts the wrist near its singularity, so that the straight moves down to the face are refused; the
+# approach runs again with the estimate a pin spacing further (180 degrees, not 60) and the trial locks. It stopped
+# on `error (singularity)` before.
+add_test(NAME insert/bayonet-singular-transfer COMMAND ${ARMMON} run --contact exact --bayonet default
+         --seed 3503661584745080818 --timing ideal --vision-model gaussian --perturb nominal --start home --block drawn
+         ${CMAKE_SOURCE_DIR}/scheme/examples/bayonet-insert.scm)
+set_tests_properties(insert/bayonet-singular-transfer PROPERTIES LABELS sim
+                     PASS_REGULAR_EXPRESSION "\\(turned-for-singularity \\. 180\\.0\\).*outcome=locked self_judged=locked"
+                     ENVIRONMENT "GUILE_AUTO_COMPILE=0;BAYONET_DEBUG=1" TIMEOUT 600)
 # The worked example on the L (scheme/examples/nonconvex-insert.scm): its derivation printed, one trial inserted.
 add_test(NAME insert/nonconvex-example COMMAND ${ARMMON} run --contact exact --peg l-shape --seed 3
          ${CMAKE_SOURCE_DIR}/scheme/examples/nonconvex-insert.scm)
