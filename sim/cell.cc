@@ -50,6 +50,7 @@ constexpr std::uint64_t kVisionNoiseStream = 0x766973696f6e6e;     // "visionn":
 constexpr std::uint64_t kBlockStream = 0x626c6f636b;               // "block": the block's pose
 constexpr std::uint64_t kPerturbStream = 0x7065727475726221;       // "perturb!"
 constexpr std::uint64_t kSensorClockStream = 0x73636c6f636b;       // "sclock": the sensor clock's rate and jitter
+constexpr std::uint64_t kGraspStream = 0x6772617370;               // "grasp": the peg's grasp error
 
 // The trial's draws that shape the physics (the block's pose, the perturbation); the vision error and the clocks
 // are drawn where they live.
@@ -63,6 +64,7 @@ WorldDraw draw_world(const CellSettings& nominal) {
     d.block = draw_block_pose(nominal.hole_top_W, period, base.derive(kBlockStream));
   }
   d.perturbation = draw_perturbation(nominal.perturb, nominal, base.derive(kPerturbStream));
+  d.grasp = draw_grasp(nominal.grasp_error, base.derive(kGraspStream));
   return d;
 }
 
@@ -180,6 +182,10 @@ Cell::Cell(const CellSettings& given)
 
   // Frames. T sits at the peg's tip with the flange's axes; E (the sensing element) at the flange.
   X_FT_ = Pose(Eigen::Translation3d(0, 0, settings.gripper_length + settings.peg_length));
+  // The peg where the gripper really holds it; the arm and the sensor keep X_FT_ (the grasp the program knows).
+  X_FT_peg_ = settings.grasp_error.any()
+                  ? grasped_tool_frame(settings.gripper_length, settings.peg_length, drawn_.grasp)
+                  : X_FT_;
   X_FE_ = Pose::Identity();
   X_WK_ = Pose(Eigen::Translation3d(settings.hole_top_W)) * Eigen::AngleAxisd(settings.hole_yaw, Eigen::Vector3d::UnitZ());
   X_WH_ = X_WK_ * Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitX());
@@ -251,7 +257,7 @@ void Cell::build_world() {
   const Eigen::Vector3d p_FB_nominal(0, 0, 0.5 * payload_length);
   const Pose X_FB(Eigen::Translation3d(p_FB_nominal + settings_.payload_com_offset_F));
   X_BE_ = X_FB.inverse() * X_FE_;
-  X_BT_ = X_FB.inverse() * X_FT_;
+  X_BT_ = X_FB.inverse() * X_FT_peg_;
   btCompoundShape* peg_shape = build_peg_shape(peg_, to_bt(X_BT_), settings_.contact_margin, shapes_);
   const Pose X_WF = settings_.arm.X_W0 * puma_fk(q_start_);
   btRigidBody::btRigidBodyConstructionInfo peg_info(settings_.payload_mass, nullptr, peg_shape,

@@ -15,6 +15,7 @@
 #include "sim/bayonet.h"
 #include "sim/thread.h"
 #include "sim/collision_geometry.h"
+#include "sim/grasp_error.h"
 #include "sim/puma_arm.h"
 #include "sim/puma_kinematics.h"
 #include "sim/rng.h"
@@ -88,6 +89,8 @@ struct CellSettings {
   StartPose start = StartPose::over_hole;
   /// The per-trial perturbation (sim/world_perturbation.h); none: the physics is the nominal cell.
   PerturbLevel perturb = PerturbLevel::none;
+  /// The bounds of the peg's grasp error drawn per trial (sim/grasp_error.h, `--grasp-error`); 0, 0: none.
+  GraspErrorBound grasp_error;
   /// m, in the flange frame: how far the payload's true centre of mass is from the nominal one (midway along the
   /// gripper and peg). Set by the perturbation; payload compensation uses the nominal one.
   Eigen::Vector3d payload_com_offset_F = Eigen::Vector3d::Zero();
@@ -121,6 +124,7 @@ struct WorldDraw {
   BlockPose block;              ///< the hole's centre on the top face in W and its yaw
   VisionError vision;           ///< the vision system's persistent error at the settings' bounds
   Perturbation perturbation;
+  Grasp grasp;                  ///< how the peg really sits in the gripper (the nominal grasp unless --grasp-error)
   double sensor_rate_error = 0;  ///< the sensor clock's (dimensionless)
 };
 
@@ -188,6 +192,9 @@ class Cell {
 
   /// The tool frame T in the flange frame: at the centre of the peg's tip, its z along the insertion.
   const Pose& X_FT() const { return X_FT_; }
+  /// The peg's true tip frame in the flange frame: X_FT() moved by the trial's grasp error (truth; equal to X_FT()
+  /// without one). The peg's body and contact shapes are built on it.
+  const Pose& X_FT_peg() const { return X_FT_peg_; }
   /// The tool pose the arm believes in: flange from the simulated joints, rigid tool (what VAL II knows).
   Pose X_WT_arm() const;
   /// Where the peg really is (ground truth, includes the spring's deflection).
@@ -244,7 +251,7 @@ class Cell {
   std::optional<BayonetGeometry> bayonet_;  // validated from settings_.bayonet
   std::optional<ThreadGeometry> thread_;    // validated from settings_.thread
   HoleGeometry hole_;
-  Pose X_FT_, X_FE_, X_BE_, X_BT_, X_WH_, X_WK_;
+  Pose X_FT_, X_FT_peg_, X_FE_, X_BE_, X_BT_, X_WH_, X_WK_;
   JointVector q_start_;
   std::int64_t steps_ = 0;
 

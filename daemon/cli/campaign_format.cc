@@ -464,6 +464,8 @@ std::string rerun_command(const Json& header, const Shard& shard, const std::str
   // page says otherwise (the non-convex campaigns ran on the exact one).
   if (!member(c, "contact").is_null()) cmd += " --contact " + member(c, "contact").as_string();
   if (!member(c, "bayonet").is_null()) cmd += " --bayonet " + quoted(member(c, "bayonet").as_string());
+  if (const Json& g = member(c, "grasp_error"); !g.is_null())
+    cmd += " --grasp-error " + member(g, "tilt_deg").dump() + "," + member(g, "offset_mm").dump();
   for (const auto& [key, value] : member(c, "timing_settings").members) {  // {"alter-period_ms": 4}: --alter-period 4
     cmd += " --" + key.substr(0, key.size() - 3) + " " + value.dump();
   }

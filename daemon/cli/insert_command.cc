@@ -33,6 +33,7 @@
 #include "sim/bayonet.h"
 #include "sim/cell.h"
 #include "sim/drawing/drawing.h"
+#include "sim/grasp_error.h"
 #include "sim/rng.h"
 #include "sim/shape.h"
 #include "sim/target_point.h"
@@ -47,6 +48,7 @@ const char* kInsertUsage =
     "                     [--seed S] [--jobs J]\n"
     "                     [--vision-error MM,DEG] [--assumed-error MM,DEG] [--vision-model uniform|gaussian]\n"
     "                     [--perturb none|nominal|wide] [--start home|over-hole] [--block drawn|fixed]\n"
+    "                     [--grasp-error DEG,MM]\n"
     "                     [--timing paper|ideal|modern|both|A,B] [--json FILE] [--trace-dir DIR]\n"
     "                     [--alter-period MS] [--sensor-period MS] [--sensor-delay MS]\n"
     "                     [--only K] [--shard K/N] [--results FILE] [--keep-traces all|failed]\n"
@@ -70,6 +72,7 @@ const char* kInsertUsage =
     "  --results FILE writes the per-trial file (JSON Lines, docs/campaigns.md), a line per trial as it finishes.\n"
     "  --keep-traces failed deletes the traces of trials that inserted (default all).\n"
     "  --alter-period, --sensor-period, --sensor-delay (ms) are laid over every timing run (docs/timing.md).\n"
+    "  --grasp-error DEG,MM: each trial's peg sits in the gripper tilted up to DEG and offset up to MM (docs/cell.md).\n"
     "  Defaults: --trials 10 --seed 1 --jobs 1 --vision-error 6.35,5 --assumed-error 6.35,5 --vision-model uniform\n"
     "  --perturb none --start home --block drawn --timing both; --clearance: the cell's.";
 
@@ -124,6 +127,7 @@ struct Options {
   std::string vision_mm = "6.35", vision_deg = "5";    // the world's vision error bound
   std::string assumed_mm = "6.35", assumed_deg = "5";  // the strategy's assumption (the paper's)
   std::string vision_model = "uniform", perturb = "none", start = "home", block = "drawn";
+  std::string grasp_deg, grasp_mm;  // --grasp-error as given (empty: none, the nominal grasp)
   std::vector<std::string> timings{"paper", "ideal"};
   std::vector<std::pair<std::string, std::string>> timing_settings;  // --alter-period etc. as given, in order
   std::string json, trace_dir;
@@ -245,6 +249,16 @@ Options parse(const std::vector<std::string>& args) {
       if (o.perturb != "none" && o.perturb != "nominal" && o.perturb != "wide") {
         throw UsageError{"--perturb: expected none, nominal or wide"};
       }
+    } else if (a == "--grasp-error") {
+      const std::string text = value();
+      try {
+        if (sim::parse_grasp_error(text).any()) {
+          o.grasp_deg = normalised(text.substr(0, text.find(',')));
+          o.grasp_mm = normalised(text.substr(text.find(',') + 1));
+        }
+      } catch (const std::invalid_argument& e) {
+        throw UsageError{std::string("--grasp-error: ") + e.what()};
+      }
     } else if (a == "--start") {
       o.start = value();
       if (o.start != "home" && o.start != "over-hole") throw UsageError{"--start: expected home or over-hole"};
@@ -362,6 +376,7 @@ std::string child_command(const Options& o, const std::string& timing, std::uint
   if (!trace.empty()) c += " --trace " + quote(trace);
   c += " --start " + o.start + " --block " + o.block + " --vision-error " + o.vision_mm + "," + o.vision_deg +
        " --vision-model " + o.vision_model + " --perturb " + o.perturb;
+  if (!o.grasp_deg.empty()) c += " --grasp-error " + o.grasp_deg + "," + o.grasp_mm;
   // The bayonet's trial takes the round peg from the cell: its arguments are the assumed error only.
   if (o.bayonet.empty()) c += " " + quote(script_path("oriented-insert.scm")) + " " + quote(o.peg);
   else c += " " + quote(script_path("bayonet-insert.scm"));
@@ -519,6 +534,13 @@ Json run_record(const Run& r) {
     }
     for (const char* key : {"com_offset_mm", "sensor_gain", "bias_drift"}) perturbation.set(key, number_list(r, key));
     world.set("perturbation", perturbation);
+    if (r.values.count("grasp_tilt_deg")) {  // only with --grasp-error, so other campaigns keep their records
+      Json grasp = Json::object();
+      grasp.set("tilt_deg", number_field(r, "grasp_tilt_deg"));
+      grasp.set("axis_deg", number_field(r, "grasp_axis_deg"));
+      grasp.set("offset_mm", number_list(r, "grasp_offset_mm"));
+      world.set("grasp", grasp);
+    }
     Json clocks = Json::object();
     clocks.set("sensor_ppm", number_field(r, "sensor_clock_ppm"));
     clocks.set("controller_ppm", number_field(r, "controller_clock_ppm"));
@@ -588,6 +610,12 @@ Json header_record(const Options& o) {
   c.set("vision_model", Json::of(o.vision_model));
   c.set("start", Json::of(o.start));
   c.set("block", Json::of(o.block));
+  if (!o.grasp_deg.empty()) {  // only then, so campaigns without it keep their header
+    Json grasp = Json::object();
+    grasp.set("tilt_deg", Json::number(o.grasp_deg));
+    grasp.set("offset_mm", Json::number(o.grasp_mm));
+    c.set("grasp_error", grasp);
+  }
   Json timings = Json::array();
   for (const auto& t : o.timings) timings.push(Json::of(t));
   c.set("timings", timings);

@@ -25,6 +25,7 @@
 #include "sim/bayonet.h"
 #include "sim/thread.h"
 #include "sim/drawing/drawing.h"
+#include "sim/grasp_error.h"
 
 using namespace armmon;
 using namespace armmon::daemon;
@@ -76,6 +77,8 @@ const char* kCellHelp =
     "                                                                            [uniform]\n"
     "  --perturb NAME       the per-trial perturbation of the cell: none, nominal or wide (docs/cell.md)\n"
     "                                                                            [none]\n"
+    "  --grasp-error DEG,MM  the peg's grasp error per trial: tilted up to DEG about a drawn horizontal axis,\n"
+    "                       offset sideways up to MM; the strategy knows the nominal grasp (docs/cell.md)  [0,0]\n"
     "  --inject-fault KIND@S  for tests: inject a fault at S s of simulated time: dropout, stuck, spike or nan\n"
     "                       (the wrist sensor), overrun (a controller cycle); each ends the motion running\n"
     "                       then with a protective stop (docs/faults.md)        [none]\n"
@@ -109,7 +112,7 @@ const std::vector<std::string> kCellOptions = {"--peg",   "--peg-file", "--clear
                                                "--timing", "--alter-period", "--sensor-period", "--sensor-delay",
                                                "--pace",  "--rt-priority", "--trace",       "--start",        "--block",
                                                "--vision-error", "--vision-model", "--perturb",
-                                               "--inject-fault"};
+                                               "--grasp-error", "--inject-fault"};
 const std::vector<std::string> kServeOptions = {"--bind", "--port", "--unix", "--unix-mode", "--max-per-peer",
                                                 "--request-deadline", "--sandbox-budget-mib",
                                                 "--token-file", "--max-clients", "--repl-server",
@@ -242,6 +245,12 @@ std::vector<std::string> parse_cell_options(const std::vector<std::string>& args
     } else if (a == "--perturb") {
       if (!sim::parse_perturb_level(value(), &options.robot.cell.perturb))
         throw UsageError{"--perturb: expected none, nominal or wide"};
+    } else if (a == "--grasp-error") {
+      try {
+        options.robot.cell.grasp_error = sim::parse_grasp_error(value());
+      } catch (const std::invalid_argument& e) {
+        throw UsageError{std::string("--grasp-error: ") + e.what()};
+      }
     } else if (a == "--inject-fault") {
       try {
         options.robot.fault = parse_fault_injection(value());
@@ -333,7 +342,7 @@ int main(int argc, char** argv) {
     args = split_option_values(args, {"--peg", "--peg-file", "--clearance", "--trials", "--seed", "--jobs", "--vision-error",
                                       "--timing", "--json", "--trace-dir", "--only", "--alter-period", "--sensor-period",
                                       "--sensor-delay", "--assumed-error", "--vision-model", "--perturb", "--start",
-                                      "--block"}, false);
+                                      "--block", "--grasp-error"}, false);
   } else {
     args = split_option_values(args, {}, false);
   }

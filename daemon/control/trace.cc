@@ -65,6 +65,11 @@ std::string describe_settings(const RobotSettings& s, const sim::Cell& cell, con
       << actual.payload_mass << "\n# actual_com_offset_mm = " << to_mm(p.com_offset_F.x()) << ' '
       << to_mm(p.com_offset_F.y()) << ' ' << to_mm(p.com_offset_F.z()) << "\n# actual_hole_chamfer_mm = "
       << to_mm(p.hole_chamfer) << "\n# sensor_converter_bits = " << p.converter_bits << '\n';
+  if (c.grasp_error.any()) {  // only then, so traces without it keep their header
+    out << "# grasp_error = " << to_deg(c.grasp_error.tilt) << " deg, " << to_mm(c.grasp_error.offset)
+        << " mm\n# grasp = tilt " << to_deg(d.grasp.tilt) << " deg about " << to_deg(d.grasp.tilt_axis)
+        << " deg, offset " << to_mm(d.grasp.offset_F.x()) << " mm " << to_mm(d.grasp.offset_F.y()) << " mm\n";
+  }
   put6(out, "sensor_gain", p.calibration.diagonal());
   put6(out, "sensor_bias_drift_N/s_N.m/s", p.bias_drift_rate);
   out << "# sensor_clock_ppm = " << cell.sensor().settings().rate_error * 1e6 << "\n# sensor_clock_jitter_ms = "

@@ -361,7 +361,9 @@ ARMMON_DEFINE(scm_armmon_drawn_world, "drawn-world", kCell | kTruth | kSandbox, 
               "error x y in mm and yaw in degrees, in the block's frame), perturbation (level, friction, "
               "compliance-scale, payload-mass-scale, com-offset #(x y z) mm, sensor-gain #(6), "
               "sensor-crosstalk (the largest off-diagonal term as a fraction of full scale), bias-drift "
-              "#(N/s N·mm/s), converter-bits, hole-chamfer mm) and clocks (sensor-ppm, controller-ppm).") {
+              "#(N/s N·mm/s), converter-bits, hole-chamfer mm), grasp (how the peg sits in the gripper: tilt and "
+              "axis in degrees, offset #(x y) mm in the flange's axes, bound #(DEG MM): --grasp-error's, #(0 0) "
+              "without it) and clocks (sensor-ppm, controller-ppm).") {
   struct Drawn {
     sim::WorldDraw draw;
     sim::CellSettings nominal;
@@ -383,6 +385,13 @@ ARMMON_DEFINE(scm_armmon_drawn_world, "drawn-world", kCell | kTruth | kSandbox, 
     }
   }
   const Eigen::Vector3d com_mm(to_mm(p.com_offset_F.x()), to_mm(p.com_offset_F.y()), to_mm(p.com_offset_F.z()));
+  const sim::Grasp& g = d.draw.grasp;
+  const SCM grasp = alist({{"tilt", scm_from_double(to_deg(g.tilt))},
+                           {"axis", scm_from_double(to_deg(g.tilt_axis))},
+                           {"offset", scm_vector(scm_list_2(scm_from_double(to_mm(g.offset_F.x())),
+                                                            scm_from_double(to_mm(g.offset_F.y()))))},
+                           {"bound", scm_vector(scm_list_2(scm_from_double(to_deg(d.nominal.grasp_error.tilt)),
+                                                           scm_from_double(to_mm(d.nominal.grasp_error.offset))))}});
   return alist(
       {{"block", alist({{"x", scm_from_double(to_mm(d.draw.block.hole_top_W.x()))},
                         {"y", scm_from_double(to_mm(d.draw.block.hole_top_W.y()))},
@@ -401,6 +410,7 @@ ARMMON_DEFINE(scm_armmon_drawn_world, "drawn-world", kCell | kTruth | kSandbox, 
                {"bias-drift", vector6_to_scm(to_paper_wrench(p.bias_drift_rate))},
                {"converter-bits", scm_from_int(p.converter_bits)},
                {"hole-chamfer", scm_from_double(to_mm(p.hole_chamfer))}})},
+       {"grasp", grasp},
        {"clocks", alist({{"sensor-ppm", scm_from_double(d.draw.sensor_rate_error * 1e6)},
                          {"controller-ppm", scm_from_double(d.controller_rate * 1e6)}})}});
 }

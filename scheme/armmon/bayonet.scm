@@ -31,6 +31,9 @@
 (define wrist-limit 266.0)    ; deg: the PUMA's joint 6 (+-266)
 (define wrist-margin 5.0)     ; deg kept from it
 (define segment 25.0)         ; deg: one MCOMPLY turns at most this (under the 28.6 deg deviation limit)
+;; deg/s: turn-back's spin. A peg held off the flange's axis (up to 2 degrees and 1 mm: 3.8 mm at the tip) sweeps
+;; its tip round at up to 0.7 mm/s, which the lateral compliance follows with under 2.5 N under paper timing.
+(define turn-back-rate 10.0)
 
 
 (define* (bayonet-plan #:key (vision-error '(6.35 5)))
@@ -49,6 +52,8 @@ bring the tip into the bore). Raises `no-bayonet` when the cell has none."
          (k-axial (vector-ref k 2))
          ;; The torsion spring (N·mm/rad): the pins against a slot's wall meet only it.
          (k-torsion (* (vector-ref k 5) (/ 180 pi)))
+         ;; The tilt springs (N·mm/rad), the stiffer of the two.
+         (k-tilt (* (max (vector-ref k 3) (vector-ref k 4)) (/ 180 pi)))
          (guard (cell-ref 'alter-step-limit))
          ;; A turn that meets a wall builds rate x delay x k-torsion before the loop reacts: half the torque stop.
          (turn-rate (min (* 0.5 (vector-ref guard 5))
@@ -56,6 +61,13 @@ bring the tip into the bore). Raises `no-bayonet` when the cell has none."
          ;; The yaw gain against the torsion spring: gain x K x delay = 0.5, as the strategy's gains; the search turns
          ;; at the rate whose stall (rate / gain) is half the torque stop, so a pin caught on a wall stalls.
          (gain-yaw-pins (/ (* 0.5 (/ 180 pi)) (* k-torsion delay)))
+         ;; In tilt, about the tip, the same: a peg held tilted in the gripper (--grasp-error, docs/cell.md) is held
+         ;; upright by the bore's walls against the tilt spring, which the sensor reads as a torque about the tip; a
+         ;; tilt gain turns the tool with it. Only where the pins turn (turn-back's spin, turn-to-stop's let-go and
+         ;; turn): of the campaigns' first 8 trials at 2 degrees and 1 mm (ideal timing) 3 locked without it, 6 with
+         ;; it; with it in the descents and the search too 7, but a nominal trial's turn then jammed at once (seed 1
+         ;; of the campaigns' world: stop-at-wrong-angle).
+         (gain-tilt-pins (/ (* 0.5 (/ 180 pi)) (* k-tilt delay)))
          (search-rate (min turn-rate (* 0.5 gain-yaw-pins torque-stop)))
          ;; The pull's force builds speed x delay x k-axial: half the pull force.
          (v-pull (min (* 0.5 (vector-ref guard 2)) (/ (* 0.5 pull-force) (* delay k-axial)))))
@@ -72,7 +84,8 @@ bring the tip into the bore). Raises `no-bayonet` when the cell has none."
        (stop-play . ,(rad->deg (/ (- slot pin-d) 2 (+ radius pin-length))))
        (stop-tolerance . 3.0)
        (press . ,press) (seat-force . ,seat-force) (torque-stop . ,torque-stop) (pull-force . ,pull-force)
-       (turn-rate . ,turn-rate) (search-rate . ,search-rate) (gain-yaw-pins . ,gain-yaw-pins) (v-pull . ,v-pull)
+       (turn-rate . ,turn-rate) (search-rate . ,search-rate) (gain-yaw-pins . ,gain-yaw-pins)
+       (gain-tilt-pins . ,gain-tilt-pins) (v-pull . ,v-pull)
        ;; The pull may lift the pins through the turn's play (slot - pin) and the spring's stretch under the
        ;; pull, and a millimetre; past that they came up free.
        (pull-travel . ,(+ (- slot pin-d) (/ pull-force k-axial) 1.0))
@@ -93,10 +106,11 @@ N·mm) of the sample that ended its last command (an EXTRA `wrench` comes first:
     ,@extra
     (wrench . ,(and (pair? completions) (completion-ref (car (last-pair completions)) 'wrench)))))
 
-(define (gains plan yaw)
-  "Compliant laterally and along z; in yaw with gain YAW (deg/s per N·mm; 0: stiff)."
-  (let ((g (plan-ref plan 'gain-lateral)))
-    (vector g g (plan-ref plan 'gain-z) 0 0 yaw)))
+(define* (gains plan yaw #:key (tilt #f))
+  "Compliant laterally and along z; in yaw with gain YAW (deg/s per N·mm; 0: stiff); with TILT, in tilt about the
+tip too (gain-tilt-pins)."
+  (let ((g (plan-ref plan 'gain-lateral)) (t (if tilt (plan-ref plan 'gain-tilt-pins) 0)))
+    (vector g g (plan-ref plan 'gain-z) t t yaw)))
 
 (define* (descend plan hole #:key (yaw 0))
   "Down the hole's axis, compliant laterally (and in yaw with gain YAW), until the pins (or the tip) push back past
@@ -223,7 +237,7 @@ at foot-tip-depth within 1 mm; `short-of-foot` otherwise."
       (if (>= turned limit)
           (values #f turned (reverse cs))
           (let* ((step (min segment (- limit turned)))
-                 (c (mcomply (gains plan 0) (vector 0 0 (* gz press) 0 0 rate)
+                 (c (mcomply (gains plan 0 #:tilt #t) (vector 0 0 (* gz press) 0 0 rate)
                              (vector 0 0 stop-force 0 0 (plan-ref plan 'torque-stop)) (vector 0 0 0 0 0 step)
                              #:timeout (watchdog (/ step (abs rate)))))
                  (moved (abs (vector-ref (completion-ref c 'moved) 5))))
@@ -244,7 +258,7 @@ failure; so is a wrist with no room (joint 6)."
   ;; against an entry's wall by the search holds a torque that would read as the stop at once. No force stop on z
   ;; here: this also eases the axial force back to the press, and push-to-foot's stop on the foot may leave more
   ;; than stop-force (41 N under paper timing, its loop's delay: a stop on it ended this and the turn at once).
-  (mcomply (gains plan (plan-ref plan 'gain-yaw-pins)) (vector 0 0 (* (plan-ref plan 'gain-z) press) 0 0 0)
+  (mcomply (gains plan (plan-ref plan 'gain-yaw-pins) #:tilt #t) (vector 0 0 (* (plan-ref plan 'gain-z) press) 0 0 0)
            (vector 0 0 0 0 0 0) (vector 0 0 0 0 0 segment) #:timeout (* 10 (plan-ref plan 'delay)))
   (let* ((turn (plan-ref plan 'turn)) (expected (+ turn (plan-ref plan 'stop-play)))
          (room (- (plan-ref plan 'wrist-limit) (plan-ref plan 'wrist-margin))))
@@ -304,14 +318,24 @@ failed-stage (#f or its name), reason (the failed stage's why), time (s) and sta
     ;; The round peg's stages run against the estimate turned by half the pins' spacing, so that no pin stands over
     ;; their target point (the tool's +x, which leads, tilted, over the bore's far rim): a pin there came down on the
     ;; top face as part 2 turned the peg upright (seed 10 of the campaigns' world). A round bore does not mind the
-    ;; yaw; after them joint 6 turns the peg back by that half spacing (either way is an entry's yaw, modulo the
-    ;; spacing; the way towards the middle of the wrist's range), a pure spin about the tool's axis in the bore.
+    ;; yaw; after them the tool turns the peg back by that half spacing (either way is an entry's yaw, modulo the
+    ;; spacing; the way towards the middle of joint 6's range), a spin about the tool's axis in the bore. Compliant
+    ;; laterally and in tilt: a peg held tilted or off-centre in the gripper (--grasp-error) is not on the tool's
+    ;; axis, and a stiff spin (a joint move) swept its tip into the bore's wall (98 N, a protective stop after).
     (define half (/ (plan-ref plan 'period) 2))
     (define (turn-back plan hole)
-      (let* ((q (vector-copy (joint-angles))) (q6 (vector-ref q 5)))
-        (vector-set! q 5 (if (> q6 0) (- q6 half) (+ q6 half)))
-        (let ((c (move-joints q)))
-          (stage 'turn-back (eq? (completion-reason c) 'reached) (completion-reason c) (list c)))))
+      (let* ((sign (if (> (q6) 0) -1 1)) (g (plan-ref plan 'gain-lateral)) (t (plan-ref plan 'gain-tilt-pins)))
+        (let spin ((left half) (cs '()))
+          (if (< left 1e-6)
+              (stage 'turn-back #t 'reached (reverse cs))
+              (let* ((step (min segment left))
+                     (c (mcomply (vector g g 0 t t 0) (vector 0 0 0 0 0 (* sign turn-back-rate))
+                                 (vector 0 0 stop-force 0 0 0) (vector 0 0 0 0 0 step)
+                                 #:timeout (watchdog (/ step turn-back-rate))))
+                     (moved (abs (vector-ref (completion-ref c 'moved) 5))))
+                (if (eq? (completion-reason c) 'constraint)
+                    (spin (- left step) (cons c cs))
+                    (stage 'turn-back #f (completion-reason c) (reverse (cons c cs)) (cons 'turned moved))))))))
     ;; The yaw the round peg's stages take the estimate at: half the spacing, unless the approach's straight lines
     ;; were refused as singular there (below).
     (define turn half)

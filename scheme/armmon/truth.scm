@@ -48,7 +48,8 @@ depth) with a tilt under 1 degree."
 (define (drawn-world-fields)
   "(drawn-world-fields): the world the trial drew, as the ` key=value` fields of a trial's line that `armmon insert`
 reads into the campaign file (docs/campaigns.md): the vision system's persistent error (in the block's frame), the
-block's pose, the clearance, the perturbation and the clocks. Ground truth: for the scorer, after the strategy."
+block's pose, the clearance, the perturbation, the clocks and, with `--grasp-error`, the grasp. Ground truth: for
+the scorer, after the strategy."
   (let* ((fmt (lambda (x) (if (real? x) (format #f "~,3f" x) (format #f "~a" x))))
          (drawn (drawn-world)) (b (assq-ref drawn 'block)) (v (assq-ref drawn 'vision-error))
          (p (assq-ref drawn 'perturbation)) (c (assq-ref drawn 'clocks))
@@ -65,4 +66,10 @@ block's pose, the clearance, the perturbation and the clocks. Ground truth: for 
      (format #f " sensor_crosstalk=~a bias_drift=~a converter_bits=~a hole_chamfer_mm=~a sensor_clock_ppm=~a controller_clock_ppm=~a"
              (format #f "~,4f" (assq-ref p 'sensor-crosstalk)) (format #f "~{~,6f~^,~}" (vector->list (assq-ref p 'bias-drift)))
              (assq-ref p 'converter-bits) (fmt (assq-ref p 'hole-chamfer))
-             (fmt (assq-ref c 'sensor-ppm)) (fmt (assq-ref c 'controller-ppm))))))
+             (fmt (assq-ref c 'sensor-ppm)) (fmt (assq-ref c 'controller-ppm)))
+     ;; The grasp only where --grasp-error drew one: every other trial's line stays as it was.
+     (let ((g (assq-ref drawn 'grasp)))
+       (if (and g (> (apply max (vector->list (assq-ref g 'bound))) 0))
+           (format #f " grasp_tilt_deg=~a grasp_axis_deg=~a grasp_offset_mm=~a"
+                   (fmt (assq-ref g 'tilt)) (fmt (assq-ref g 'axis)) (vec (assq-ref g 'offset)))
+           "")))))

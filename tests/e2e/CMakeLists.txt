@@ -182,6 +182,16 @@ armmon_usage_test(bayonet-square-peg 1 "^armmon eval: --bayonet: the peg must be
   eval --contact exact --peg square --bayonet default "(cell-info)")
 armmon_usage_test(bayonet-needs-exact 1 "^armmon eval: --bayonet: needs --contact exact" eval --bayonet default "(cell-info)")
 armmon_usage_test(bayonet-unknown-key 1 "^armmon eval: --bayonet: unknown key 'colour'" eval --contact exact --bayonet colour=red "(cell-info)")
+# The grasp error (--grasp-error DEG,MM, sim/grasp_error.h): a bad bound is one line naming it, on run and insert.
+armmon_usage_test(grasp-error-not-a-pair 2
+  "^armmon eval: --grasp-error: expected DEG,MM \\(the tilt's and the offset's bounds, e.g. 2,1\\), got '2' \\(armmon eval --help\\)\n$"
+  eval --grasp-error 2 "(cell-info)")
+armmon_usage_test(grasp-error-tilt-too-large 2
+  "^armmon run: --grasp-error: the tilt 20 deg is out of range \\[0, 10 deg\\] \\(armmon run --help\\)\n$"
+  run --grasp-error 20,1 ${EXAMPLES}/bayonet-insert.scm)
+armmon_usage_test(grasp-error-insert-negative-offset 2
+  "^armmon: --grasp-error: the offset -1 mm is out of range \\[0, 5 mm\\] \\(armmon insert --help for usage\\)\n$"
+  insert --bayonet default --grasp-error 2,-1)
 armmon_usage_test(bayonet-example-needs-a-bayonet 2 "bayonet-insert.scm: the cell has no bayonet" run ${EXAMPLES}/bayonet-insert.scm)
 armmon_usage_test(bayonet-example-arguments 2 "bayonet-insert.scm: expected no arguments, MM DEG or MM DEG check; got 1"
   run --contact exact --bayonet default ${EXAMPLES}/bayonet-insert.scm 3)
