@@ -18,7 +18,7 @@
 (define-module (armmon bayonet)
   #:use-module (armmon core)
   #:use-module (armmon strategy-support)
-  #:use-module ((armmon strategy) #:select (strategy-plan plan-ref approach orient-1 orient-2))
+  #:use-module ((armmon strategy) #:select (strategy-plan plan-ref approach orient-1 orient-2 peak-force))
   #:use-module (ice-9 optargs)
   #:use-module ((srfi srfi-1) #:select (delete-duplicates))
   #:export (bayonet-plan bayonet-insert bayonet-stages seat-verdict seat-pins find-entry push-to-foot turn-to-stop confirm-lock))
@@ -99,10 +99,12 @@ bring the tip into the bore). Raises `no-bayonet` when the cell has none."
 (define (q6) (vector-ref (joint-angles) 5))
 
 (define (stage name ok why completions . extra)
-  "A stage's result: its name, self-check, why it ended, its commands' time, EXTRA, and the wrench (in C, N and
-N·mm) of the sample that ended its last command (an EXTRA `wrench` comes first: confirm-lock's is the pull's)."
+  "A stage's result: its name, self-check, why it ended, its commands' time and peak force (N), EXTRA, and the wrench
+(in C, N and N·mm) of the sample that ended its last command (an EXTRA `wrench` comes first: confirm-lock's is the
+pull's)."
   `((stage . ,name) (ok . ,ok) (why . ,why)
     (time . ,(apply + (map (lambda (c) (or (completion-ref c 'time) 0)) completions)))
+    (peak-force . ,(apply max 0 (map peak-force completions)))
     ,@extra
     (wrench . ,(and (pair? completions) (completion-ref (car (last-pair completions)) 'wrench)))))
 
@@ -308,12 +310,14 @@ then seat-pins, find-entry (skipped when the pins fell straight into the entries
 confirm-lock, each judging itself from the arm's pose and the force sensor. OBSERVE, if given, is called with each
 stage's result as it ends and returns an alist kept under `observed` in it (the drawings' truth, as
 oriented-insert's; the strategy never reads it). Returns an alist: outcome (self-judged: locked or failed),
-failed-stage (#f or its name), reason (the failed stage's why), time (s) and stages (each result)."
+failed-stage (#f or its name), reason (the failed stage's why), time (s), peak-force (N, the largest force the
+sensor read in any stage) and stages (each result)."
   (let* ((plan (bayonet-plan #:vision-error vision-error)) (start (sim-time))
          (note (lambda (r) (if observe (append r (list (cons 'observed (observe r)))) r))))
     (define (finish outcome failed why stages)
       (set-stage! #f)
       `((outcome . ,outcome) (failed-stage . ,failed) (reason . ,why) (time . ,(- (sim-time) start))
+        (peak-force . ,(apply max 0 (map (lambda (s) (or (assq-ref s 'peak-force) 0)) stages)))
         (stages . ,(reverse stages))))
     ;; The round peg's stages run against the estimate turned by half the pins' spacing, so that no pin stands over
     ;; their target point (the tool's +x, which leads, tilted, over the bore's far rim): a pin there came down on the

@@ -31,7 +31,7 @@
   #:use-module (ice-9 optargs)
   #:use-module (srfi srfi-11)
   #:export (strategy-plan oriented-insert approach orient-1 orient-2 insert strategy-stages
-            plan-ref point-in-outline? transfer spiral-search spiral-points back-off estimate-readings))
+            plan-ref point-in-outline? transfer spiral-search spiral-points back-off estimate-readings peak-force))
 
 (define (vx v) (vector-ref v 0))
 (define (vy v) (vector-ref v 1))
@@ -446,6 +446,8 @@ reading #(fx fy fz ...) (N, N·mm, at the tip, tool axes)."
 (define (reading r key) (assq-ref r key))
 
 (define (peak-force c)
+  "(peak-force COMPLETION): the largest force the sensor read during the command (N, the magnitude of its per-axis
+peaks)."
   (let ((w (or (completion-ref c 'peak-wrench) #(0 0 0 0 0 0))))
     (sqrt (+ (* (vx w) (vx w)) (* (vy w) (vy w)) (* (vz w) (vz w))))))
 

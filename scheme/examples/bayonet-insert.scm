@@ -41,9 +41,9 @@
                     (< (abs yaw-off) 2.5)))
 (define self-judged (assq-ref result 'outcome))
 (define (fmt x) (if (real? x) (format #f "~,3f" x) (format #f "~a" x)))
-(format #t "outcome=~a self_judged=~a failed_stage=~a reason=~a time_s=~a depth_mm=~a yaw_deg=~a yaw_from_lock_deg=~a tilt_deg=~a stages=~a"
+(format #t "outcome=~a self_judged=~a failed_stage=~a reason=~a time_s=~a peak_force_N=~a depth_mm=~a yaw_deg=~a yaw_from_lock_deg=~a tilt_deg=~a stages=~a"
         (if locked 'locked 'failed) self-judged (or (assq-ref result 'failed-stage) "-") (or (assq-ref result 'reason) "-")
-        (fmt (assq-ref result 'time)) (fmt depth) (fmt yaw) (fmt yaw-off) (fmt (assq-ref truth 'tilt))
+        (fmt (assq-ref result 'time)) (fmt (assq-ref result 'peak-force)) (fmt depth) (fmt yaw) (fmt yaw-off) (fmt (assq-ref truth 'tilt))
         (string-join (map (lambda (s) (format #f "~a:~a" (assq-ref s 'stage) (if (assq-ref s 'ok) "ok" "no")))
                           (assq-ref result 'stages)) ","))
 ;; The world the trial drew (ground truth, after the strategy returned), as oriented-insert.scm prints it.
