@@ -291,13 +291,14 @@ foreach(timing paper ideal)
                        PASS_REGULAR_EXPRESSION "outcome=locked self_judged=locked"
                        ENVIRONMENT "GUILE_AUTO_COMPILE=0" TIMEOUT 600)
 endforeach()
-# docs/bayonet.md, "The one failure": seed 63 of the campaigns' world under ideal timing, whose pins jam part-way
+# docs/bayonet.md, "The one failure": seed 63 of the campaigns' world under ideal timing, whose pins jammed part-way
 # down the entries in seat-pins' descent; judged `neither` (failed) before seat-verdict took such a stop as at the
-# entries, it now goes on with push-to-foot and locks.
+# entries. Since turn-back became a compliant spin its pins fall straight to the foot (the part-way branch is
+# scheme/bayonet's seat-verdict check); it locks.
 add_test(NAME insert/bayonet-seed-63 COMMAND ${ARMMON} run --contact exact --bayonet default --seed 63 --timing ideal
          --vision-model gaussian --perturb nominal --start home --block drawn ${CMAKE_SOURCE_DIR}/scheme/examples/bayonet-insert.scm)
 set_tests_properties(insert/bayonet-seed-63 PROPERTIES LABELS sim
-                     PASS_REGULAR_EXPRESSION "outcome=locked self_judged=locked .* seat-pins=part-way/[^ ]*/ok push-to-foot=force/"
+                     PASS_REGULAR_EXPRESSION "outcome=locked self_judged=locked .* seat-pins=[a-z-]*/[^ ]*/ok "
                      ENVIRONMENT "GUILE_AUTO_COMPILE=0" TIMEOUT 600)
 # docs/bayonet.md, "The singular transfer": trial 6 of the campaign files (seed 3503661584745080818), whose tilted
 # approach pose puts the wrist near its singularity, so that the straight moves down to the face are refused; the

@@ -105,7 +105,14 @@ set_tests_properties(insert/no-peg insert/non-convex insert/self-intersecting in
 add_test(NAME insert/bayonet-campaign-file COMMAND sh -c
          "${ARMMON} insert --bayonet default --trials 1 --seed 1 --timing ideal --results ${CMAKE_CURRENT_BINARY_DIR}/bayonet.jsonl > /dev/null; cat ${CMAKE_CURRENT_BINARY_DIR}/bayonet.jsonl; ${ARMMON} campaign summary ${CMAKE_CURRENT_BINARY_DIR}/bayonet.jsonl")
 set_tests_properties(insert/bayonet-campaign-file PROPERTIES LABELS sim TIMEOUT 300
-  PASS_REGULAR_EXPRESSION "\"campaign\":\\{\"peg\":\"round\",\"bayonet\":\"pins=3,pin=3,length=4,height=10,slot=3.5,foot=14,turn=30\".*\"contact\":\"exact\".*\"outcome\":\"locked\",\"inserted\":true,\"self_judged\":\"locked\".*\"stage\":\"seat-pins\",\"end\":\"on-face\".*\"stage\":\"find-entry\",\"end\":\"dropped\".*\"stage\":\"push-to-foot\".*\"stage\":\"turn-to-stop\",\"end\":\"torque-stop\".*\"stage\":\"confirm-lock\",\"end\":\"pull-resisted\".*round with bayonet pins=3[^:]*: locked 1/1 \\(ideal 1/1\\).*self-judged locked 1/1 runs, false successes 0, false alarms 0"
+  PASS_REGULAR_EXPRESSION "\"campaign\":\\{\"peg\":\"round\",\"bayonet\":\"pins=3,pin=3,length=4,height=10,slot=3.5,foot=14,turn=30\".*\"contact\":\"exact\".*\"outcome\":\"locked\",\"inserted\":true,\"self_judged\":\"locked\".*\"peak_force_N\":[1-9][0-9.]*,.*\"stage\":\"seat-pins\",\"end\":\"on-face\".*\"stage\":\"find-entry\",\"end\":\"dropped\".*\"stage\":\"turn-to-stop\",\"end\":\"torque-stop\".*\"stage\":\"confirm-lock\",\"end\":\"pull-resisted\".*round with bayonet pins=3[^:]*: locked 1/1 \\(ideal 1/1\\).*self-judged locked 1/1 runs, false successes 0, false alarms 0"
+  FAIL_REGULAR_EXPRESSION "ERROR \\(|FALSE SUCCESS")
+# The grasp error in a campaign file (--grasp-error, docs/campaigns.md): the header's bounds, each record's drawn
+# grasp, and the rerun command passing the bounds on.
+add_test(NAME insert/bayonet-grasp-campaign-file COMMAND sh -c
+         "${ARMMON} insert --bayonet default --trials 1 --seed 1 --timing ideal --grasp-error 2,1 --results ${CMAKE_CURRENT_BINARY_DIR}/bayonet-grasp.jsonl > /dev/null; cat ${CMAKE_CURRENT_BINARY_DIR}/bayonet-grasp.jsonl; ${ARMMON} campaign rerun ${CMAKE_CURRENT_BINARY_DIR}/bayonet-grasp.jsonl")
+set_tests_properties(insert/bayonet-grasp-campaign-file PROPERTIES LABELS sim TIMEOUT 300
+  PASS_REGULAR_EXPRESSION "\"block\":\"drawn\",\"grasp_error\":\\{\"tilt_deg\":2,\"offset_mm\":1\\}.*\"world\":\\{.*\"grasp\":\\{\"tilt_deg\":[0-9.]+,\"axis_deg\":[0-9.]+,\"offset_mm\":\\[-?[0-9.]+,-?[0-9.]+\\]\\}.*armmon insert --peg round .*--grasp-error 2,1"
   FAIL_REGULAR_EXPRESSION "ERROR \\(|FALSE SUCCESS")
 add_test(NAME insert/bayonet-hull COMMAND ${CMAKE_COMMAND} -DARMMON=${ARMMON} -DEXPECT_STATUS=2
          "-DEXPECT_STDERR=^armmon: --bayonet: needs --contact exact \\(the hull backend has no slots\\) \\(armmon insert --help for usage\\)\n$"
