@@ -328,6 +328,7 @@ def report(args):
                "Not run (no campaign JSON in the output directory): " + ", ".join(missing) + "."), ""]
     period_lines, period_dat = period_section(args)
     lines += period_lines
+    lines += bayonet_section(args)
     text = "\n".join(lines)
     if args.check:
         return check_page(args.check, text)
@@ -339,6 +340,68 @@ def report(args):
     if period_dat:
         period_plot(period_dat, os.path.join(args.out, "period.dat"),
                     os.path.join(figures, "insert-vs-alter-period.png"))
+
+
+def bayonet_section(args):
+    """The section on the bayonet campaigns (issue #16, docs/bayonet.md) from --out/bayonet/insert-*.jsonl: one row
+    per file (one timing each; a shard says which trials it holds), then every failing run with the stage that
+    failed and how it ended; [] when there are none."""
+    rows = []
+    for path in sorted(glob.glob(os.path.join(args.out, "bayonet", "insert-*.jsonl"))):
+        with open(path) as f:
+            lines = [json.loads(line) for line in f if line.strip()]
+        if not lines or lines[0].get("format") != "armmon-campaign" or "bayonet" not in lines[0]["campaign"]:
+            continue
+        rows.append((path, lines[0], lines[1:]))
+    if not rows:
+        return []
+    median = lambda v: sorted(v)[len(v) // 2] if len(v) % 2 else 0.5 * sum(sorted(v)[len(v) // 2 - 1:len(v) // 2 + 1])
+    f = lambda v: f"{v:.1f}" if v is not None else "-"
+    out = ["## Bayonets", "",
+           "The bayonet campaigns of docs/bayonet.md (issue #16, `armmon insert --bayonet default`, the exact contact "
+           "engine): the same world as above, one timing per file; with `--grasp-error DEG,MM` the peg also sits in the "
+           "gripper tilted and offset per trial (docs/cell.md, \"The grasp\"). A trial counts as locked when the "
+           "strategy judged itself locked (from the arm's pose and the force sensor) and the ground truth agrees (the "
+           "tip at the slots' foot, the lock's turn made). Time: simulated, from the first move; peak: as above, over "
+           "the stages (files from before the bayonet reported it have none).", "",
+           "| file | commit | timing | grasp error (deg, mm) | trials | locked | rate (Wilson 95 % interval) | self-judged locked | false successes / false alarms | errors | median time (s) | worst time (s) | median peak (N) | worst peak (N) |",
+           "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    failures = []
+    for path, header, trials in rows:
+        c = header["campaign"]
+        runs = [(t, r) for t in trials for r in t["runs"]]
+        ran = [r for _, r in runs if r.get("ran")]
+        n, k = len(trials), sum(1 for t in trials if t["inserted"])
+        lo, hi = wilson(k, n)
+        times = [r["time_s"] for r in ran if r.get("time_s") is not None]
+        peaks = [r["peak_force_N"] for r in ran if r.get("peak_force_N") is not None]
+        g = c.get("grasp_error")
+        grasp = f"{g['tilt_deg']}, {g['offset_mm']}" if g else "0, 0"
+        shard = header.get("shard")
+        name = os.path.basename(path) + (f" (shard {shard['k']}/{shard['n']})" if shard else "")
+        out.append(f"| `{name}` | `{header.get('commit', 'unknown')[:7]}` | {', '.join(c['timings'])} | {grasp} | "
+                   f"{n} | {k} | "
+                   f"{100.0 * k / n:.0f}% ({100 * lo:.1f}-{100 * hi:.1f}%) | "
+                   f"{sum(1 for r in ran if r.get('self_judged') == 'locked')} of {len(ran)} runs | "
+                   f"{sum(1 for r in ran if r.get('false_success'))} / {sum(1 for r in ran if r.get('false_alarm'))} | "
+                   f"{len(runs) - len(ran)} | {f(median(times)) if times else '-'} | {f(max(times)) if times else '-'} | "
+                   f"{f(median(peaks)) if peaks else '-'} | {f(max(peaks)) if peaks else '-'} |")
+        for t, r in runs:
+            if t["inserted"]:
+                continue
+            if not r.get("ran"):
+                failures.append(f"- `{os.path.basename(path)}` trial {t['trial']} (seed {t['seed']}, {r['timing']}): "
+                                f"did not run: {r.get('error')}")
+                continue
+            stage = r.get("failed_stage")
+            end = next((st["end"] for st in r.get("stages", []) if st["stage"] == stage), None)
+            failures.append(f"- `{os.path.basename(path)}` trial {t['trial']} (seed {t['seed']}, {r['timing']}): "
+                            f"{r.get('outcome')}, self-judged {r.get('self_judged')}, failed at `{stage}` ({end}); "
+                            f"depth {r.get('depth_mm')} mm, tilt {r.get('tilt_deg')} deg")
+    out += [""]
+    if failures:
+        out += ["Every run that did not lock (why each failed: docs/bayonet.md):", ""] + failures + [""]
+    return out
 
 
 def period_campaigns(args):
