@@ -114,11 +114,12 @@ tip too (gain-tilt-pins)."
   (let ((g (plan-ref plan 'gain-lateral)) (t (if tilt (plan-ref plan 'gain-tilt-pins) 0)))
     (vector g g (plan-ref plan 'gain-z) t t yaw)))
 
-(define* (descend plan hole #:key (yaw 0))
-  "Down the hole's axis, compliant laterally (and in yaw with gain YAW), until the pins (or the tip) push back past
-seat-force."
+(define* (descend plan hole #:key (yaw 0) (tilt #f))
+  "Down the hole's axis, compliant laterally (and in yaw with gain YAW; with TILT, in tilt about the tip), until the
+pins (or the tip) push back past seat-force."
   (let* ((v (plan-ref plan 'v-insert)) (travel (+ (plan-ref plan 'foot-tip-depth) 5 (- (depth hole)))))
-    (mcomply (vector (plan-ref plan 'gain-lateral) (plan-ref plan 'gain-lateral) 0 0 0 yaw)
+    (mcomply (let ((g (plan-ref plan 'gain-lateral)) (t (if tilt (plan-ref plan 'gain-tilt-pins) 0)))
+               (vector g g 0 t t yaw))
              (vector 0 0 v 0 0 0) (vector 0 0 (plan-ref plan 'seat-force) 0 0 0) (vector 0 0 (max travel 1) 0 0 0)
              #:timeout (watchdog (/ travel v)))))
 
@@ -221,10 +222,14 @@ at foot-tip-depth within 1 mm; `short-of-foot` otherwise."
          (at-foot? (lambda () (< (abs (- (depth hole) foot)) 1))))
     (let loop ((c (descend plan hole #:yaw gy)) (tries 0) (cs '()))
       (if (and (eq? (completion-reason c) 'force) (not (at-foot?)) (< tries 2))
-          (let ((d (mcomply (gains plan gy) (vector 0 0 (* gz press) 0 0 0) (vector 0 0 stop-force 0 0 0)
+          ;; The dwell and the push again are compliant in tilt too: a peg held tilted in the gripper wedges in the
+          ;; bore short of the foot (two-point contact: the couple reads as a torque about the tip), and turning
+          ;; with that torque sets it upright. Only after a stop short of the foot: a push that reached it is as it
+          ;; was.
+          (let ((d (mcomply (gains plan gy #:tilt #t) (vector 0 0 (* gz press) 0 0 0) (vector 0 0 stop-force 0 0 0)
                             (vector 0 0 (plan-ref plan 'drop) 0 0 segment)
                             #:timeout (watchdog (/ (plan-ref plan 'drop) (* gz press))))))
-            (loop (descend plan hole #:yaw gy) (+ tries 1) (cons* d c cs)))
+            (loop (descend plan hole #:yaw gy #:tilt #t) (+ tries 1) (cons* d c cs)))
           (stage 'push-to-foot (and (eq? (completion-reason c) 'force) (at-foot?))
                  (cond ((not (eq? (completion-reason c) 'force)) (completion-reason c))
                        ((at-foot?) 'force)

@@ -310,6 +310,15 @@ add_test(NAME insert/bayonet-singular-transfer COMMAND ${ARMMON} run --contact e
 set_tests_properties(insert/bayonet-singular-transfer PROPERTIES LABELS sim
                      PASS_REGULAR_EXPRESSION "\\(turned-for-singularity \\. 180\\.0\\).*outcome=locked self_judged=locked"
                      ENVIRONMENT "GUILE_AUTO_COMPILE=0;BAYONET_DEBUG=1" TIMEOUT 600)
+# docs/bayonet.md, "Tilt and position errors": trial 8 of the grasp campaign (--grasp-error 2,1, ideal timing), whose
+# peg, held 1.9 degrees tilted, wedged in the bore 2.5 mm short of the foot (short-of-foot); push-to-foot's dwell and
+# push again are compliant in tilt, and it locks.
+add_test(NAME insert/bayonet-grasp-wedged COMMAND ${ARMMON} run --contact exact --bayonet default
+         --seed 3181050607885091801 --timing ideal --vision-model gaussian --perturb nominal --start home --block drawn
+         --grasp-error 2,1 ${CMAKE_SOURCE_DIR}/scheme/examples/bayonet-insert.scm)
+set_tests_properties(insert/bayonet-grasp-wedged PROPERTIES LABELS sim
+                     PASS_REGULAR_EXPRESSION "outcome=locked self_judged=locked .* push-to-foot=force/[^ ]*/-/[12]/ok"
+                     ENVIRONMENT "GUILE_AUTO_COMPILE=0" TIMEOUT 600)
 # The worked example on the L (scheme/examples/nonconvex-insert.scm): its derivation printed, one trial inserted.
 add_test(NAME insert/nonconvex-example COMMAND ${ARMMON} run --contact exact --peg l-shape --seed 3
          ${CMAKE_SOURCE_DIR}/scheme/examples/nonconvex-insert.scm)
