@@ -28,7 +28,7 @@ def options_in(path, pattern=r'(?:a|args\[i\]) == "(--?[a-z][a-z-]*)"'):
 
 cell = set(re.findall(r'"(--[a-z-]+)"', re.search(r"kCellOptions = \{([^}]*)\}",
                                                     open(ROOT + "/daemon/cli/main.cc").read()).group(1)))
-check("the cell options were found", len(cell) == 21, str(cell))
+check("the cell options were found", len(cell) == 22, str(cell))
 accepted = {
     "repl": cell | {"--connect", "--quiet"},
     "run": cell,
