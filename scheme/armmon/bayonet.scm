@@ -18,8 +18,9 @@
 (define-module (armmon bayonet)
   #:use-module (armmon core)
   #:use-module (armmon strategy-support)
-  #:use-module ((armmon strategy) #:select (strategy-plan plan-ref approach orient-1 orient-2))
+  #:use-module ((armmon strategy) #:select (strategy-plan plan-ref approach orient-1 orient-2 peak-force))
   #:use-module (ice-9 optargs)
+  #:use-module ((srfi srfi-1) #:select (delete-duplicates))
   #:export (bayonet-plan bayonet-insert bayonet-stages seat-verdict seat-pins find-entry push-to-foot turn-to-stop confirm-lock))
 
 ;; The forces and torques the bayonet works with: physical choices for these parts, as the strategy's press.
@@ -30,6 +31,9 @@
 (define wrist-limit 266.0)    ; deg: the PUMA's joint 6 (+-266)
 (define wrist-margin 5.0)     ; deg kept from it
 (define segment 25.0)         ; deg: one MCOMPLY turns at most this (under the 28.6 deg deviation limit)
+;; deg/s: turn-back's spin. A peg held off the flange's axis (up to 2 degrees and 1 mm: 3.8 mm at the tip) sweeps
+;; its tip round at up to 0.7 mm/s, which the lateral compliance follows with under 2.5 N under paper timing.
+(define turn-back-rate 10.0)
 
 
 (define* (bayonet-plan #:key (vision-error '(6.35 5)))
@@ -48,6 +52,8 @@ bring the tip into the bore). Raises `no-bayonet` when the cell has none."
          (k-axial (vector-ref k 2))
          ;; The torsion spring (N·mm/rad): the pins against a slot's wall meet only it.
          (k-torsion (* (vector-ref k 5) (/ 180 pi)))
+         ;; The tilt springs (N·mm/rad), the stiffer of the two.
+         (k-tilt (* (max (vector-ref k 3) (vector-ref k 4)) (/ 180 pi)))
          (guard (cell-ref 'alter-step-limit))
          ;; A turn that meets a wall builds rate x delay x k-torsion before the loop reacts: half the torque stop.
          (turn-rate (min (* 0.5 (vector-ref guard 5))
@@ -55,6 +61,13 @@ bring the tip into the bore). Raises `no-bayonet` when the cell has none."
          ;; The yaw gain against the torsion spring: gain x K x delay = 0.5, as the strategy's gains; the search turns
          ;; at the rate whose stall (rate / gain) is half the torque stop, so a pin caught on a wall stalls.
          (gain-yaw-pins (/ (* 0.5 (/ 180 pi)) (* k-torsion delay)))
+         ;; In tilt, about the tip, the same: a peg held tilted in the gripper (--grasp-error, docs/cell.md) is held
+         ;; upright by the bore's walls against the tilt spring, which the sensor reads as a torque about the tip; a
+         ;; tilt gain turns the tool with it. Only where the pins turn (turn-back's spin, turn-to-stop's let-go and
+         ;; turn): of the campaigns' first 8 trials at 2 degrees and 1 mm (ideal timing) 3 locked without it, 6 with
+         ;; it; with it in the descents and the search too 7, but a nominal trial's turn then jammed at once (seed 1
+         ;; of the campaigns' world: stop-at-wrong-angle).
+         (gain-tilt-pins (/ (* 0.5 (/ 180 pi)) (* k-tilt delay)))
          (search-rate (min turn-rate (* 0.5 gain-yaw-pins torque-stop)))
          ;; The pull's force builds speed x delay x k-axial: half the pull force.
          (v-pull (min (* 0.5 (vector-ref guard 2)) (/ (* 0.5 pull-force) (* delay k-axial)))))
@@ -71,7 +84,8 @@ bring the tip into the bore). Raises `no-bayonet` when the cell has none."
        (stop-play . ,(rad->deg (/ (- slot pin-d) 2 (+ radius pin-length))))
        (stop-tolerance . 3.0)
        (press . ,press) (seat-force . ,seat-force) (torque-stop . ,torque-stop) (pull-force . ,pull-force)
-       (turn-rate . ,turn-rate) (search-rate . ,search-rate) (gain-yaw-pins . ,gain-yaw-pins) (v-pull . ,v-pull)
+       (turn-rate . ,turn-rate) (search-rate . ,search-rate) (gain-yaw-pins . ,gain-yaw-pins)
+       (gain-tilt-pins . ,gain-tilt-pins) (v-pull . ,v-pull)
        ;; The pull may lift the pins through the turn's play (slot - pin) and the spring's stretch under the
        ;; pull, and a millimetre; past that they came up free.
        (pull-travel . ,(+ (- slot pin-d) (/ pull-force k-axial) 1.0))
@@ -85,23 +99,27 @@ bring the tip into the bore). Raises `no-bayonet` when the cell has none."
 (define (q6) (vector-ref (joint-angles) 5))
 
 (define (stage name ok why completions . extra)
-  "A stage's result: its name, self-check, why it ended, its commands' time, EXTRA, and the wrench (in C, N and
-N·mm) of the sample that ended its last command (an EXTRA `wrench` comes first: confirm-lock's is the pull's)."
+  "A stage's result: its name, self-check, why it ended, its commands' time and peak force (N), EXTRA, and the wrench
+(in C, N and N·mm) of the sample that ended its last command (an EXTRA `wrench` comes first: confirm-lock's is the
+pull's)."
   `((stage . ,name) (ok . ,ok) (why . ,why)
     (time . ,(apply + (map (lambda (c) (or (completion-ref c 'time) 0)) completions)))
+    (peak-force . ,(apply max 0 (map peak-force completions)))
     ,@extra
     (wrench . ,(and (pair? completions) (completion-ref (car (last-pair completions)) 'wrench)))))
 
-(define (gains plan yaw)
-  "Compliant laterally and along z; in yaw with gain YAW (deg/s per N·mm; 0: stiff)."
-  (let ((g (plan-ref plan 'gain-lateral)))
-    (vector g g (plan-ref plan 'gain-z) 0 0 yaw)))
+(define* (gains plan yaw #:key (tilt #f))
+  "Compliant laterally and along z; in yaw with gain YAW (deg/s per N·mm; 0: stiff); with TILT, in tilt about the
+tip too (gain-tilt-pins)."
+  (let ((g (plan-ref plan 'gain-lateral)) (t (if tilt (plan-ref plan 'gain-tilt-pins) 0)))
+    (vector g g (plan-ref plan 'gain-z) t t yaw)))
 
-(define* (descend plan hole #:key (yaw 0))
-  "Down the hole's axis, compliant laterally (and in yaw with gain YAW), until the pins (or the tip) push back past
-seat-force."
+(define* (descend plan hole #:key (yaw 0) (tilt #f))
+  "Down the hole's axis, compliant laterally (and in yaw with gain YAW; with TILT, in tilt about the tip), until the
+pins (or the tip) push back past seat-force."
   (let* ((v (plan-ref plan 'v-insert)) (travel (+ (plan-ref plan 'foot-tip-depth) 5 (- (depth hole)))))
-    (mcomply (vector (plan-ref plan 'gain-lateral) (plan-ref plan 'gain-lateral) 0 0 0 yaw)
+    (mcomply (let ((g (plan-ref plan 'gain-lateral)) (t (if tilt (plan-ref plan 'gain-tilt-pins) 0)))
+               (vector g g 0 t t yaw))
              (vector 0 0 v 0 0 0) (vector 0 0 (plan-ref plan 'seat-force) 0 0 0) (vector 0 0 (max travel 1) 0 0 0)
              #:timeout (watchdog (/ travel v)))))
 
@@ -204,10 +222,14 @@ at foot-tip-depth within 1 mm; `short-of-foot` otherwise."
          (at-foot? (lambda () (< (abs (- (depth hole) foot)) 1))))
     (let loop ((c (descend plan hole #:yaw gy)) (tries 0) (cs '()))
       (if (and (eq? (completion-reason c) 'force) (not (at-foot?)) (< tries 2))
-          (let ((d (mcomply (gains plan gy) (vector 0 0 (* gz press) 0 0 0) (vector 0 0 stop-force 0 0 0)
+          ;; The dwell and the push again are compliant in tilt too: a peg held tilted in the gripper wedges in the
+          ;; bore short of the foot (two-point contact: the couple reads as a torque about the tip), and turning
+          ;; with that torque sets it upright. Only after a stop short of the foot: a push that reached it is as it
+          ;; was.
+          (let ((d (mcomply (gains plan gy #:tilt #t) (vector 0 0 (* gz press) 0 0 0) (vector 0 0 stop-force 0 0 0)
                             (vector 0 0 (plan-ref plan 'drop) 0 0 segment)
                             #:timeout (watchdog (/ (plan-ref plan 'drop) (* gz press))))))
-            (loop (descend plan hole #:yaw gy) (+ tries 1) (cons* d c cs)))
+            (loop (descend plan hole #:yaw gy #:tilt #t) (+ tries 1) (cons* d c cs)))
           (stage 'push-to-foot (and (eq? (completion-reason c) 'force) (at-foot?))
                  (cond ((not (eq? (completion-reason c) 'force)) (completion-reason c))
                        ((at-foot?) 'force)
@@ -222,7 +244,7 @@ at foot-tip-depth within 1 mm; `short-of-foot` otherwise."
       (if (>= turned limit)
           (values #f turned (reverse cs))
           (let* ((step (min segment (- limit turned)))
-                 (c (mcomply (gains plan 0) (vector 0 0 (* gz press) 0 0 rate)
+                 (c (mcomply (gains plan 0 #:tilt #t) (vector 0 0 (* gz press) 0 0 rate)
                              (vector 0 0 stop-force 0 0 (plan-ref plan 'torque-stop)) (vector 0 0 0 0 0 step)
                              #:timeout (watchdog (/ step (abs rate)))))
                  (moved (abs (vector-ref (completion-ref c 'moved) 5))))
@@ -243,7 +265,7 @@ failure; so is a wrist with no room (joint 6)."
   ;; against an entry's wall by the search holds a torque that would read as the stop at once. No force stop on z
   ;; here: this also eases the axial force back to the press, and push-to-foot's stop on the foot may leave more
   ;; than stop-force (41 N under paper timing, its loop's delay: a stop on it ended this and the turn at once).
-  (mcomply (gains plan (plan-ref plan 'gain-yaw-pins)) (vector 0 0 (* (plan-ref plan 'gain-z) press) 0 0 0)
+  (mcomply (gains plan (plan-ref plan 'gain-yaw-pins) #:tilt #t) (vector 0 0 (* (plan-ref plan 'gain-z) press) 0 0 0)
            (vector 0 0 0 0 0 0) (vector 0 0 0 0 0 segment) #:timeout (* 10 (plan-ref plan 'delay)))
   (let* ((turn (plan-ref plan 'turn)) (expected (+ turn (plan-ref plan 'stop-play)))
          (room (- (plan-ref plan 'wrist-limit) (plan-ref plan 'wrist-margin))))
@@ -293,28 +315,59 @@ then seat-pins, find-entry (skipped when the pins fell straight into the entries
 confirm-lock, each judging itself from the arm's pose and the force sensor. OBSERVE, if given, is called with each
 stage's result as it ends and returns an alist kept under `observed` in it (the drawings' truth, as
 oriented-insert's; the strategy never reads it). Returns an alist: outcome (self-judged: locked or failed),
-failed-stage (#f or its name), reason (the failed stage's why), time (s) and stages (each result)."
+failed-stage (#f or its name), reason (the failed stage's why), time (s), peak-force (N, the largest force the
+sensor read in any stage) and stages (each result)."
   (let* ((plan (bayonet-plan #:vision-error vision-error)) (start (sim-time))
          (note (lambda (r) (if observe (append r (list (cons 'observed (observe r)))) r))))
     (define (finish outcome failed why stages)
       (set-stage! #f)
       `((outcome . ,outcome) (failed-stage . ,failed) (reason . ,why) (time . ,(- (sim-time) start))
+        (peak-force . ,(apply max 0 (map (lambda (s) (or (assq-ref s 'peak-force) 0)) stages)))
         (stages . ,(reverse stages))))
     ;; The round peg's stages run against the estimate turned by half the pins' spacing, so that no pin stands over
     ;; their target point (the tool's +x, which leads, tilted, over the bore's far rim): a pin there came down on the
     ;; top face as part 2 turned the peg upright (seed 10 of the campaigns' world). A round bore does not mind the
-    ;; yaw; after them joint 6 turns the peg back by that half spacing (either way is an entry's yaw, modulo the
-    ;; spacing; the way towards the middle of the wrist's range), a pure spin about the tool's axis in the bore.
+    ;; yaw; after them the tool turns the peg back by that half spacing (either way is an entry's yaw, modulo the
+    ;; spacing; the way towards the middle of joint 6's range), a spin about the tool's axis in the bore. Compliant
+    ;; laterally and in tilt: a peg held tilted or off-centre in the gripper (--grasp-error) is not on the tool's
+    ;; axis, and a stiff spin (a joint move) swept its tip into the bore's wall (98 N, a protective stop after).
     (define half (/ (plan-ref plan 'period) 2))
     (define (turn-back plan hole)
-      (let* ((q (vector-copy (joint-angles))) (q6 (vector-ref q 5)))
-        (vector-set! q 5 (if (> q6 0) (- q6 half) (+ q6 half)))
-        (let ((c (move-joints q)))
-          (stage 'turn-back (eq? (completion-reason c) 'reached) (completion-reason c) (list c)))))
-    (let loop ((steps (append (list approach orient-1 orient-2 turn-back) bayonet-stages)) (done '()))
+      (let* ((sign (if (> (q6) 0) -1 1)) (g (plan-ref plan 'gain-lateral)) (t (plan-ref plan 'gain-tilt-pins)))
+        (let spin ((left half) (cs '()))
+          (if (< left 1e-6)
+              (stage 'turn-back #t 'reached (reverse cs))
+              (let* ((step (min segment left))
+                     (c (mcomply (vector g g 0 t t 0) (vector 0 0 0 0 0 (* sign turn-back-rate))
+                                 (vector 0 0 stop-force 0 0 0) (vector 0 0 0 0 0 step)
+                                 #:timeout (watchdog (/ step turn-back-rate))))
+                     (moved (abs (vector-ref (completion-ref c 'moved) 5))))
+                (if (eq? (completion-reason c) 'constraint)
+                    (spin (- left step) (cons c cs))
+                    (stage 'turn-back #f (completion-reason c) (reverse (cons c cs)) (cons 'turned moved))))))))
+    ;; The yaw the round peg's stages take the estimate at: half the spacing, unless the approach's straight lines
+    ;; were refused as singular there (below).
+    (define turn half)
+    ;; Over some spots of the table the tilted approach pose puts the tool's axis along the forearm's (joint 5 near
+    ;; 0, the wrist's singularity): the controller refuses the straight moves down to the face, and the guarded
+    ;; descent after them, before anything moves (trial 6 of the campaign files: joint 5 at -4 degrees 10 mm over
+    ;; the face; VAL II's joint-interpolated MOVE reaches the 1 mm pose, but the descent must be straight). A pin
+    ;; spacing more either way is the same yaw for the pins, and turns the tilt's direction, and with it the tool's
+    ;; axis, away from the forearm: the approach runs again from there (its transfer lifts the tool first). Only on
+    ;; that refusal: every other trial's moves are unchanged.
+    (define (approach/turned plan hole)
+      (let try ((turns (delete-duplicates (map (lambda (t) (floor-remainder t 360))
+                                               (list half (+ half (plan-ref plan 'period)) (- half (plan-ref plan 'period)))))))
+        (set! turn (car turns))
+        (catch 'singularity
+          (lambda ()
+            (let ((r (approach plan (pose* hole (make-pose 0 0 0 0 0 turn)))))
+              (if (= turn half) r (append r (list (cons 'turned-for-singularity turn))))))
+          (lambda (key . args) (if (null? (cdr turns)) (apply throw key args) (try (cdr turns)))))))
+    (let loop ((steps (append (list approach/turned orient-1 orient-2 turn-back) bayonet-stages)) (done '()))
       (if (null? steps)
           (finish 'locked #f #f done)
-          (let* ((h (if (memq (car steps) (list approach orient-1 orient-2)) (pose* hole (make-pose 0 0 0 0 0 half)) hole))
+          (let* ((h (if (memq (car steps) (list orient-1 orient-2)) (pose* hole (make-pose 0 0 0 0 0 turn)) hole))
                  (r (note ((car steps) plan h))) (name (assq-ref r 'stage)))
             (cond ((not (assq-ref r 'ok)) (finish 'failed name (or (assq-ref r 'why) (assq-ref r 'reason)) (cons r done)))
                   ;; The pins fell into the entries as the peg came down: nothing to find.

@@ -182,6 +182,16 @@ armmon_usage_test(bayonet-square-peg 1 "^armmon eval: --bayonet: the peg must be
   eval --contact exact --peg square --bayonet default "(cell-info)")
 armmon_usage_test(bayonet-needs-exact 1 "^armmon eval: --bayonet: needs --contact exact" eval --bayonet default "(cell-info)")
 armmon_usage_test(bayonet-unknown-key 1 "^armmon eval: --bayonet: unknown key 'colour'" eval --contact exact --bayonet colour=red "(cell-info)")
+# The grasp error (--grasp-error DEG,MM, sim/grasp_error.h): a bad bound is one line naming it, on run and insert.
+armmon_usage_test(grasp-error-not-a-pair 2
+  "^armmon eval: --grasp-error: expected DEG,MM \\(the tilt's and the offset's bounds, e.g. 2,1\\), got '2' \\(armmon eval --help\\)\n$"
+  eval --grasp-error 2 "(cell-info)")
+armmon_usage_test(grasp-error-tilt-too-large 2
+  "^armmon run: --grasp-error: the tilt 20 deg is out of range \\[0, 10 deg\\] \\(armmon run --help\\)\n$"
+  run --grasp-error 20,1 ${EXAMPLES}/bayonet-insert.scm)
+armmon_usage_test(grasp-error-insert-negative-offset 2
+  "^armmon: --grasp-error: the offset -1 mm is out of range \\[0, 5 mm\\] \\(armmon insert --help for usage\\)\n$"
+  insert --bayonet default --grasp-error 2,-1)
 armmon_usage_test(bayonet-example-needs-a-bayonet 2 "bayonet-insert.scm: the cell has no bayonet" run ${EXAMPLES}/bayonet-insert.scm)
 armmon_usage_test(bayonet-example-arguments 2 "bayonet-insert.scm: expected no arguments, MM DEG or MM DEG check; got 1"
   run --contact exact --bayonet default ${EXAMPLES}/bayonet-insert.scm 3)
@@ -281,13 +291,33 @@ foreach(timing paper ideal)
                        PASS_REGULAR_EXPRESSION "outcome=locked self_judged=locked"
                        ENVIRONMENT "GUILE_AUTO_COMPILE=0" TIMEOUT 600)
 endforeach()
-# docs/bayonet.md, "The one failure": seed 63 of the campaigns' world under ideal timing, whose pins jam part-way
+# docs/bayonet.md, "The one failure": seed 63 of the campaigns' world under ideal timing, whose pins jammed part-way
 # down the entries in seat-pins' descent; judged `neither` (failed) before seat-verdict took such a stop as at the
-# entries, it now goes on with push-to-foot and locks.
+# entries. Since turn-back became a compliant spin its pins fall straight to the foot (the part-way branch is
+# scheme/bayonet's seat-verdict check); it locks.
 add_test(NAME insert/bayonet-seed-63 COMMAND ${ARMMON} run --contact exact --bayonet default --seed 63 --timing ideal
          --vision-model gaussian --perturb nominal --start home --block drawn ${CMAKE_SOURCE_DIR}/scheme/examples/bayonet-insert.scm)
 set_tests_properties(insert/bayonet-seed-63 PROPERTIES LABELS sim
-                     PASS_REGULAR_EXPRESSION "outcome=locked self_judged=locked .* seat-pins=part-way/[^ ]*/ok push-to-foot=force/"
+                     PASS_REGULAR_EXPRESSION "outcome=locked self_judged=locked .* seat-pins=[a-z-]*/[^ ]*/ok "
+                     ENVIRONMENT "GUILE_AUTO_COMPILE=0" TIMEOUT 600)
+# docs/bayonet.md, "The singular transfer": trial 6 of the campaign files (seed 3503661584745080818), whose tilted
+# approach pose puts the wrist near its singularity, so that the straight moves down to the face are refused; the
+# approach runs again with the estimate a pin spacing further (180 degrees, not 60) and the trial locks. It stopped
+# on `error (singularity)` before.
+add_test(NAME insert/bayonet-singular-transfer COMMAND ${ARMMON} run --contact exact --bayonet default
+         --seed 3503661584745080818 --timing ideal --vision-model gaussian --perturb nominal --start home --block drawn
+         ${CMAKE_SOURCE_DIR}/scheme/examples/bayonet-insert.scm)
+set_tests_properties(insert/bayonet-singular-transfer PROPERTIES LABELS sim
+                     PASS_REGULAR_EXPRESSION "\\(turned-for-singularity \\. 180\\.0\\).*outcome=locked self_judged=locked"
+                     ENVIRONMENT "GUILE_AUTO_COMPILE=0;BAYONET_DEBUG=1" TIMEOUT 600)
+# docs/bayonet.md, "Tilt and position errors": trial 8 of the grasp campaign (--grasp-error 2,1, ideal timing), whose
+# peg, held 1.9 degrees tilted, wedged in the bore 2.5 mm short of the foot (short-of-foot); push-to-foot's dwell and
+# push again are compliant in tilt, and it locks.
+add_test(NAME insert/bayonet-grasp-wedged COMMAND ${ARMMON} run --contact exact --bayonet default
+         --seed 3181050607885091801 --timing ideal --vision-model gaussian --perturb nominal --start home --block drawn
+         --grasp-error 2,1 ${CMAKE_SOURCE_DIR}/scheme/examples/bayonet-insert.scm)
+set_tests_properties(insert/bayonet-grasp-wedged PROPERTIES LABELS sim
+                     PASS_REGULAR_EXPRESSION "outcome=locked self_judged=locked .* push-to-foot=force/[^ ]*/-/[12]/ok"
                      ENVIRONMENT "GUILE_AUTO_COMPILE=0" TIMEOUT 600)
 # The worked example on the L (scheme/examples/nonconvex-insert.scm): its derivation printed, one trial inserted.
 add_test(NAME insert/nonconvex-example COMMAND ${ARMMON} run --contact exact --peg l-shape --seed 3
