@@ -1,0 +1,336 @@
+;;; SPDX-License-Identifier: Apache-2.0
+;;; (armmon thread): a screw-thread insertion (issue #16, task 2) on the same primitives as the oriented strategy:
+;;; the threaded peg's tip into the countersunk hole ((armmon strategy)'s approach and orientation, planned for the
+;;; tip face's circle), then the thread: wind the wrist so that the search and the engagement fit joint 6's one
+;;; stroke, land on the thread's start, turn backwards under a small preload until the "click" of the start (the
+;;; tip drops), then forward, compliant along the axis, until the seating torque; a start that cross-threads (too
+;;; much torque, too little advance per turn) is backed out and tried again. See docs/thread.md.
+;;;
+;;;   (thread-insert HOLE-ESTIMATE [#:vision-error (MM DEG)] [#:observe PROC]) -> alist: outcome (self-judged:
+;;;                                              seated or failed), failed-stage, reason, time, cross-threads, stages
+;;;   (thread-plan [#:vision-error (MM DEG)])                    -> every derived parameter
+;;;   (wind plan H) (find-start plan H) (turn-in plan H) (back-out plan H) -> each thread stage alone
+;;;   (engage plan H)                                            -> wind, find-start and turn-in, as one try
+;;;   (wind-target plan Q6 PSI)                                  -> the joint-6 angle the wind turns to, or #f
+;;;   thread-stages                                              -> the three thread stages, in order
+;;;
+;;; What it knows of the world is what a real cell's program would: the arm's pose and joints, the force sensor,
+;;; the vision's estimate (with its error) and the nominal cell (cell-info's thread: pitch, thread depth,
+;;; countersink, seated depth). Never the true hole pose or the contact state: this module does not import
+;;; (armmon truth) (tests/scheme/test-truth.scm checks it, as for the strategy).
+;;;
+;;; Angles: psi is the tool's yaw about the hole's axis in the estimate's frame H (degrees), from the arm's pose;
+;;; it turns with joint 6, the same way (a positive turn about the tool's z, which points into the hole, screws the
+;;; right-handed thread in).
+(define-module (armmon thread)
+  #:use-module (armmon core)
+  #:use-module (armmon strategy-support)
+  #:use-module ((armmon strategy) #:select (strategy-plan plan-ref approach orient-1 orient-2))
+  #:use-module (ice-9 optargs)
+  #:export (thread-plan thread-insert thread-stages wind find-start turn-in back-out engage wind-target
+            tool-psi tip-depth))
+
+;; The forces the thread works with: physical choices for these parts, as the strategy's press.
+(define preload 3.0)       ; N: the click search's axial preload: 30 times the sensor's noise, under the press, so
+                           ; the tip's fall off the start's ramp is not a press into the flanks
+(define press 5.0)         ; N: turning in (the strategy's press; the bare world's screwing-in preload)
+(define land-force 10.0)   ; N: the landing on the thread's start pushes back (twice the press: past its friction)
+(define torque-limit 300.0) ; N·mm: the seat (and a jam): turning in against the flanks' friction reads 70-90 N·mm
+                           ; (the yaw spring's lag at turn-rate, thread-cell); the shoulder's clamp passes 300 within
+                           ; 20 degrees of the seat (329 / 390 N·mm at the stop, ideal / paper timing)
+(define wrist-limit 266.0) ; deg: the PUMA's joint 6 (+-266)
+(define wrist-margin 5.0)  ; deg kept from it
+(define search-segment 10.0) ; deg a search command turns: the click's fall spans 20-30 degrees (two segments)
+(define turn-segment 20.0) ; deg a turning-in command turns (0.14 mm of advance at the 2.5 mm pitch)
+(define retries 1)         ; tries after a detected cross-thread (the back-out returns the wrist: the stroke holds)
+
+;; The default thread's start, in the hole's nominal frame: where, turning backwards under the preload, the tip
+;; falls off the two starts' ramps (the click), and where it seats. Both threads are cut at phase 0 (sim/thread.cc:
+;; the peg's to the gripper, the hole's to the block), so these are the nominal model's, not a trial's: measured in
+;; the cell over the true hole (docs/thread.md, "The strategy"): the fall from 2.54 to 2.96 mm between psi = 40 and
+;; 10 degrees, a turn apart; the seat 372 degrees after a landing at psi = 0. Not derived for other threads (the
+;; ramps' meeting angle depends on the countersink and the tip cone): docs/thread.md, "Not done".
+(define start-yaw 30.0)    ; deg: the click (its fall's first segment ends here)
+(define seat-yaw 372.0)    ; deg: the seat, from the same zero (a turn and 12 degrees past psi = 0)
+
+(define* (thread-plan #:key (vision-error '(6.35 5)))
+  "(thread-plan [#:vision-error (MM DEG)]): every parameter of the threaded insertion, from cell-info's thread and
+peg, the loop's delay and the ALTER guard (through (armmon strategy)'s plan for the tip face's circle, whose stages
+bring the tip into the countersink upright). Raises `no-thread` when the cell has none."
+  (let* ((t (or (cell-ref 'thread)
+                (throw 'no-thread "thread-plan" "the cell has no thread (armmon run --thread ... --contact exact)" '() #f)))
+         (get (lambda (k) (assq-ref t k)))
+         (pitch (get 'pitch)) (h (get 'thread-depth)) (sink (get 'countersink)) (seated (get 'seated-depth))
+         ;; The tip face is the thread's minor diameter (the tip cone starts there): that circle, in the thread's
+         ;; crests (the cell's clearance radially), is what the round strategy brings upright into the hole.
+         (round-plan (strategy-plan (format #f "(circle ~a)" (get 'minor-diameter)) #:vision-error vision-error))
+         (guard (cell-ref 'alter-step-limit))
+         ;; Turning: half the ALTER guard's yaw step (the other half is the compliant terms', as the strategy's
+         ;; step-guard-share). The seat is the shoulder's clamp building over some degrees, not a rigid stop: at this
+         ;; rate the paper loop's 46 ms overshoots the 300 N·mm stop to 390 (measured, thread-cell).
+         (turn-rate (* 0.5 (vector-ref guard 5)))
+         (e-yaw (cadr vision-error))
+         ;; The search's half window about the expected click: the vision's yaw error and the click's fall (20 deg).
+         (window (+ e-yaw 20))
+         ;; From the expected click to the seat, and the seat's overshoot and creep (15 deg: the stop's 10 at paper
+         ;; timing and the held torque's turning on, docs/thread.md).
+         (seat-turn (+ (- seat-yaw start-yaw) 15)))
+    (append
+     `((pitch . ,pitch) (thread-depth . ,h) (countersink . ,sink) (seated-depth-nominal . ,seated)
+       (preload . ,preload) (press-thread . ,press) (land-force . ,land-force) (torque-limit . ,torque-limit)
+       (turn-rate . ,turn-rate) (start-yaw . ,start-yaw) (seat-yaw . ,seat-yaw) (window . ,window)
+       (seat-turn . ,seat-turn) (wrist-limit . ,wrist-limit) (wrist-margin . ,wrist-margin) (retries . ,retries)
+       ;; The click: the tip sinks an eighth of the thread's depth (0.17 mm) within a search command; the measured
+       ;; fall is 0.42-0.44 mm, the arm's depth moves 0.03 mm per 10 degrees riding the ramps.
+       (click-drop . ,(/ h 8))
+       ;; Landed on the thread's start: the arm's depth between the countersink and two thread depths below it
+       ;; (2.54-2.65 mm measured; on the top face it reads 0).
+       (start-band . ,(list sink (+ sink (* 2 h))))
+       ;; Seated: the arm's depth within a quarter pitch of the nominal seat (a seat a turn short is a pitch off).
+       (seat-tolerance . ,(/ pitch 4))
+       ;; Cross-threading, from the advance per turn: once past the starts' ramps (ramp-turn: they are half a pitch
+       ;; long each, ridden at about half the advance over the first 120 degrees, thread-cell), less than half the
+       ;; pitch's advance over an advance window is a thread that does not follow its helix (the tilted start in
+       ;; the bare world: a seventh of the pitch a turn).
+       (ramp-turn . 140.0) (advance-window . 100.0) (min-advance . 0.5)
+       (wind-speed . 30.0))
+     round-plan)))
+
+(define (tip-depth hole)
+  "The tip's depth below the estimate's top face (mm), from the arm's own pose (the vision error is in-plane)."
+  (vector-ref (pose-position (pose* (pose-inverse hole) (tool-pose))) 2))
+
+(define (tool-psi hole)
+  "The tool's yaw about the hole's axis in the estimate's frame (degrees, -180 to 180), from the arm's pose."
+  (let ((X (pose* (pose-inverse hole) (tool-pose))))
+    (rad->deg (atan (vector-ref (vector-ref X 1) 0) (vector-ref (vector-ref X 0) 0)))))
+
+(define (q6) (vector-ref (joint-angles) 5))
+
+(define (stage name ok why completions . extra)
+  "A stage's result: its name, self-check, why it ended, its commands' time, EXTRA, and the wrench (in C, N and
+N·mm) of the sample that ended its last command."
+  `((stage . ,name) (ok . ,ok) (why . ,why)
+    (time . ,(apply + (map (lambda (c) (or (completion-ref c 'time) 0)) completions)))
+    ,@extra
+    (wrench . ,(and (pair? completions) (completion-ref (car (last-pair completions)) 'wrench)))))
+
+(define (wrap360 a) (- a (* 360 (floor (/ a 360)))))
+
+(define (wind-target plan q psi)
+  "(wind-target PLAN Q6 PSI): the joint-6 angle (degrees) to turn to from Q6, where the tool reads PSI, so that the
+tool stands `window` past the expected click (start-yaw) and both the search back across twice the window and the
+turn from its far end to the seat (seat-turn) stay within the wrist's stroke (wrist-limit less wrist-margin). Of
+the whole turns that fit, the one nearest the stroke's middle; #f when none fits (the block's yaw puts the start
+where one stroke cannot hold the search and the engagement: a regrasp would be needed)."
+  (let* ((w (plan-ref plan 'window)) (room (- (plan-ref plan 'wrist-limit) (plan-ref plan 'wrist-margin)))
+         ;; The joint-6 angle at the expected click, modulo a turn.
+         (click (+ q (wrap360 (- (plan-ref plan 'start-yaw) psi))))
+         (low (+ (- room) w)) (high (- room (plan-ref plan 'seat-turn) w))
+         (middle (/ (+ low high) 2))
+         (k (round (/ (- middle click) 360)))
+         (best (+ click (* 360 k))))
+    (and (<= low best high) (+ best w))))
+
+(define (upright-over hole height)
+  "The tool's pose upright over the estimate at its present (x, y) and yaw, its tip HEIGHT mm above the top face."
+  (let* ((X (pose* (pose-inverse hole) (tool-pose))) (p (pose-position X)))
+    (pose* hole (make-pose (vector-ref p 0) (vector-ref p 1) (- height) 0 0 (tool-psi hole)))))
+
+(define (land plan hole)
+  "Down the hole's axis from where the tip is, compliant laterally (the countersink centres the tip), until the
+thread's start pushes back past land-force."
+  (let* ((g (plan-ref plan 'gain-lateral)) (v 5.0)
+         (travel (+ (plan-ref plan 'seated-depth-nominal) 2 (- (tip-depth hole)))))
+    ;; 5 mm/s: the cell test's landing (a stop at it builds 5 x delay x 200 N/mm: 4.6 N at paper timing's delay).
+    (mcomply (vector g g 0 0 0 0) (vector 0 0 v 0 0 0) (vector 0 0 (plan-ref plan 'land-force) 0 0 0)
+             (vector 0 0 (max travel 1) 0 0 0) #:timeout (watchdog (/ travel v)))))
+
+(define (wind plan hole)
+  "Wind the wrist and land on the thread's start: lift the tip 1 mm above the estimate's top face, upright (over
+where it is: the orientation centred it, and the countersink recentres it within its 2.6 mm), turn joint 6 alone
+to wind-target (the search's window past the expected click, with room for the engagement), zero the sensor and
+land compliant laterally. Self-check: the landing stopped on its force with the arm's depth in start-band (the
+thread's start; on the top face it reads 0). Fails `wrist-stroke` when no whole turn fits (before touching)."
+  (set-stage! 'wind)
+  (set-speed! 20)
+  (let* ((up (move-straight (upright-over hole 1)))
+         (target (wind-target plan (q6) (tool-psi hole))))
+    (if (not target)
+        (stage 'wind #f 'wrist-stroke (list up) (cons 'joint-6 (q6)) (cons 'psi (tool-psi hole)))
+        (let* ((q (vector-copy (joint-angles)))
+               (_ (vector-set! q 5 target))
+               (spin (move-joints q))
+               (_z (zero-sensor!))
+               (c (land plan hole))
+               (d (tip-depth hole)) (band (plan-ref plan 'start-band)))
+          (set-speed! 50)
+          (stage 'wind (and (eq? (completion-reason c) 'force) (<= (car band) d (cadr band)))
+                 (if (eq? (completion-reason c) 'force)
+                     (if (<= (car band) d (cadr band)) 'on-start 'off-start)
+                     (completion-reason c))
+                 (list up spin c) (cons 'tip-depth d) (cons 'joint-6 (q6)) (cons 'psi (tool-psi hole)))))))
+
+(define (gains plan)
+  "Compliant laterally and along z, stiff in tilt and yaw."
+  (let ((g (plan-ref plan 'gain-lateral)))
+    (vector g g (plan-ref plan 'gain-z) 0 0 0)))
+
+(define (find-start plan hole)
+  "Find the thread's start: turn backwards (unscrewing) under the light preload, compliant along the axis and
+laterally, in search-segment commands each limited to sink click-drop, across twice the window, until the tip
+drops (the click: the peg's thread falls off the hole's start, a constraint stop on z); then hold for 10 loop
+delays and read the axial force back (it drops as the tip falls and recovers). Self-check: the drop. Failures: no
+drop in the window (`no-click`), a command ended otherwise (its reason), no room on joint 6 (`wrist-limit`)."
+  (set-stage! 'find-start)
+  (let* ((gz (plan-ref plan 'gain-z)) (rate (- (plan-ref plan 'turn-rate))) (limit (* 2 (plan-ref plan 'window)))
+         (drop (plan-ref plan 'click-drop))
+         (room (- (plan-ref plan 'wrist-limit) (plan-ref plan 'wrist-margin)))
+         (d0 (tip-depth hole)))
+    (let loop ((turned 0) (cs '()) (forces '()))
+      (cond
+       ((>= turned limit)
+        (stage 'find-start #f 'no-click (reverse cs) (cons 'turned (- turned)) (cons 'start-depth d0)))
+       ((< (- (q6) search-segment) (- room))
+        (stage 'find-start #f 'wrist-limit (reverse cs) (cons 'turned (- turned)) (cons 'joint-6 (q6))))
+       (else
+        (let* ((step (min search-segment (- limit turned)))
+               (c (mcomply (gains plan) (vector 0 0 (* gz preload) 0 0 rate)
+                           (vector 0 0 stop-force 0 0 (plan-ref plan 'torque-limit))
+                           (vector 0 0 drop 0 0 step)
+                           #:timeout (watchdog (/ step (abs rate)))))
+               (moved (abs (vector-ref (completion-ref c 'moved) 5)))
+               (fz (- (vector-ref (completion-ref c 'wrench) 2))))
+          (cond
+           ((and (eq? (completion-reason c) 'constraint) (eqv? (completion-ref c 'axis) 2))
+            ;; The click: the tip fell. The force, read at the fall's end and after the preload's dashpot settles.
+            (let* ((settle (mcomply (gains plan) (vector 0 0 (* gz preload) 0 0 0) (vector 0 0 stop-force 0 0 0)
+                                    (vector 0 0 0 0 0 0) #:timeout (* 10 (plan-ref plan 'delay))))
+                   (after (- (vector-ref (read-force) 2))))
+              (stage 'find-start #t 'click (reverse (cons* settle c cs)) (cons 'turned (- (+ turned moved)))
+                     (cons 'start-depth d0) (cons 'click-depth (tip-depth hole)) (cons 'psi (tool-psi hole))
+                     (cons 'force-at-fall fz) (cons 'force-after after)
+                     (cons 'force-before (if (pair? forces) (/ (apply + forces) (length forces)) fz)))))
+           ((eq? (completion-reason c) 'constraint) (loop (+ turned moved) (cons c cs) (cons fz forces)))
+           (else (stage 'find-start #f (completion-reason c) (reverse (cons c cs))
+                        (cons 'turned (- (+ turned moved))) (cons 'axis (completion-ref c 'axis)))))))))))
+
+(define (turn-in plan hole)
+  "Turn in: forward (screwing in) in turn-segment commands at turn-rate, compliant along the axis under the press
+and laterally, stiff in yaw, until the torque-limit stop. Each command's advance is the arm's depth; once past the
+starts' ramps (ramp-turn), each advance window's advance and mean torque are kept. Self-check: the torque stop with
+the arm's depth within seat-tolerance of the nominal seat (`seated`). Cross-threading: the torque stop short of
+the seat (`torque-short-of-seat`: too much torque) or, past the ramps, less than min-advance of the pitch's
+advance over an advance window (`no-advance`: too little advance); its result says `cross-thread` #t. Failures
+otherwise: the wrist's stroke (`wrist-limit`), no seat by seat-turn + 60 degrees (`no-seat`), a command's reason."
+  (set-stage! 'turn-in)
+  (let* ((gz (plan-ref plan 'gain-z)) (rate (plan-ref plan 'turn-rate)) (pitch (plan-ref plan 'pitch))
+         (room (- (plan-ref plan 'wrist-limit) (plan-ref plan 'wrist-margin)))
+         (seat (plan-ref plan 'seated-depth-nominal)) (tol (plan-ref plan 'seat-tolerance))
+         (ramp (plan-ref plan 'ramp-turn)) (window (plan-ref plan 'advance-window))
+         (limit (+ (plan-ref plan 'seat-turn) 60))
+         (d0 (tip-depth hole)))
+    ;; samples: (turned depth torque) after each command, newest first.
+    (define (result turned cs ok why cross . extra)
+      (apply stage 'turn-in ok why (reverse cs) (cons 'turned turned) (cons 'tip-depth (tip-depth hole))
+             (cons 'start-depth d0) (cons 'cross-thread cross) (cons 'joint-6 (q6)) extra))
+    (define (window-advance samples)
+      ;; The advance and mean |torque| over the newest advance window past the ramps, or #f.
+      (let* ((now (car samples)) (t-now (car now)))
+        (and (>= t-now (+ ramp window))
+             (let find ((ss samples) (torques '()))
+               (cond ((null? ss) #f)
+                     ((<= (car (car ss)) (- t-now window))
+                      (list (- (cadr now) (cadr (car ss))) (/ (apply + torques) (max 1 (length torques)))))
+                     (else (find (cdr ss) (cons (abs (caddr (car ss))) torques))))))))
+    (let loop ((turned 0) (cs '()) (samples (list (list 0 d0 0))))
+      (cond
+       ((>= turned limit) (result turned cs #f 'no-seat #f))
+       ((> (+ (q6) turn-segment) room) (result turned cs #f 'wrist-limit #f))
+       (else
+        (let* ((c (mcomply (gains plan) (vector 0 0 (* gz press) 0 0 rate)
+                           (vector 0 0 stop-force 0 0 (plan-ref plan 'torque-limit))
+                           (vector 0 0 0 0 0 turn-segment)
+                           #:timeout (watchdog (/ turn-segment rate))))
+               (moved (abs (vector-ref (completion-ref c 'moved) 5)))
+               (t (+ turned moved)) (d (tip-depth hole))
+               (torque (vector-ref (completion-ref c 'wrench) 5))
+               (samples (cons (list t d torque) samples))
+               (cs (cons c cs)))
+          (cond
+           ((and (eq? (completion-reason c) 'force) (eqv? (completion-ref c 'axis) 5))
+            (if (< (abs (- d seat)) tol)
+                (result t cs #t 'seated #f (cons 'torque torque))
+                (result t cs #f 'torque-short-of-seat #t (cons 'torque torque))))
+           ((eq? (completion-reason c) 'constraint)
+            (let ((w (window-advance samples)))
+              (if (and w (< (car w) (* (plan-ref plan 'min-advance) pitch (/ window 360))) (< d (- seat tol)))
+                  (result t cs #f 'no-advance #t (cons 'advance-per-turn (* (car w) (/ 360 window)))
+                          (cons 'torque-mean (cadr w)))
+                  (loop t cs samples))))
+           (else (result t cs #f (completion-reason c) #f)))))))))
+
+(define* (back-out plan hole #:key (to #f))
+  "Back out a cross-threaded start: turn backwards at turn-rate, compliant along the axis with no press (the peg
+rides up its flanks freely) and laterally, to joint 6's angle TO (default: the plan's wound-q6, where the wind
+landed), then lift straight up, upright, to 1 mm above the top face. Self-check: the tip out of the thread (above
+the top face)."
+  (set-stage! 'back-out)
+  (let* ((target (or to (assq-ref plan 'wound-q6) (q6))) (back (max 0 (- (q6) target))) (rate (plan-ref plan 'turn-rate))
+         (c (mcomply (gains plan) (vector 0 0 0 0 0 (- rate)) (vector 0 0 stop-force 0 0 0)
+                     (vector 0 0 0 0 0 back) #:timeout (watchdog (/ back rate)))))
+    (set-speed! 20)
+    (let ((up (move-straight (upright-over hole 1))))
+      (set-speed! 50)
+      (stage 'back-out (< (tip-depth hole) 0) (completion-reason up) (list c up) (cons 'turned (- back))
+             (cons 'joint-6 (q6))))))
+
+;; The thread stages in order, after the round tip's approach and orientation.
+(define thread-stages (list wind find-start turn-in))
+
+(define (engage plan hole)
+  "One try of the thread: wind, find-start and turn-in, stopping at the first that fails its self-check. Returns
+the stages' results, newest first."
+  (let loop ((steps thread-stages) (done '()))
+    (if (null? steps)
+        done
+        (let ((r ((car steps) plan hole)))
+          (if (assq-ref r 'ok) (loop (cdr steps) (cons r done)) (cons r done))))))
+
+(define* (thread-insert hole #:key (vision-error '(6.35 5)) (observe #f))
+  "(thread-insert HOLE-ESTIMATE [#:vision-error (MM DEG)] [#:observe PROC]): the threaded insertion into the hole
+estimated at HOLE (a pose in W, from locate-hole): the round strategy's approach and orientation for the tip face,
+then wind, find-start and turn-in; a turn-in that detects cross-threading is followed by back-out and the three
+again, `retries` times at most. Each stage judges itself from the arm's pose and joints and the force sensor.
+OBSERVE, if given, is called with each stage's result as it ends and returns an alist kept under `observed` in it
+(the drawings' truth; the strategy never reads it). Returns an alist: outcome (self-judged: seated or failed),
+failed-stage (#f or its name), reason, time (s), cross-threads (detected), recovered (seated after one) and stages."
+  (let* ((plan (thread-plan #:vision-error vision-error)) (start (sim-time))
+         (note (lambda (r) (if observe (append r (list (cons 'observed (observe r)))) r))))
+    (define (finish outcome failed why stages crosses)
+      (set-stage! #f)
+      `((outcome . ,outcome) (failed-stage . ,failed) (reason . ,why) (time . ,(- (sim-time) start))
+        (cross-threads . ,crosses) (recovered . ,(and (eq? outcome 'seated) (> crosses 0)))
+        (stages . ,(reverse stages))))
+    (let round-peg ((steps (list approach orient-1 orient-2)) (done '()))
+      (if (pair? steps)
+          (let ((r (note ((car steps) plan hole))))
+            (if (assq-ref r 'ok)
+                (round-peg (cdr steps) (cons r done))
+                (finish 'failed (assq-ref r 'stage) (or (assq-ref r 'why) (assq-ref r 'reason)) (cons r done) 0)))
+          (let try ((tries 0) (done done) (crosses 0) (plan plan))
+            ;; The wind's joint-6 angle is where back-out returns: kept in the plan for the retry.
+            (let* ((results (map note (reverse (engage plan hole))))
+                   (last (car (last-pair results)))
+                   (wound (assq-ref (car results) 'joint-6))
+                   (done (append (reverse results) done))
+                   (plan (if wound (cons (cons 'wound-q6 wound) plan) plan)))
+              (cond
+               ((assq-ref last 'ok) (finish 'seated #f #f done crosses))
+               ((and (assq-ref last 'cross-thread) (< tries (plan-ref plan 'retries)))
+                (let ((b (note (back-out plan hole))))
+                  (if (assq-ref b 'ok)
+                      (try (+ tries 1) (cons b done) (+ crosses 1) plan)
+                      (finish 'failed 'back-out (assq-ref b 'why) (cons b done) (+ crosses 1)))))
+               (else (finish 'failed (assq-ref last 'stage) (assq-ref last 'why) done
+                             (+ crosses (if (assq-ref last 'cross-thread) 1 0)))))))))))
