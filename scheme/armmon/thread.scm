@@ -80,9 +80,11 @@ bring the tip into the countersink upright). Raises `no-thread` when the cell ha
        (preload . ,preload) (press-thread . ,press) (land-force . ,land-force) (torque-limit . ,torque-limit)
        (turn-rate . ,turn-rate) (start-yaw . ,start-yaw) (seat-yaw . ,seat-yaw) (window . ,window)
        (seat-turn . ,seat-turn) (wrist-limit . ,wrist-limit) (wrist-margin . ,wrist-margin) (retries . ,retries)
-       ;; The click: the tip sinks an eighth of the thread's depth (0.17 mm) within a search command; the measured
-       ;; fall is 0.42-0.44 mm, the arm's depth moves 0.03 mm per 10 degrees riding the ramps.
-       (click-drop . ,(/ h 8))
+       ;; The click: the tip falls off the start's ramps 0.42-0.44 mm (a third of the thread's depth; measured,
+       ;; thread-cell and the bare world); a crest slipping off a crest after a landing sank 0.19 mm (paper timing,
+       ;; the default cell). A fall counts from a quarter of the thread's depth (0.34 mm); a search command stops
+       ;; to look at a sink of an eighth (0.17 mm; riding the ramps moves the arm's depth 0.03 mm per 10 degrees).
+       (click-drop . ,(/ h 4)) (click-trigger . ,(/ h 8))
        ;; Landed on the thread's start: the arm's depth between the countersink and two thread depths below it
        ;; (2.54-2.65 mm measured; on the top face it reads 0).
        (start-band . ,(list sink (+ sink (* 2 h))))
@@ -177,43 +179,58 @@ thread's start; on the top face it reads 0). Fails `wrist-stroke` when no whole 
     (vector g g (plan-ref plan 'gain-z) 0 0 0)))
 
 (define (find-start plan hole)
-  "Find the thread's start: turn backwards (unscrewing) under the light preload, compliant along the axis and
-laterally, in search-segment commands each limited to sink click-drop, across twice the window, until the tip
-drops (the click: the peg's thread falls off the hole's start, a constraint stop on z); then hold for 10 loop
-delays and read the axial force back (it drops as the tip falls and recovers). Self-check: the drop. Failures: no
-drop in the window (`no-click`), a command ended otherwise (its reason), no room on joint 6 (`wrist-limit`)."
+  "Find the thread's start: ease the landing's force to the light preload, then turn backwards (unscrewing) under
+it, compliant along the axis and laterally, stiff in yaw, in search-segment commands across twice the window. A
+command that ends with the tip sunk click-trigger (a constraint stop on z) or with the axial force under half the
+preload (the tip hangs off the start's ramp, the axis's compliance not yet following: slow loops) is followed by a
+dwell under the preload, not turning, until the force has recovered or the tip has sunk a thread's depth. The
+click is a sink of click-drop or more below the search's plateau (the highest the tip stood): the force dropped
+and recovered with the tip a third of a thread's depth lower. A smaller sink (a crest slipping off a crest after
+the landing, or a fall that a slow loop's compliance follows in steps) is not yet: the search goes on. Self-check: the click. Failures: none in the window (`no-click`), a command ended
+otherwise (its reason), no room on joint 6 (`wrist-limit`)."
   (set-stage! 'find-start)
   (let* ((gz (plan-ref plan 'gain-z)) (rate (- (plan-ref plan 'turn-rate))) (limit (* 2 (plan-ref plan 'window)))
-         (drop (plan-ref plan 'click-drop))
+         (trigger (plan-ref plan 'click-trigger)) (drop (plan-ref plan 'click-drop)) (sink (plan-ref plan 'thread-depth))
          (room (- (plan-ref plan 'wrist-limit) (plan-ref plan 'wrist-margin)))
+         (bias (vector 0 0 (* gz preload) 0 0 0))
+         ;; First the landing's force down to the preload, not turning: 10 loop delays (the dashpot's time constant
+         ;; is 2). A landing left at its stop's force eases off as the search starts, which reads as a fall.
+         (settled (mcomply (gains plan) bias (vector 0 0 stop-force 0 0 0) (vector 0 0 0 0 0 0)
+                           #:timeout (* 10 (plan-ref plan 'delay))))
          (d0 (tip-depth hole)))
-    (let loop ((turned 0) (cs '()) (forces '()))
+    (let loop ((turned 0) (cs (list settled)) (plateau d0) (slips 0))
       (cond
        ((>= turned limit)
-        (stage 'find-start #f 'no-click (reverse cs) (cons 'turned (- turned)) (cons 'start-depth d0)))
+        (stage 'find-start #f 'no-click (reverse cs) (cons 'turned (- turned)) (cons 'start-depth d0)
+               (cons 'slips slips)))
        ((< (- (q6) search-segment) (- room))
         (stage 'find-start #f 'wrist-limit (reverse cs) (cons 'turned (- turned)) (cons 'joint-6 (q6))))
        (else
         (let* ((step (min search-segment (- limit turned)))
                (c (mcomply (gains plan) (vector 0 0 (* gz preload) 0 0 rate)
                            (vector 0 0 stop-force 0 0 (plan-ref plan 'torque-limit))
-                           (vector 0 0 drop 0 0 step)
+                           (vector 0 0 trigger 0 0 step)
                            #:timeout (watchdog (/ step (abs rate)))))
                (moved (abs (vector-ref (completion-ref c 'moved) 5)))
-               (fz (- (vector-ref (completion-ref c 'wrench) 2))))
+               (t (+ turned moved))
+               ;; The axial force pushing back (N, positive up the tool's z).
+               (fz (- (vector-ref (completion-ref c 'wrench) 2)))
+               (why (completion-reason c)))
           (cond
-           ((and (eq? (completion-reason c) 'constraint) (eqv? (completion-ref c 'axis) 2))
-            ;; The click: the tip fell. The force, read at the fall's end and after the preload's dashpot settles.
-            (let* ((settle (mcomply (gains plan) (vector 0 0 (* gz preload) 0 0 0) (vector 0 0 stop-force 0 0 0)
-                                    (vector 0 0 0 0 0 0) #:timeout (* 10 (plan-ref plan 'delay))))
-                   (after (- (vector-ref (read-force) 2))))
-              (stage 'find-start #t 'click (reverse (cons* settle c cs)) (cons 'turned (- (+ turned moved)))
-                     (cons 'start-depth d0) (cons 'click-depth (tip-depth hole)) (cons 'psi (tool-psi hole))
-                     (cons 'force-at-fall fz) (cons 'force-after after)
-                     (cons 'force-before (if (pair? forces) (/ (apply + forces) (length forces)) fz)))))
-           ((eq? (completion-reason c) 'constraint) (loop (+ turned moved) (cons c cs) (cons fz forces)))
-           (else (stage 'find-start #f (completion-reason c) (reverse (cons c cs))
-                        (cons 'turned (- (+ turned moved))) (cons 'axis (completion-ref c 'axis)))))))))))
+           ((and (eq? why 'constraint) (or (eqv? (completion-ref c 'axis) 2) (< fz (* 0.5 preload))))
+            (let* ((dwell (mcomply (gains plan) bias (vector 0 0 (* 0.6 preload) 0 0 0) (vector 0 0 sink 0 0 0)
+                                   #:timeout (watchdog (/ sink (* gz preload)))))
+                   (d (tip-depth hole)) (after (- (vector-ref (read-force) 2)))
+                   (cs (cons* dwell c cs)))
+              (if (>= (- d plateau) drop)
+                  (stage 'find-start #t 'click (reverse cs) (cons 'turned (- t)) (cons 'start-depth d0)
+                         (cons 'plateau plateau) (cons 'click-depth d) (cons 'psi (tool-psi hole))
+                         (cons 'force-at-fall fz) (cons 'force-after after)
+                         (cons 'by (if (eqv? (completion-ref c 'axis) 2) 'depth 'force)) (cons 'slips slips))
+                  (loop t cs plateau (+ slips 1)))))
+           ((eq? why 'constraint) (loop t (cons c cs) (min plateau (tip-depth hole)) slips))
+           (else (stage 'find-start #f why (reverse (cons c cs)) (cons 'turned (- t))
+                        (cons 'axis (completion-ref c 'axis)))))))))))
 
 (define (turn-in plan hole)
   "Turn in: forward (screwing in) in turn-segment commands at turn-rate, compliant along the axis under the press
@@ -277,8 +294,16 @@ landed), then lift straight up, upright, to 1 mm above the top face. Self-check:
 the top face)."
   (set-stage! 'back-out)
   (let* ((target (or to (assq-ref plan 'wound-q6) (q6))) (back (max 0 (- (q6) target))) (rate (plan-ref plan 'turn-rate))
-         (c (mcomply (gains plan) (vector 0 0 0 0 0 (- rate)) (vector 0 0 stop-force 0 0 0)
-                     (vector 0 0 0 0 0 back) #:timeout (watchdog (/ back rate)))))
+         ;; In turn-segment commands (one MCOMPLY turns less than the 28.6 degree deviation limit).
+         (c (let loop ((left back) (c #f))
+              (if (< left 0.01)
+                  (or c (hold-still))
+                  (let* ((step (min turn-segment left))
+                         (c (mcomply (gains plan) (vector 0 0 0 0 0 (- rate)) (vector 0 0 stop-force 0 0 0)
+                                     (vector 0 0 0 0 0 step) #:timeout (watchdog (/ step rate)))))
+                    (if (eq? (completion-reason c) 'constraint)
+                        (loop (- left (abs (vector-ref (completion-ref c 'moved) 5))) c)
+                        c))))))
     (set-speed! 20)
     (let ((up (move-straight (upright-over hole 1))))
       (set-speed! 50)
