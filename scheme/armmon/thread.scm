@@ -85,9 +85,10 @@ bring the tip into the countersink upright). Raises `no-thread` when the cell ha
        ;; the default cell). A fall counts from a quarter of the thread's depth (0.34 mm); a search command stops
        ;; to look at a sink of an eighth (0.17 mm; riding the ramps moves the arm's depth 0.03 mm per 10 degrees).
        (click-drop . ,(/ h 4)) (click-trigger . ,(/ h 8))
-       ;; Landed on the thread's start: the arm's depth between the countersink and two thread depths below it
-       ;; (2.54-2.65 mm measured; on the top face it reads 0).
-       (start-band . ,(list sink (+ sink (* 2 h))))
+       ;; Landed on the thread's start: the starts' ramps hold the tip about a thread's depth below the
+       ;; countersink's foot (2.35-2.65 mm measured, the arm's depth); the band takes the clearance less and a
+       ;; thread's depth more. Above it (1.64 mm seen after a back-out) the tip was held on the countersink.
+       (start-band . ,(list (- (+ sink h) (cell-ref 'clearance)) (+ sink (* 2 h))))
        ;; Seated: the arm's depth within a quarter pitch of the nominal seat (a seat a turn short is a pitch off).
        (seat-tolerance . ,(/ pitch 4))
        ;; Cross-threading, from the advance per turn: once past the starts' ramps (ramp-turn: they are half a pitch
@@ -134,10 +135,16 @@ where one stroke cannot hold the search and the engagement: a regrasp would be n
          (best (+ click (* 360 k))))
     (and (<= low best high) (+ best w))))
 
-(define (upright-over hole height)
-  "The tool's pose upright over the estimate at its present (x, y) and yaw, its tip HEIGHT mm above the top face."
-  (let* ((X (pose* (pose-inverse hole) (tool-pose))) (p (pose-position X)))
-    (pose* hole (make-pose (vector-ref p 0) (vector-ref p 1) (- height) 0 0 (tool-psi hole)))))
+(define* (upright-over hole height #:optional (xy #f))
+  "The tool's pose upright over the estimate at XY (a list, mm in H; default its present x, y) and its present
+yaw, its tip HEIGHT mm above the top face."
+  (let* ((X (pose* (pose-inverse hole) (tool-pose))) (p (pose-position X))
+         (xy (or xy (list (vector-ref p 0) (vector-ref p 1)))))
+    (pose* hole (make-pose (car xy) (cadr xy) (- height) 0 0 (tool-psi hole)))))
+
+(define (tip-xy hole)
+  "The tip's (x y) in the estimate's frame (mm), from the arm's pose."
+  (let ((p (pose-position (pose* (pose-inverse hole) (tool-pose))))) (list (vector-ref p 0) (vector-ref p 1))))
 
 (define (land plan hole)
   "Down the hole's axis from where the tip is, compliant laterally (the countersink centres the tip), until the
@@ -150,13 +157,15 @@ thread's start pushes back past land-force."
 
 (define (wind plan hole)
   "Wind the wrist and land on the thread's start: lift the tip 1 mm above the estimate's top face, upright (over
-where it is: the orientation centred it, and the countersink recentres it within its 2.6 mm), turn joint 6 alone
+where it is: the orientation centred it, and the countersink recentres it within its 2.6 mm; on a retry over the
+first wind's landing, the plan's wound-xy: a cross-threaded start leaves the tip off the axis), turn joint 6 alone
 to wind-target (the search's window past the expected click, with room for the engagement), zero the sensor and
 land compliant laterally. Self-check: the landing stopped on its force with the arm's depth in start-band (the
 thread's start; on the top face it reads 0). Fails `wrist-stroke` when no whole turn fits (before touching)."
   (set-stage! 'wind)
   (set-speed! 20)
-  (let* ((up (move-straight (upright-over hole 1)))
+  (let* ((xy (assq-ref plan 'wound-xy))
+         (up (move-straight (upright-over hole 1 xy)))
          (target (wind-target plan (q6) (tool-psi hole))))
     (if (not target)
         (stage 'wind #f 'wrist-stroke (list up) (cons 'joint-6 (q6)) (cons 'psi (tool-psi hole)))
@@ -164,14 +173,20 @@ thread's start; on the top face it reads 0). Fails `wrist-stroke` when no whole 
                (_ (vector-set! q 5 target))
                (spin (move-joints q))
                (_z (zero-sensor!))
-               (c (land plan hole))
-               (d (tip-depth hole)) (band (plan-ref plan 'start-band)))
-          (set-speed! 50)
-          (stage 'wind (and (eq? (completion-reason c) 'force) (<= (car band) d (cadr band)))
-                 (if (eq? (completion-reason c) 'force)
-                     (if (<= (car band) d (cadr band)) 'on-start 'off-start)
-                     (completion-reason c))
-                 (list up spin c) (cons 'tip-depth d) (cons 'joint-6 (q6)) (cons 'psi (tool-psi hole)))))))
+               (band (plan-ref plan 'start-band))
+               (on-start? (lambda (c) (and (eq? (completion-reason c) 'force) (<= (car band) (tip-depth hole) (cadr band))))))
+          ;; A landing above the band (the tip held on the countersink, or crest on crest) is lifted 1 mm and made
+          ;; again, twice at most.
+          (let loop ((c (land plan hole)) (tries 0) (cs '()))
+            (if (and (eq? (completion-reason c) 'force) (not (on-start? c)) (< tries 2))
+                (let ((lift (move-straight (upright-over hole (- 1 (tip-depth hole))))))
+                  (loop (land plan hole) (+ tries 1) (cons* lift c cs)))
+                (let ((d (tip-depth hole)))
+                  (set-speed! 50)
+                  (stage 'wind (on-start? c)
+                         (if (eq? (completion-reason c) 'force) (if (on-start? c) 'on-start 'off-start) (completion-reason c))
+                         (append (list up spin) (reverse (cons c cs))) (cons 'tip-depth d) (cons 'joint-6 (q6))
+                         (cons 'psi (tool-psi hole)) (cons 'relandings tries) (cons 'landing-xy (tip-xy hole))))))))))
 
 (define (gains plan)
   "Compliant laterally and along z, stiff in tilt and yaw."
@@ -228,6 +243,11 @@ otherwise (its reason), no room on joint 6 (`wrist-limit`)."
                          (cons 'force-at-fall fz) (cons 'force-after after)
                          (cons 'by (if (eqv? (completion-ref c 'axis) 2) 'depth 'force)) (cons 'slips slips))
                   (loop t cs plateau (+ slips 1)))))
+           ;; A fall that came in steps (a slip's dwell ended on the force part-way down, the rest followed the turn).
+           ((and (eq? why 'constraint) (>= (- (tip-depth hole) plateau) drop))
+            (stage 'find-start #t 'click (reverse (cons c cs)) (cons 'turned (- t)) (cons 'start-depth d0)
+                   (cons 'plateau plateau) (cons 'click-depth (tip-depth hole)) (cons 'psi (tool-psi hole))
+                   (cons 'force-at-fall fz) (cons 'force-after fz) (cons 'by 'steps) (cons 'slips slips)))
            ((eq? why 'constraint) (loop t (cons c cs) (min plateau (tip-depth hole)) slips))
            (else (stage 'find-start #f why (reverse (cons c cs)) (cons 'turned (- t))
                         (cons 'axis (completion-ref c 'axis)))))))))))
@@ -305,7 +325,7 @@ the top face)."
                         (loop (- left (abs (vector-ref (completion-ref c 'moved) 5))) c)
                         c))))))
     (set-speed! 20)
-    (let ((up (move-straight (upright-over hole 1))))
+    (let ((up (move-straight (upright-over hole 1 (assq-ref plan 'wound-xy)))))
       (set-speed! 50)
       (stage 'back-out (< (tip-depth hole) 0) (completion-reason up) (list c up) (cons 'turned (- back))
              (cons 'joint-6 (q6))))))
@@ -347,9 +367,11 @@ failed-stage (#f or its name), reason, time (s), cross-threads (detected), recov
             ;; The wind's joint-6 angle is where back-out returns: kept in the plan for the retry.
             (let* ((results (map note (reverse (engage plan hole))))
                    (last (car (last-pair results)))
-                   (wound (assq-ref (car results) 'joint-6))
+                   (wound (and (assq-ref (car results) 'ok) (assq-ref (car results) 'joint-6)))
                    (done (append (reverse results) done))
-                   (plan (if wound (cons (cons 'wound-q6 wound) plan) plan)))
+                   (plan (if (and wound (not (assq-ref plan 'wound-q6)))
+                             (append `((wound-q6 . ,wound) (wound-xy . ,(assq-ref (car results) 'landing-xy))) plan)
+                             plan)))
               (cond
                ((assq-ref last 'ok) (finish 'seated #f #f done crosses))
                ((and (assq-ref last 'cross-thread) (< tries (plan-ref plan 'retries)))

@@ -22,6 +22,9 @@ armmon_scheme_test(bayonet test-bayonet.scm sim --contact exact --bayonet defaul
 armmon_scheme_test(bayonet-pressed test-bayonet-pressed.scm sim --contact exact --bayonet default)
 armmon_scheme_test(thread-cell-ideal test-thread-cell.scm sim --contact exact --thread default --timing ideal)
 armmon_scheme_test(thread-cell-paper test-thread-cell.scm sim --contact exact --thread default --timing paper)
+# (armmon thread)'s cross-threading check and back-out: a start the test tilts 8 degrees is caught by turn-in and
+# recovered (ideal timing; under paper timing the retry's search ends on a force stop: docs/thread.md, "Not done").
+armmon_scheme_test(thread-cross-ideal test-thread-cross.scm sim --contact exact --thread default --timing ideal)
 # Faults in the cell (docs/faults.md): one run per injected fault, the expected cause as the script's argument.
 foreach(fault dropout:sensor-dropout stuck:sensor-stuck spike:sensor-spike nan:sensor-nan overrun:cycle-overrun)
   string(REPLACE ":" ";" pair ${fault})
@@ -201,6 +204,12 @@ armmon_usage_test(thread-needs-exact 1 "^armmon eval: --thread: needs --contact 
 armmon_usage_test(thread-and-bayonet 1 "^armmon eval: --thread: a peg takes a bayonet or a thread, not both"
   eval --contact exact --bayonet default --thread default "(cell-info)")
 armmon_usage_test(thread-unknown-key 1 "^armmon eval: --thread: unknown key 'colour'" eval --contact exact --thread colour=red "(cell-info)")
+armmon_usage_test(thread-example-needs-a-thread 2 "thread-insert.scm: the cell has no thread" run ${EXAMPLES}/thread-insert.scm)
+armmon_usage_test(thread-example-arguments 2 "thread-insert.scm: expected no arguments, MM DEG or MM DEG check; got 1"
+  run --contact exact --thread default ${EXAMPLES}/thread-insert.scm 3)
+add_test(NAME examples/thread-example-check COMMAND ${ARMMON} run --contact exact --thread default ${EXAMPLES}/thread-insert.scm 6.35 5 check)
+set_tests_properties(examples/thread-example-check PROPERTIES LABELS quick ENVIRONMENT "GUILE_AUTO_COMPILE=0"
+                     PASS_REGULAR_EXPRESSION "^plan pitch=2.5 turn_rate=20.463 window_deg=25.0 seat_turn_deg=357.0")
 add_test(NAME cli/thread-in-cell-info COMMAND ${ARMMON} eval --contact exact --thread M24x3
          "(let ((t (assq-ref (cell-info) 'thread))) (list (assq-ref t 'pitch) (assq-ref t 'major-diameter) (assq-ref t 'seated-depth)))")
 set_tests_properties(cli/thread-in-cell-info PROPERTIES LABELS quick PASS_REGULAR_EXPRESSION "^\\(3\\.0 24\\.0 5\\.75[0-9]*\\)")
@@ -281,6 +290,22 @@ foreach(timing paper ideal)
                        PASS_REGULAR_EXPRESSION "outcome=locked self_judged=locked"
                        ENVIRONMENT "GUILE_AUTO_COMPILE=0" TIMEOUT 600)
 endforeach()
+# Issue #16 task 2: one short thread trial under each timing (scheme/examples/thread-insert.scm): the click found,
+# seated at the torque stop, and the strategy's own judgement agrees with the truth's.
+foreach(timing paper ideal)
+  add_test(NAME insert/thread-${timing} COMMAND ${ARMMON} run --contact exact --thread default --seed 1 --timing ${timing}
+           ${CMAKE_SOURCE_DIR}/scheme/examples/thread-insert.scm)
+  set_tests_properties(insert/thread-${timing} PROPERTIES LABELS sim
+                       PASS_REGULAR_EXPRESSION "outcome=seated self_judged=seated .* clicks=[12] .* find-start=click/"
+                       ENVIRONMENT "GUILE_AUTO_COMPILE=0" TIMEOUT 600)
+endforeach()
+# The wrist's one stroke (docs/thread.md): seed 1 of the campaigns' world draws the block's yaw where the search and
+# the engagement do not fit joint 6's +-266 degrees; the wind says so before touching, and the trial fails.
+add_test(NAME insert/thread-wrist-stroke COMMAND ${ARMMON} run --contact exact --thread default --seed 1 --timing ideal
+         --vision-model gaussian --perturb nominal --start home --block drawn ${CMAKE_SOURCE_DIR}/scheme/examples/thread-insert.scm)
+set_tests_properties(insert/thread-wrist-stroke PROPERTIES LABELS sim
+                     PASS_REGULAR_EXPRESSION "outcome=failed self_judged=failed failed_stage=wind reason=wrist-stroke"
+                     ENVIRONMENT "GUILE_AUTO_COMPILE=0" TIMEOUT 600)
 # docs/bayonet.md, "The one failure": seed 63 of the campaigns' world under ideal timing, whose pins jam part-way
 # down the entries in seat-pins' descent; judged `neither` (failed) before seat-verdict took such a stop as at the
 # entries, it now goes on with push-to-foot and locks.
