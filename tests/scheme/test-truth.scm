@@ -4,7 +4,7 @@
 ;;; it (or (armmon primitives), where the truth's primitives are defined) or can see hole-pose or peg-in-hole.
 ;;;   armmon run tests/scheme/test-truth.scm
 (add-to-load-path (dirname (cadr (command-line))))
-(use-modules (check) (armmon strategy) (armmon bayonet))
+(use-modules (check) (armmon strategy) (armmon bayonet) (armmon thread))
 
 (define truth-names '(hole-pose drawn-world peg-in-hole))
 (define forbidden-modules '((armmon truth) (armmon primitives)))
@@ -31,6 +31,11 @@
   (check-true (format #f "the bayonet's module imports no truth (it imports ~a)" (imports bayonet))
               (not (or-map (lambda (m) (member m forbidden-modules)) (imports bayonet))))
   (check-true "the bayonet's module does not see the truth" (not (sees-truth? bayonet))))
+;; The thread's strategy (scheme/armmon/thread.scm) likewise.
+(let ((thread (resolve-module '(armmon thread))))
+  (check-true (format #f "the thread's module imports no truth (it imports ~a)" (imports thread))
+              (not (or-map (lambda (m) (member m forbidden-modules)) (imports thread))))
+  (check-true "the thread's module does not see the truth" (not (sees-truth? thread))))
 
 ;; The check catches a module that does import it (so the assertions above can fail).
 (define cheating-strategy (make-fresh-user-module))
