@@ -25,7 +25,7 @@
 (define-module (armmon thread)
   #:use-module (armmon core)
   #:use-module (armmon strategy-support)
-  #:use-module ((armmon strategy) #:select (strategy-plan plan-ref approach orient-1 orient-2))
+  #:use-module ((armmon strategy) #:select (strategy-plan plan-ref approach orient-1 orient-2 spiral-search))
   #:use-module (ice-9 optargs)
   #:export (thread-plan thread-insert thread-stages wind find-start turn-in back-out engage wind-target
             tool-psi tip-depth))
@@ -146,6 +146,37 @@ yaw, its tip HEIGHT mm above the top face."
   "The tip's (x y) in the estimate's frame (mm), from the arm's pose."
   (let ((p (pose-position (pose* (pose-inverse hole) (tool-pose))))) (list (vector-ref p 0) (vector-ref p 1))))
 
+(define (lift-out plan hole xy)
+  "Out of the hole's mouth to 1 mm above the top face: up compliant laterally at 5 mm/s until the tip is out or the
+pull meets land-force (the orientation may leave the tip's thread under the hole's first crest: a straight pull
+then met 105 N, seed 5 of the campaigns' world); then unscrewing, turning backwards in turn-segment commands while
+pulling with the preload, until the tip is above the top face (two turns at most, within the wrist's stroke).
+Last, upright over XY (or where the tip stood before the pull) 1 mm above the face. Returns the completions; the last one is the upright
+move's (`reached`) or the command that ended the unscrewing."
+  (let* ((xy (or xy (tip-xy hole)))  ; where the tip stands now: the pull's lateral compliance may move it
+         (g (plan-ref plan 'gain-lateral)) (gz (plan-ref plan 'gain-z)) (v 5.0) (travel (+ (tip-depth hole) 1))
+         (room (- (plan-ref plan 'wrist-limit) (plan-ref plan 'wrist-margin)))
+         (rate (plan-ref plan 'turn-rate))
+         (pull (and (> travel 0)
+                    (mcomply (vector g g 0 0 0 0) (vector 0 0 (- v) 0 0 0) (vector 0 0 (plan-ref plan 'land-force) 0 0 0)
+                             (vector 0 0 travel 0 0 0) #:timeout (watchdog (/ travel v)))))
+         (unscrew
+          (if (and pull (eq? (completion-reason pull) 'force))
+              (let loop ((turned 0) (cs '()))
+                (if (or (< (tip-depth hole) 0) (>= turned 720) (< (- (q6) turn-segment) (- room)))
+                    (reverse cs)
+                    (let ((c (mcomply (gains plan) (vector 0 0 (- (* gz preload)) 0 0 (- rate))
+                                      (vector 0 0 stop-force 0 0 (plan-ref plan 'torque-limit))
+                                      (vector 0 0 0 0 0 turn-segment) #:timeout (watchdog (/ turn-segment rate)))))
+                      (if (eq? (completion-reason c) 'constraint)
+                          (loop (+ turned (abs (vector-ref (completion-ref c 'moved) 5))) (cons c cs))
+                          (reverse (cons c cs))))))
+              '()))
+         (before (append (if pull (list pull) '()) unscrew)))
+    (if (or (null? unscrew) (< (tip-depth hole) 0.5))
+        (append before (list (move-straight (upright-over hole 1 xy))))
+        before)))
+
 (define (land plan hole)
   "Down the hole's axis from where the tip is, compliant laterally (the countersink centres the tip), until the
 thread's start pushes back past land-force."
@@ -165,10 +196,12 @@ thread's start; on the top face it reads 0). Fails `wrist-stroke` when no whole 
   (set-stage! 'wind)
   (set-speed! 20)
   (let* ((xy (assq-ref plan 'wound-xy))
-         (up (move-straight (upright-over hole 1 xy)))
-         (target (wind-target plan (q6) (tool-psi hole))))
+         (ups (lift-out plan hole xy))
+         (up (car (last-pair ups)))
+         (target (and (eq? (completion-reason up) 'reached) (wind-target plan (q6) (tool-psi hole)))))
     (if (not target)
-        (stage 'wind #f 'wrist-stroke (list up) (cons 'joint-6 (q6)) (cons 'psi (tool-psi hole)))
+        (stage 'wind #f (if (eq? (completion-reason up) 'reached) 'wrist-stroke 'stuck-in-thread) ups
+               (cons 'joint-6 (q6)) (cons 'psi (tool-psi hole)))
         (let* ((q (vector-copy (joint-angles)))
                (_ (vector-set! q 5 target))
                (spin (move-joints q))
@@ -185,7 +218,7 @@ thread's start; on the top face it reads 0). Fails `wrist-stroke` when no whole 
                   (set-speed! 50)
                   (stage 'wind (on-start? c)
                          (if (eq? (completion-reason c) 'force) (if (on-start? c) 'on-start 'off-start) (completion-reason c))
-                         (append (list up spin) (reverse (cons c cs))) (cons 'tip-depth d) (cons 'joint-6 (q6))
+                         (append ups (list spin) (reverse (cons c cs))) (cons 'tip-depth d) (cons 'joint-6 (q6))
                          (cons 'psi (tool-psi hole)) (cons 'relandings tries) (cons 'landing-xy (tip-xy hole))))))))))
 
 (define (gains plan)
@@ -342,6 +375,16 @@ the stages' results, newest first."
         (let ((r ((car steps) plan hole)))
           (if (assq-ref r 'ok) (loop (cdr steps) (cons r done)) (cons r done))))))
 
+(define (mouth-check plan r)
+  "The approach's self-check for the threaded hole: (armmon strategy)'s asks the target point below the plain hole's
+chamfer (cell-info's hole-chamfer, 2 mm); the threaded hole's mouth is its countersink (1 mm), under which the
+thread's first crest holds the target point (1.85 mm seen, seed 7 of the campaigns' world). A contact stop with the
+target point below the countersink's depth passes (`mouth`). Other stages' results are as they came."
+  (if (and (eq? (assq-ref r 'stage) 'approach) (not (assq-ref r 'ok)) (eq? (assq-ref r 'reason) 'force)
+           (assq-ref r 'target-depth) (>= (assq-ref r 'target-depth) (plan-ref plan 'countersink)))
+      (append `((ok . #t) (mouth . #t)) r)
+      r))
+
 (define* (thread-insert hole #:key (vision-error '(6.35 5)) (observe #f))
   "(thread-insert HOLE-ESTIMATE [#:vision-error (MM DEG)] [#:observe PROC]): the threaded insertion into the hole
 estimated at HOLE (a pose in W, from locate-hole): the round strategy's approach and orientation for the tip face,
@@ -357,12 +400,23 @@ failed-stage (#f or its name), reason, time (s), cross-threads (detected), recov
       `((outcome . ,outcome) (failed-stage . ,failed) (reason . ,why) (time . ,(- (sim-time) start))
         (cross-threads . ,crosses) (recovered . ,(and (eq? outcome 'seated) (> crosses 0)))
         (stages . ,(reverse stages))))
-    (let round-peg ((steps (list approach orient-1 orient-2)) (done '()))
+    (let round-peg ((steps (list approach orient-1 orient-2)) (done '()) (hole hole) (searched #f))
       (if (pair? steps)
-          (let ((r (note ((car steps) plan hole))))
-            (if (assq-ref r 'ok)
-                (round-peg (cdr steps) (cons r done))
-                (finish 'failed (assq-ref r 'stage) (or (assq-ref r 'why) (assq-ref r 'reason)) (cons r done) 0)))
+          (let* ((r (note (mouth-check plan ((car steps) plan hole)))) (name (assq-ref r 'stage)))
+            (cond
+             ((assq-ref r 'ok) (round-peg (cdr steps) (cons r done) hole searched))
+             ;; A missed hole (the approach's target point on the top face): the strategy's spiral search, once, and
+             ;; on from where it found the hole with orient-1, as oriented-insert does.
+             ((and (eq? name 'approach) (not searched) (not (memq (assq-ref r 'reason) '(protective-stop abort))))
+              (let* ((sr (spiral-search plan hole)) (o (assq-ref sr 'offset))
+                     (found (assq-ref sr 'found))
+                     (rs (note (stage 'search found (if found 'found 'not-found) (assq-ref sr 'completions)
+                                      (cons 'offset o) (cons 'path (assq-ref sr 'path))))))
+                (if found
+                    (round-peg (cdr steps) (cons* rs r done)
+                               (pose* hole (make-pose (vector-ref o 0) (vector-ref o 1) 0 0 0 0)) #t)
+                    (finish 'failed 'search 'not-found (cons* rs r done) 0))))
+             (else (finish 'failed name (or (assq-ref r 'why) (assq-ref r 'reason)) (cons r done) 0))))
           (let try ((tries 0) (done done) (crosses 0) (plan plan))
             ;; The wind's joint-6 angle is where back-out returns: kept in the plan for the retry.
             (let* ((results (map note (reverse (engage plan hole))))
