@@ -464,6 +464,7 @@ std::string rerun_command(const Json& header, const Shard& shard, const std::str
   // page says otherwise (the non-convex campaigns ran on the exact one).
   if (!member(c, "contact").is_null()) cmd += " --contact " + member(c, "contact").as_string();
   if (!member(c, "bayonet").is_null()) cmd += " --bayonet " + quoted(member(c, "bayonet").as_string());
+  if (!member(c, "thread").is_null()) cmd += " --thread " + quoted(member(c, "thread").as_string());
   for (const auto& [key, value] : member(c, "timing_settings").members) {  // {"alter-period_ms": 4}: --alter-period 4
     cmd += " --" + key.substr(0, key.size() - 3) + " " + value.dump();
   }
@@ -583,7 +584,9 @@ std::string comparable(const CampaignFile& file) {
 }
 
 std::string goal(const Json& header) {
-  return member(member(header, "campaign"), "bayonet").is_null() ? "inserted" : "locked";
+  const Json& c = member(header, "campaign");
+  if (!member(c, "thread").is_null()) return "seated";
+  return member(c, "bayonet").is_null() ? "inserted" : "locked";
 }
 
 Summary summarise(const Json& header, const std::vector<Json>& trials) {
@@ -629,9 +632,11 @@ std::string summary_line(const Json& header, const Summary& s) {
   const Json& clearance = member(c, "clearance_mm");
   const Json& peg_file = member(c, "peg_file");  // a drawn peg by its file: its polygon is long
   const Json& bayonet = member(c, "bayonet");
+  const Json& thread = member(c, "thread");
   const std::string reached = goal(header);
   std::string line = (peg_file.is_null() ? member(c, "peg") : peg_file).as_string() +
-                     (bayonet.is_null() ? std::string() : " with bayonet " + bayonet.as_string()) + ": " + reached +
+                     (bayonet.is_null() ? std::string() : " with bayonet " + bayonet.as_string()) +
+                     (thread.is_null() ? std::string() : " with thread " + thread.as_string()) + ": " + reached +
                      " " + std::to_string(s.inserted) + "/" +
                      std::to_string(s.trials) + " (" + by_timing + ")  time median " + fixed(median(s.times), 2) +
                      " s worst " + fixed(worst(s.times), 2) + " s  peak force median " + fixed(median(s.peaks), 1) +

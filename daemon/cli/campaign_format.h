@@ -110,12 +110,12 @@ struct Summary {
 };
 Summary summarise(const Json& header, const std::vector<Json>& trials);
 /// The outcome a campaign counts (a run's `outcome` and `self_judged`): `locked` when its header names a bayonet,
-/// else `inserted`.
+/// `seated` when it names a thread, else `inserted`.
 std::string goal(const Json& header);
 /// `PEG: inserted K/N (paper K/N, ideal K/N)  time median ... (paper timing; clearance ..., seed S[, shard K/N])`,
 /// then, when the runs judged themselves, `  self-judged inserted K/R runs, false successes F, false alarms A,
 /// searches S (found K), retries R`. A bayonet campaign: `round with bayonet SPEC: locked K/N ...`, `self-judged
-/// locked K/R runs ...`.
+/// locked K/R runs ...`; a thread campaign: `round with thread SPEC: seated K/N ...`.
 std::string summary_line(const Json& header, const Summary& s);
 /// The --json summary (the format tools/campaigns.py has read since before the per-trial file).
 std::string summary_json(const Json& header, const std::vector<Json>& trials, const Summary& s);

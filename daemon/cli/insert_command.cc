@@ -31,6 +31,7 @@
 #include "daemon/control/timing_options.h"
 #include "daemon/control/units.h"
 #include "sim/bayonet.h"
+#include "sim/thread.h"
 #include "sim/cell.h"
 #include "sim/drawing/drawing.h"
 #include "sim/rng.h"
@@ -43,7 +44,7 @@ namespace {
 using campaign::Json;
 
 const char* kInsertUsage =
-    "usage: armmon insert --peg SHAPE|--peg-file FILE|--bayonet SPEC [--clearance MM] [--contact hull|exact] [--trials N]\n"
+    "usage: armmon insert --peg SHAPE|--peg-file FILE|--bayonet SPEC|--thread SPEC [--clearance MM] [--contact hull|exact] [--trials N]\n"
     "                     [--seed S] [--jobs J]\n"
     "                     [--vision-error MM,DEG] [--assumed-error MM,DEG] [--vision-model uniform|gaussian]\n"
     "                     [--perturb none|nominal|wide] [--start home|over-hole] [--block drawn|fixed]\n"
@@ -62,6 +63,8 @@ const char* kInsertUsage =
     "  --bayonet SPEC runs bayonet insertions instead (scheme/armmon/bayonet.scm, docs/bayonet.md): the round peg\n"
     "  with pins (SPEC as armmon run's --bayonet; default the round peg, --contact exact); a trial counts when both\n"
     "  the strategy and the truth say locked.\n"
+    "  --thread SPEC runs screw-thread insertions instead (scheme/armmon/thread.scm, docs/thread.md): the round peg\n"
+    "  with a thread (SPEC as armmon run's --thread; --contact exact); a trial counts when both say seated.\n"
     "  --peg-file FILE takes the peg's section from a drawing, an SVG path or a DXF polyline (docs/drawing.md),\n"
     "  flattened within 0.01 mm; the trials run it as the polygon it gives (the campaign file keeps both).\n"
     "  --only K re-runs trial K alone and writes its traces (to --trace-dir, default insert-traces).\n"
@@ -116,6 +119,7 @@ struct Options {
   std::string peg;
   std::string peg_file;  // --peg-file as given; peg is then the drawing's polygon
   std::string bayonet;   // --bayonet as given: bayonet insertions (empty: oriented ones)
+  std::string thread;    // --thread as given: screw-thread insertions
   std::string clearance;  // as given (mm), empty: the cell's default
   std::string contact;    // the contact backend as given, empty: the cell's default
   int trials = 10;
@@ -200,6 +204,30 @@ void check_bayonet(Options& o) {
   }
 }
 
+// --thread: as --bayonet, the exact backend and the round peg unless named, and the spec fitted to the peg and hole
+// as `armmon run` fits it.
+void check_thread(Options& o) {
+  if (o.contact == "hull") throw UsageError{"--thread: needs --contact exact (the hull backend has no thread)"};
+  if (!o.bayonet.empty()) throw UsageError{"--thread: a peg takes a bayonet or a thread, not both"};
+  o.contact = "exact";
+  if (o.peg.empty()) o.peg = "round";
+  const std::string prefix = "thread: ";  // sim::thread's messages say it; --thread says it once
+  try {
+    const sim::ThreadSpec spec = sim::parse_thread(o.thread);
+    sim::CellSettings cell;
+    if (!o.clearance.empty()) cell.clearance = from_mm(number_option("--clearance", o.clearance));
+    const sim::Section peg = sim::Section::make(parse_shape(o.peg));
+    // The block's half-width as armmon run takes it when the cell leaves it at 0 (main.cc).
+    const double half_width = cell.block_half_width > 0 ? cell.block_half_width : 0.060;
+    sim::thread_geometry(spec, sim::ThreadFit{&peg, cell.peg_length, cell.clearance, cell.hole_depth, half_width});
+  } catch (const UsageError&) {
+    throw;
+  } catch (const std::exception& e) {
+    const std::string m = e.what();
+    throw UsageError{"--thread: " + (m.rfind(prefix, 0) == 0 ? m.substr(prefix.size()) : m)};
+  }
+}
+
 Options parse(const std::vector<std::string>& args) {
   Options o;
   for (std::size_t i = 0; i < args.size(); ++i) {
@@ -216,6 +244,9 @@ Options parse(const std::vector<std::string>& args) {
     } else if (a == "--bayonet") {
       o.bayonet = value();
       if (o.bayonet.empty()) throw UsageError{"--bayonet: expected a spec (default, or pins=3,slot=3.5,...)"};
+    } else if (a == "--thread") {
+      o.thread = value();
+      if (o.thread.empty()) throw UsageError{"--thread: expected a spec (default, M20x2.5 or pitch=2.5,...)"};
     } else if (a == "--clearance") {
       o.clearance = value();
       if (number_option(a, o.clearance) < 0) throw UsageError{"--clearance: must not be negative"};
@@ -313,6 +344,7 @@ Options parse(const std::vector<std::string>& args) {
     }
   }
   if (!o.bayonet.empty()) check_bayonet(o);
+  if (!o.thread.empty()) check_thread(o);
   if (o.peg.empty()) throw UsageError{"insert: which peg? (--peg SHAPE or --peg-file FILE)"};
   for (const std::string& name : o.timings) {  // every profile with the free settings must run
     TimingOverrides overrides;
@@ -359,12 +391,14 @@ std::string child_command(const Options& o, const std::string& timing, std::uint
   if (!o.clearance.empty()) c += " --clearance " + quote(o.clearance);
   if (!o.contact.empty()) c += " --contact " + o.contact;
   if (!o.bayonet.empty()) c += " --bayonet " + quote(o.bayonet);
+  if (!o.thread.empty()) c += " --thread " + quote(o.thread);
   if (!trace.empty()) c += " --trace " + quote(trace);
   c += " --start " + o.start + " --block " + o.block + " --vision-error " + o.vision_mm + "," + o.vision_deg +
        " --vision-model " + o.vision_model + " --perturb " + o.perturb;
-  // The bayonet's trial takes the round peg from the cell: its arguments are the assumed error only.
-  if (o.bayonet.empty()) c += " " + quote(script_path("oriented-insert.scm")) + " " + quote(o.peg);
-  else c += " " + quote(script_path("bayonet-insert.scm"));
+  // The bayonet's and the thread's trials take the round peg from the cell: their arguments are the assumed error.
+  if (!o.bayonet.empty()) c += " " + quote(script_path("bayonet-insert.scm"));
+  else if (!o.thread.empty()) c += " " + quote(script_path("thread-insert.scm"));
+  else c += " " + quote(script_path("oriented-insert.scm")) + " " + quote(o.peg);
   c += " " + quote(o.assumed_mm) + " " + quote(o.assumed_deg);
   if (check) c += " check";
   return c;
@@ -374,6 +408,7 @@ Run run_trial_under(const Options& o, const Trial& t, const std::string& timing)
   Run r;
   r.timing = timing;
   if (!o.bayonet.empty()) r.goal = "locked";
+  if (!o.thread.empty()) r.goal = "seated";
   r.drawn_block = o.block == "drawn";
   std::string trace;
   if (!o.trace_dir.empty()) trace = o.trace_dir + "/trial-" + std::to_string(t.index) + "-" + timing + ".csv";
@@ -544,6 +579,17 @@ Json run_record(const Run& r) {
       stages.push(st);
     }
     j.set("stages", stages);
+    // A thread's run (scheme/examples/thread-insert.scm): the clicks found, the cross-threads detected and
+    // recovered from, the torque at the last stop and the turn to it.
+    if (r.values.count("clicks")) {
+      Json thread = Json::object();
+      for (const char* key : {"clicks", "click_depth_mm", "cross_threads", "torque_Nmm", "turned_deg", "joint6_deg"}) {
+        thread.set(key, number_field(r, key));
+      }
+      const auto recovered = r.values.find("recovered");
+      thread.set("recovered", Json::of(recovered != r.values.end() && recovered->second == "yes"));
+      j.set("thread", thread);
+    }
   }
   j.set("error", r.error.empty() ? Json{} : Json::of(r.error));
   char wall[32];
@@ -580,6 +626,8 @@ Json header_record(const Options& o) {
   if (!o.peg_file.empty()) c.set("peg_file", Json::of(o.peg_file));  // only then, so other campaigns keep their header
   // A bayonet campaign: its spec as given and as the cell reads it (every key), only then.
   if (!o.bayonet.empty()) c.set("bayonet", Json::of(sim::describe_bayonet(sim::parse_bayonet(o.bayonet))));
+  // A thread campaign likewise.
+  if (!o.thread.empty()) c.set("thread", Json::of(sim::describe_thread(sim::parse_thread(o.thread))));
   c.set("clearance_mm", o.clearance.empty() ? Json{} : Json::number(o.clearance));
   c.set("vision_error_mm", Json::number(o.vision_mm));
   c.set("vision_error_deg", Json::number(o.vision_deg));

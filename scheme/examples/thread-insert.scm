@@ -45,7 +45,7 @@
 (format #t "outcome=~a self_judged=~a failed_stage=~a reason=~a time_s=~a depth_mm=~a tilt_deg=~a torque_Nmm=~a turned_deg=~a clicks=~a click_depth_mm=~a cross_threads=~a recovered=~a joint6_deg=~a stages=~a"
         (if seated 'seated 'failed) self-judged (or (assq-ref result 'failed-stage) "-") (or (assq-ref result 'reason) "-")
         (fmt (assq-ref result 'time)) (fmt depth) (fmt (assq-ref truth 'tilt))
-        (fmt (last-of 'turn-in 'torque)) (fmt (last-of 'turn-in 'turned)) clicks (fmt (last-of 'find-start 'click-depth))
+        (fmt (let ((t (last-of 'turn-in 'torque))) (and t (abs t)))) (fmt (last-of 'turn-in 'turned)) clicks (fmt (last-of 'find-start 'click-depth))
         (assq-ref result 'cross-threads) (if (assq-ref result 'recovered) "yes" "no")
         (fmt (vector-ref (joint-angles) 5))
         (string-join (map (lambda (s) (format #f "~a:~a" (assq-ref s 'stage) (if (assq-ref s 'ok) "ok" "no"))) stages) ","))

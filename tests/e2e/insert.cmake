@@ -192,3 +192,27 @@ add_test(NAME insert/drawn-d-dxf-plan COMMAND ${ARMMON} run --peg-file ${PARTS}/
          ${CMAKE_SOURCE_DIR}/scheme/examples/drawn-peg.scm ${PARTS}/d-part.dxf check)
 set_tests_properties(insert/drawn-d-dxf-plan PROPERTIES LABELS quick ENVIRONMENT GUILE_AUTO_COMPILE=0
                      PASS_REGULAR_EXPRESSION "53 vertices.*vertex 0 has the smallest interior angle \\(90 deg\\).*plan: shift")
+
+# Thread campaigns (docs/thread.md): `armmon insert --thread SPEC` as --bayonet: the header names the thread, each
+# run's outcome and self-judgement say seated, the stages are the thread's and the record has the thread's counts;
+# the file reads back to the same count. The block fixed: trial 0's drawn yaw may be one the wrist's one stroke
+# does not serve (docs/thread.md), which insert/thread-wrist-stroke covers. Bad input is one line, exit 2.
+add_test(NAME insert/thread-campaign-file COMMAND sh -c
+         "${ARMMON} insert --thread default --trials 1 --seed 1 --timing ideal --block fixed --results ${CMAKE_CURRENT_BINARY_DIR}/thread.jsonl > /dev/null; cat ${CMAKE_CURRENT_BINARY_DIR}/thread.jsonl; ${ARMMON} campaign summary ${CMAKE_CURRENT_BINARY_DIR}/thread.jsonl")
+set_tests_properties(insert/thread-campaign-file PROPERTIES LABELS sim TIMEOUT 300 ENVIRONMENT "GUILE_AUTO_COMPILE=0"
+  PASS_REGULAR_EXPRESSION "\"campaign\":\\{\"peg\":\"round\",\"thread\":\"pitch=2.5,major=20,length=5,countersink=1\".*\"contact\":\"exact\".*\"outcome\":\"seated\",\"inserted\":true,\"self_judged\":\"seated\".*\"stage\":\"wind\",\"end\":\"on-start\".*\"stage\":\"find-start\",\"end\":\"click\".*\"stage\":\"turn-in\",\"end\":\"seated\".*\"thread\":\\{\"clicks\":1,.*\"cross_threads\":0,.*round with thread pitch=2.5[^:]*: seated 1/1 \\(ideal 1/1\\).*self-judged seated 1/1 runs, false successes 0, false alarms 0"
+  FAIL_REGULAR_EXPRESSION "ERROR \\(|FALSE SUCCESS")
+add_test(NAME insert/thread-hull COMMAND ${CMAKE_COMMAND} -DARMMON=${ARMMON} -DEXPECT_STATUS=2
+         "-DEXPECT_STDERR=^armmon: --thread: needs --contact exact \\(the hull backend has no thread\\) \\(armmon insert --help for usage\\)\n$"
+         "-DARGS=insert;--thread;default;--contact;hull" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect.cmake)
+add_test(NAME insert/thread-square-peg COMMAND ${CMAKE_COMMAND} -DARMMON=${ARMMON} -DEXPECT_STATUS=2
+         "-DEXPECT_STDERR=^armmon: --thread: the peg must be round [^\n]*\n$"
+         "-DARGS=insert;--thread;default;--peg;square" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect.cmake)
+add_test(NAME insert/thread-pitch-too-coarse COMMAND ${CMAKE_COMMAND} -DARMMON=${ARMMON} -DEXPECT_STATUS=2
+         "-DEXPECT_STDERR=^armmon: --thread: pitch 12 mm is larger than a 20 mm thread can carry[^\n]*\n$"
+         "-DARGS=insert;--thread;pitch=12" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect.cmake)
+add_test(NAME insert/thread-and-bayonet COMMAND ${CMAKE_COMMAND} -DARMMON=${ARMMON} -DEXPECT_STATUS=2
+         "-DEXPECT_STDERR=^armmon: --thread: a peg takes a bayonet or a thread, not both[^\n]*\n$"
+         "-DARGS=insert;--bayonet;default;--thread;default" -P ${CMAKE_CURRENT_SOURCE_DIR}/expect.cmake)
+set_tests_properties(insert/thread-hull insert/thread-square-peg insert/thread-pitch-too-coarse insert/thread-and-bayonet
+                     PROPERTIES LABELS quick)
