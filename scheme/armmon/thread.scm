@@ -96,7 +96,14 @@ bring the tip into the countersink upright). Raises `no-thread` when the cell ha
        ;; pitch's advance over an advance window is a thread that does not follow its helix (the tilted start in
        ;; the bare world: a seventh of the pitch a turn).
        (ramp-turn . 140.0) (advance-window . 100.0) (min-advance . 0.5)
-       (wind-speed . 30.0))
+       ;; The landing's speed: the cell test's 5 mm/s, or less where the loop's delay would let its stop build more
+       ;; than half land-force past it (speed x delay x K-axial: 46 N at 5 mm/s under paper timing, past the 40 N
+       ;; stop on the press axis).
+       (v-land . ,(min 5.0 (/ (* 0.5 land-force) (* (plan-ref round-plan 'delay) (vector-ref (cell-ref 'stiffness) 2)))))
+       ;; The search's rate: the turn's, or less where the axis's compliance (gain-z x preload, 0.16 mm/s under
+       ;; paper timing) would not follow the fall (a third of the thread's depth) within the 20 degrees it spans: a
+       ;; faster search under paper timing saw the force come back only at the window's end.
+       (search-rate . ,(min turn-rate (/ (* 20 (plan-ref round-plan 'gain-z) preload) (/ h 3)))))
      round-plan)))
 
 (define (tip-depth hole)
@@ -180,9 +187,8 @@ move's (`reached`) or the command that ended the unscrewing."
 (define (land plan hole)
   "Down the hole's axis from where the tip is, compliant laterally (the countersink centres the tip), until the
 thread's start pushes back past land-force."
-  (let* ((g (plan-ref plan 'gain-lateral)) (v 5.0)
+  (let* ((g (plan-ref plan 'gain-lateral)) (v (plan-ref plan 'v-land))
          (travel (+ (plan-ref plan 'seated-depth-nominal) 2 (- (tip-depth hole)))))
-    ;; 5 mm/s: the cell test's landing (a stop at it builds 5 x delay x 200 N/mm: 4.6 N at paper timing's delay).
     (mcomply (vector g g 0 0 0 0) (vector 0 0 v 0 0 0) (vector 0 0 (plan-ref plan 'land-force) 0 0 0)
              (vector 0 0 (max travel 1) 0 0 0) #:timeout (watchdog (/ travel v)))))
 
@@ -228,7 +234,8 @@ thread's start; on the top face it reads 0). Fails `wrist-stroke` when no whole 
 
 (define (find-start plan hole)
   "Find the thread's start: ease the landing's force to the light preload, then turn backwards (unscrewing) under
-it, compliant along the axis and laterally, stiff in yaw, in search-segment commands across twice the window. A
+it at search-rate, compliant along the axis and laterally, stiff in yaw, in search-segment commands across twice
+the window. A
 command that ends with the tip sunk click-trigger (a constraint stop on z) or with the axial force under half the
 preload (the tip hangs off the start's ramp, the axis's compliance not yet following: slow loops) is followed by a
 dwell under the preload, not turning, until the force has recovered or the tip has sunk a thread's depth. The
@@ -237,13 +244,14 @@ and recovered with the tip a third of a thread's depth lower. A smaller sink (a 
 the landing, or a fall that a slow loop's compliance follows in steps) is not yet: the search goes on. Self-check: the click. Failures: none in the window (`no-click`), a command ended
 otherwise (its reason), no room on joint 6 (`wrist-limit`)."
   (set-stage! 'find-start)
-  (let* ((gz (plan-ref plan 'gain-z)) (rate (- (plan-ref plan 'turn-rate))) (limit (* 2 (plan-ref plan 'window)))
+  (let* ((gz (plan-ref plan 'gain-z)) (rate (- (plan-ref plan 'search-rate))) (limit (* 2 (plan-ref plan 'window)))
          (trigger (plan-ref plan 'click-trigger)) (drop (plan-ref plan 'click-drop)) (sink (plan-ref plan 'thread-depth))
          (room (- (plan-ref plan 'wrist-limit) (plan-ref plan 'wrist-margin)))
          (bias (vector 0 0 (* gz preload) 0 0 0))
          ;; First the landing's force down to the preload, not turning: 10 loop delays (the dashpot's time constant
-         ;; is 2). A landing left at its stop's force eases off as the search starts, which reads as a fall.
-         (settled (mcomply (gains plan) bias (vector 0 0 stop-force 0 0 0) (vector 0 0 0 0 0 0)
+         ;; is 2). A landing left at its stop's force eases off as the search starts, which reads as a fall. No force
+         ;; stop here: it is what eases a landing's overshoot (as the bayonet's let-go).
+         (settled (mcomply (gains plan) bias (vector 0 0 0 0 0 0) (vector 0 0 0 0 0 0)
                            #:timeout (* 10 (plan-ref plan 'delay))))
          (d0 (tip-depth hole)))
     (let loop ((turned 0) (cs (list settled)) (plateau d0) (slips 0))

@@ -23,8 +23,11 @@ armmon_scheme_test(bayonet-pressed test-bayonet-pressed.scm sim --contact exact 
 armmon_scheme_test(thread-cell-ideal test-thread-cell.scm sim --contact exact --thread default --timing ideal)
 armmon_scheme_test(thread-cell-paper test-thread-cell.scm sim --contact exact --thread default --timing paper)
 # (armmon thread)'s cross-threading check and back-out: a start the test tilts 8 degrees is caught by turn-in and
-# recovered (ideal timing; under paper timing the retry's search ends on a force stop: docs/thread.md, "Not done").
-armmon_scheme_test(thread-cross-ideal test-thread-cross.scm sim --contact exact --thread default --timing ideal)
+# recovered; and its click, against the truth: none half a turn away, the true fall at the nominal start.
+foreach(timing ideal paper)
+  armmon_scheme_test(thread-cross-${timing} test-thread-cross.scm sim --contact exact --thread default --timing ${timing})
+  armmon_scheme_test(thread-click-${timing} test-thread-click.scm sim --contact exact --thread default --timing ${timing})
+endforeach()
 # Faults in the cell (docs/faults.md): one run per injected fault, the expected cause as the script's argument.
 foreach(fault dropout:sensor-dropout stuck:sensor-stuck spike:sensor-spike nan:sensor-nan overrun:cycle-overrun)
   string(REPLACE ":" ";" pair ${fault})
