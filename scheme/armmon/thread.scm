@@ -294,8 +294,9 @@ otherwise (its reason), no room on joint 6 (`wrist-limit`)."
                         (cons 'axis (completion-ref c 'axis)))))))))))
 
 (define (turn-in plan hole)
-  "Turn in: forward (screwing in) in turn-segment commands at turn-rate, compliant along the axis under the press
-and laterally, stiff in yaw, until the torque-limit stop. Each command's advance is the arm's depth; once past the
+  "Turn in: forward (screwing in) in turn-segment commands at turn-rate (the last half pitch before the seat, by the
+arm's depth, at search-rate: at the full rate the paper loop's stop overshot the 300 N·mm limit to 818), compliant
+along the axis under the press and laterally, stiff in yaw, until the torque-limit stop. Each command's advance is the arm's depth; once past the
 starts' ramps (ramp-turn), each advance window's advance and mean torque are kept. Self-check: the torque stop with
 the arm's depth within seat-tolerance of the nominal seat (`seated`). Cross-threading: the torque stop short of
 the seat (`torque-short-of-seat`: too much torque) or, past the ramps, less than min-advance of the pitch's
@@ -326,7 +327,8 @@ otherwise: the wrist's stroke (`wrist-limit`), no seat by seat-turn + 60 degrees
        ((>= turned limit) (result turned cs #f 'no-seat #f))
        ((> (+ (q6) turn-segment) room) (result turned cs #f 'wrist-limit #f))
        (else
-        (let* ((c (mcomply (gains plan) (vector 0 0 (* gz press) 0 0 rate)
+        (let* ((rate (if (> (tip-depth hole) (- seat (/ pitch 2))) (plan-ref plan 'search-rate) rate))
+               (c (mcomply (gains plan) (vector 0 0 (* gz press) 0 0 rate)
                            (vector 0 0 stop-force 0 0 (plan-ref plan 'torque-limit))
                            (vector 0 0 0 0 0 turn-segment)
                            #:timeout (watchdog (/ turn-segment rate))))
