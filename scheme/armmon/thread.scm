@@ -350,6 +350,10 @@ otherwise: the wrist's stroke (`wrist-limit`), no seat by seat-turn + 60 degrees
                   (loop t cs samples))))
            (else (result t cs #f (completion-reason c) #f)))))))))
 
+(define (hold-still)
+  "A completion of no motion: an MCOMPLY with no gain, bias or limit for a millisecond."
+  (mcomply #(0 0 0 0 0 0) #(0 0 0 0 0 0) #(0 0 0 0 0 0) #(0 0 0 0 0 0) #:timeout 0.001))
+
 (define* (back-out plan hole #:key (to #f))
   "Back out a cross-threaded start: turn backwards at turn-rate, compliant along the axis with no press (the peg
 rides up its flanks freely) and laterally, to joint 6's angle TO (default: the plan's wound-q6, where the wind
