@@ -579,15 +579,17 @@ Json run_record(const Run& r) {
       stages.push(st);
     }
     j.set("stages", stages);
-    // A thread's run (scheme/examples/thread-insert.scm): the clicks found, the cross-threads detected and
-    // recovered from, the torque at the last stop and the turn to it.
+    // A thread's run (scheme/examples/thread-insert.scm): the clicks found, whether the orientation left the tip
+    // engaged, the cross-threads detected and recovered from, the torque at the last stop and the turn to it.
     if (r.values.count("clicks")) {
       Json thread = Json::object();
       for (const char* key : {"clicks", "click_depth_mm", "cross_threads", "torque_Nmm", "turned_deg", "joint6_deg"}) {
         thread.set(key, number_field(r, key));
       }
-      const auto recovered = r.values.find("recovered");
-      thread.set("recovered", Json::of(recovered != r.values.end() && recovered->second == "yes"));
+      for (const char* key : {"engaged", "recovered"}) {  // yes or no
+        const auto it = r.values.find(key);
+        thread.set(key, Json::of(it != r.values.end() && it->second == "yes"));
+      }
       j.set("thread", thread);
     }
   }

@@ -154,23 +154,33 @@ yaw, its tip HEIGHT mm above the top face."
   (let ((p (pose-position (pose* (pose-inverse hole) (tool-pose))))) (list (vector-ref p 0) (vector-ref p 1))))
 
 (define (lift-out plan hole xy)
-  "Out of the hole's mouth to 1 mm above the top face: up compliant laterally at 5 mm/s until the tip is out or the
-pull meets land-force (the orientation may leave the tip's thread under the hole's first crest: a straight pull
+  "Out of the hole's mouth to 1 mm above the top face: let go of the orientation's axial force, then up compliant
+laterally at 5 mm/s until the tip is out or the pull meets land-force (the orientation may leave the tip's thread under the hole's first crest: a straight pull
 then met 105 N, seed 5 of the campaigns' world); then unscrewing, turning backwards in turn-segment commands while
 pulling with the preload, until the tip is above the top face (two turns at most, within the wrist's stroke).
-Last, upright over XY (or where the tip stood before the pull) 1 mm above the face. Returns the completions; the last one is the upright
+Unscrewing stops early once joint 6 has room to turn in from there (engaged-fits?): wind then lets turn-in take
+the engaged tip on. Last, when the tip is out, upright over XY (or where the tip stood before the pull) 1 mm above
+the face. Returns the completions; the last one is the upright
 move's (`reached`) or the command that ended the unscrewing."
   (let* ((xy (or xy (tip-xy hole)))  ; where the tip stands now: the pull's lateral compliance may move it
-         (g (plan-ref plan 'gain-lateral)) (gz (plan-ref plan 'gain-z)) (v 5.0) (travel (+ (tip-depth hole) 1))
+         (g (plan-ref plan 'gain-lateral)) (gz (plan-ref plan 'gain-z)) (v 5.0)
          (room (- (plan-ref plan 'wrist-limit) (plan-ref plan 'wrist-margin)))
          (rate (plan-ref plan 'turn-rate))
+         ;; First let go of what the orientation's stop left, 10 loop delays compliant along z and laterally with no
+         ;; bias: it may leave more than the pull's 10 N along z (12 N in trial 6 of the campaigns, seed
+         ;; 3503661584745080818, ideal timing; more under paper timing), which ended the pull at once.
+         (relax (mcomply (vector g g gz 0 0 0) (vector 0 0 0 0 0 0) (vector 0 0 stop-force 0 0 0) (vector 1 1 1 0 0 0)
+                         #:timeout (* 10 (plan-ref plan 'delay))))
+         (travel (+ (tip-depth hole) 1))
          (pull (and (> travel 0)
                     (mcomply (vector g g 0 0 0 0) (vector 0 0 (- v) 0 0 0) (vector 0 0 (plan-ref plan 'land-force) 0 0 0)
                              (vector 0 0 travel 0 0 0) #:timeout (watchdog (/ travel v)))))
          (unscrew
           (if (and pull (eq? (completion-reason pull) 'force))
               (let loop ((turned 0) (cs '()))
-                (if (or (< (tip-depth hole) 0) (>= turned 720) (< (- (q6) turn-segment) (- room)))
+                (if (or (< (tip-depth hole) 0) (>= turned 720) (< (- (q6) turn-segment) (- room))
+                        ;; Engaged, with the wrist's room to turn in from here to the seat: turn-in takes it on.
+                        (engaged-fits? plan))
                     (reverse cs)
                     (let ((c (mcomply (gains plan) (vector 0 0 (- (* gz preload)) 0 0 (- rate))
                                       (vector 0 0 stop-force 0 0 (plan-ref plan 'torque-limit))
@@ -179,10 +189,14 @@ move's (`reached`) or the command that ended the unscrewing."
                           (loop (+ turned (abs (vector-ref (completion-ref c 'moved) 5))) (cons c cs))
                           (reverse (cons c cs))))))
               '()))
-         (before (append (if pull (list pull) '()) unscrew)))
-    (if (or (null? unscrew) (< (tip-depth hole) 0.5))
+         (before (append (list relax) (if pull (list pull) '()) unscrew)))
+    (if (or (not (and pull (eq? (completion-reason pull) 'force))) (< (tip-depth hole) 0.5))
         (append before (list (move-straight (upright-over hole 1 xy))))
         before)))
+
+(define (engaged-fits? plan)
+  "Has joint 6 room for a whole seat-turn forward (the engagement from a start) within the stroke?"
+  (<= (+ (q6) (plan-ref plan 'seat-turn)) (- (plan-ref plan 'wrist-limit) (plan-ref plan 'wrist-margin))))
 
 (define (land plan hole)
   "Down the hole's axis from where the tip is, compliant laterally (the countersink centres the tip), until the
@@ -205,9 +219,18 @@ thread's start; on the top face it reads 0). Fails `wrist-stroke` when no whole 
          (ups (lift-out plan hole xy))
          (up (car (last-pair ups)))
          (target (and (eq? (completion-reason up) 'reached) (wind-target plan (q6) (tool-psi hole)))))
-    (if (not target)
+    (cond
+     ;; The tip would not come out: its thread is in the hole's (the orientation's yaw compliance let the flanks
+     ;; turn it in; a pull met 10 N and the unscrewing moved it up the helix, 0.6 mm in 128 degrees, paper timing).
+     ;; It is on the helix already: with room on joint 6 for the engagement, turn-in goes on from here
+     ;; (`engaged`; find-start is skipped, and turn-in's own check still judges the advance).
+     ((and (not (eq? (completion-reason up) 'reached)) (> (tip-depth hole) 0) (engaged-fits? plan))
+      (stage 'wind #t 'engaged ups (cons 'tip-depth (tip-depth hole)) (cons 'joint-6 (q6)) (cons 'psi (tool-psi hole))
+             (cons 'landing-xy (tip-xy hole))))
+     ((not target)
         (stage 'wind #f (if (eq? (completion-reason up) 'reached) 'wrist-stroke 'stuck-in-thread) ups
-               (cons 'joint-6 (q6)) (cons 'psi (tool-psi hole)))
+               (cons 'joint-6 (q6)) (cons 'psi (tool-psi hole))))
+     (else
         (let* ((q (vector-copy (joint-angles)))
                (_ (vector-set! q 5 target))
                (spin (move-joints q))
@@ -225,7 +248,7 @@ thread's start; on the top face it reads 0). Fails `wrist-stroke` when no whole 
                   (stage 'wind (on-start? c)
                          (if (eq? (completion-reason c) 'force) (if (on-start? c) 'on-start 'off-start) (completion-reason c))
                          (append ups (list spin) (reverse (cons c cs))) (cons 'tip-depth d) (cons 'joint-6 (q6))
-                         (cons 'psi (tool-psi hole)) (cons 'relandings tries) (cons 'landing-xy (tip-xy hole))))))))))
+                         (cons 'psi (tool-psi hole)) (cons 'relandings tries) (cons 'landing-xy (tip-xy hole)))))))))))
 
 (define (gains plan)
   "Compliant laterally and along z, stiff in tilt and yaw."
@@ -381,13 +404,16 @@ the top face)."
 (define thread-stages (list wind find-start turn-in))
 
 (define (engage plan hole)
-  "One try of the thread: wind, find-start and turn-in, stopping at the first that fails its self-check. Returns
-the stages' results, newest first."
+  "One try of the thread: wind, find-start and turn-in, stopping at the first that fails its self-check (find-start
+skipped when wind found the tip already engaged). Returns the stages' results, newest first."
   (let loop ((steps thread-stages) (done '()))
     (if (null? steps)
         done
         (let ((r ((car steps) plan hole)))
-          (if (assq-ref r 'ok) (loop (cdr steps) (cons r done)) (cons r done))))))
+          (cond ((not (assq-ref r 'ok)) (cons r done))
+                ;; Already on the helix (wind's `engaged`): no start to find.
+                ((eq? (assq-ref r 'why) 'engaged) (loop (cddr steps) (cons r done)))
+                (else (loop (cdr steps) (cons r done))))))))
 
 (define (mouth-check plan r)
   "The approach's self-check for the threaded hole: (armmon strategy)'s asks the target point below the plain hole's

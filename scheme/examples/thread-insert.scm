@@ -5,10 +5,11 @@
 ;;; plan and stops. Prints one line of key=value pairs: the strategy's self-judged outcome (self_judged=, from the
 ;;; arm's pose and joints and the force sensor) and, read after it returned, the truth's (outcome=, (armmon truth)):
 ;;; seated when the tip stands within a tenth of the pitch of the nominal seated depth with a tilt under 1 degree;
-;;; the cross-threads the strategy detected and whether it recovered; the world the trial drew; and each stage as
+;;; the clicks found (or engaged=yes: the orientation left the tip on the helix), the cross-threads the strategy
+;;; detected and whether it recovered; the world the trial drew; and each stage as
 ;;; STAGE=END/TIME/-/0/CHECK, as scheme/examples/bayonet-insert.scm prints them. Exits 1 when not seated (by
 ;;; either), 2 on bad arguments. With THREAD_DEBUG set in the environment it also writes the strategy's whole result.
-(use-modules (armmon thread) ((armmon strategy) #:select (plan-ref)) (armmon truth) (armmon example) (ice-9 format))
+(use-modules (armmon thread) ((armmon strategy) #:select (plan-ref)) (armmon truth) (armmon example) (ice-9 format) (srfi srfi-1))
 
 (define args (example-arguments "armmon run --contact exact --thread SPEC [--seed S] scheme/examples/thread-insert.scm [MM DEG [check]]"))
 (unless (memv (length args) '(0 2 3)) (usage-error "expected no arguments, MM DEG or MM DEG check; got ~a" (length args)))
@@ -42,11 +43,13 @@
     (cond ((null? ss) #f) ((eq? (assq-ref (car ss) 'stage) name) (assq-ref (car ss) key)) (else (loop (cdr ss))))))
 (define (fmt x) (if (real? x) (format #f "~,3f" x) (format #f "~a" (if x x "-"))))
 (define clicks (length (filter (lambda (s) (and (eq? (assq-ref s 'stage) 'find-start) (assq-ref s 'ok))) stages)))
-(format #t "outcome=~a self_judged=~a failed_stage=~a reason=~a time_s=~a depth_mm=~a tilt_deg=~a torque_Nmm=~a turned_deg=~a clicks=~a click_depth_mm=~a cross_threads=~a recovered=~a joint6_deg=~a stages=~a"
+;; A wind that found the tip already on the helix (the orientation turned it in): turn-in went on from there.
+(define engaged (any (lambda (s) (and (eq? (assq-ref s 'stage) 'wind) (eq? (assq-ref s 'why) 'engaged))) stages))
+(format #t "outcome=~a self_judged=~a failed_stage=~a reason=~a time_s=~a depth_mm=~a tilt_deg=~a torque_Nmm=~a turned_deg=~a clicks=~a click_depth_mm=~a engaged=~a cross_threads=~a recovered=~a joint6_deg=~a stages=~a"
         (if seated 'seated 'failed) self-judged (or (assq-ref result 'failed-stage) "-") (or (assq-ref result 'reason) "-")
         (fmt (assq-ref result 'time)) (fmt depth) (fmt (assq-ref truth 'tilt))
         (fmt (let ((t (last-of 'turn-in 'torque))) (and t (abs t)))) (fmt (last-of 'turn-in 'turned)) clicks (fmt (last-of 'find-start 'click-depth))
-        (assq-ref result 'cross-threads) (if (assq-ref result 'recovered) "yes" "no")
+        (if engaged "yes" "no") (assq-ref result 'cross-threads) (if (assq-ref result 'recovered) "yes" "no")
         (fmt (vector-ref (joint-angles) 5))
         (string-join (map (lambda (s) (format #f "~a:~a" (assq-ref s 'stage) (if (assq-ref s 'ok) "ok" "no"))) stages) ","))
 ;; The world the trial drew (ground truth, after the strategy returned), as oriented-insert.scm prints it.
