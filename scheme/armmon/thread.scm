@@ -180,7 +180,7 @@ move's (`reached`) or the command that ended the unscrewing."
               (let loop ((turned 0) (cs '()))
                 (if (or (< (tip-depth hole) 0) (>= turned 720) (< (- (q6) turn-segment) (- room))
                         ;; Engaged, with the wrist's room to turn in from here to the seat: turn-in takes it on.
-                        (engaged-fits? plan))
+                        (engaged-fits? plan hole))
                     (reverse cs)
                     (let ((c (mcomply (gains plan) (vector 0 0 (- (* gz preload)) 0 0 (- rate))
                                       (vector 0 0 stop-force 0 0 (plan-ref plan 'torque-limit))
@@ -194,9 +194,12 @@ move's (`reached`) or the command that ended the unscrewing."
         (append before (list (move-straight (upright-over hole 1 xy))))
         before)))
 
-(define (engaged-fits? plan)
-  "Has joint 6 room for a whole seat-turn forward (the engagement from a start) within the stroke?"
-  (<= (+ (q6) (plan-ref plan 'seat-turn)) (- (plan-ref plan 'wrist-limit) (plan-ref plan 'wrist-margin))))
+(define (engaged-fits? plan hole)
+  "Has joint 6 room, within the stroke, to turn the tip on the helix from its depth now to the seat: a turn per
+pitch, 60 degrees more for the starts' ramps (ridden at half the advance over 120 degrees) and 15 for the seat's
+overshoot? (On the helix the seat's joint-6 angle is fixed: unscrewing does not make room.)"
+  (let ((needed (+ (* 360 (/ (- (plan-ref plan 'seated-depth-nominal) (tip-depth hole)) (plan-ref plan 'pitch))) 60 15)))
+    (<= (+ (q6) needed) (- (plan-ref plan 'wrist-limit) (plan-ref plan 'wrist-margin)))))
 
 (define (land plan hole)
   "Down the hole's axis from where the tip is, compliant laterally (the countersink centres the tip), until the
@@ -224,7 +227,7 @@ thread's start; on the top face it reads 0). Fails `wrist-stroke` when no whole 
      ;; turn it in; a pull met 10 N and the unscrewing moved it up the helix, 0.6 mm in 128 degrees, paper timing).
      ;; It is on the helix already: with room on joint 6 for the engagement, turn-in goes on from here
      ;; (`engaged`; find-start is skipped, and turn-in's own check still judges the advance).
-     ((and (not (eq? (completion-reason up) 'reached)) (> (tip-depth hole) 0) (engaged-fits? plan))
+     ((and (not (eq? (completion-reason up) 'reached)) (> (tip-depth hole) 0) (engaged-fits? plan hole))
       (stage 'wind #t 'engaged ups (cons 'tip-depth (tip-depth hole)) (cons 'joint-6 (q6)) (cons 'psi (tool-psi hole))
              (cons 'landing-xy (tip-xy hole))))
      ((not target)
