@@ -230,9 +230,10 @@ unset multiplot
 BAYONET_STAGES = ("seat-pins", "find-entry", "push-to-foot", "turn-to-stop", "confirm-lock")
 
 
-def read_trace(path):
-    """A trace's rows (time, tool x y z in W, sensed fz) and its `# stage t=T NAME` marks."""
-    rows, marks, columns = [], [], None
+def read_trace(path, columns=("time_s", "tool_x_mm", "tool_y_mm", "tool_z_mm", "fz_N"), who="strategy_figures"):
+    """A trace's rows (the values of COLUMNS, default time, tool x y z in W, sensed fz) and its `# stage t=T NAME`
+    marks. tools/thread_figure.py reads its own columns with it."""
+    rows, marks, at = [], [], None
     with open(path) as f:
         for line in f:
             if line.startswith("# stage t="):
@@ -240,14 +241,14 @@ def read_trace(path):
                 marks.append((float(t), name.strip()))
             elif line.startswith("#"):
                 continue
-            elif columns is None:
-                columns = line.strip().split(",")
-                at = [columns.index(k) for k in ("time_s", "tool_x_mm", "tool_y_mm", "tool_z_mm", "fz_N")]
+            elif at is None:
+                header = line.strip().split(",")
+                at = [header.index(k) for k in columns]
             else:
                 v = line.split(",")
                 rows.append(tuple(float(v[i]) for i in at))
-    if columns is None:
-        raise SystemExit(f"strategy_figures: {path} is not a trace")
+    if at is None:
+        raise SystemExit(f"{who}: {path} is not a trace")
     return {"rows": rows, "marks": marks}
 
 

@@ -17,27 +17,14 @@ import sys
 import tempfile
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(ROOT, "tools"))
+import strategy_figures  # noqa: E402  (its trace reader)
 
 
 def read_trace(path):
     """The rows (time, true depth, sensed fz, sensed tz) and the `# stage t=T NAME` marks."""
-    rows, marks, at = [], [], None
-    with open(path) as f:
-        for line in f:
-            if line.startswith("# stage t="):
-                t, name = line[len("# stage t="):].split(None, 1)
-                marks.append((float(t), name.strip()))
-            elif line.startswith("#"):
-                continue
-            elif at is None:
-                columns = line.strip().split(",")
-                at = [columns.index(k) for k in ("time_s", "depth_mm", "fz_N", "tz_Nmm")]
-            else:
-                v = line.split(",")
-                rows.append(tuple(float(v[i]) for i in at))
-    if at is None:
-        raise SystemExit(f"thread_figure: {path} is not a trace")
-    return rows, marks
+    trace = strategy_figures.read_trace(path, ("time_s", "depth_mm", "fz_N", "tz_Nmm"), "thread_figure")
+    return trace["rows"], trace["marks"]
 
 
 def main():

@@ -186,50 +186,49 @@ long integer_option(const std::string& option, const std::string& text, long low
   return v;
 }
 
-// --bayonet: the exact backend (the cell's default when --contact is not given), the round peg unless another is
-// named, and the spec fitted to the peg and hole as `armmon run` fits it, so what does not fit is one line here.
-void check_bayonet(Options& o) {
-  if (o.contact == "hull") throw UsageError{"--bayonet: needs --contact exact (the hull backend has no slots)"};
+// --bayonet and --thread: the exact backend (the cell's default when --contact is not given), the round peg unless
+// another is named, and the spec fitted to the peg and hole as `armmon run` fits it, so what does not fit is one line
+// here. PARSE and FIT throw sim's messages, which name the part ("bayonet: ..."); the option says it once.
+template <typename Parse, typename Fit>
+void check_turning_part(Options& o, const std::string& option, const std::string& part, const char* hull_lacks,
+                        Parse parse, Fit fit) {
+  if (o.contact == "hull") throw UsageError{option + ": needs --contact exact (the hull backend has no " + hull_lacks + ")"};
   o.contact = "exact";
   if (o.peg.empty()) o.peg = "round";
-  const std::string prefix = "bayonet: ";  // sim::bayonet's messages say it; --bayonet says it once
+  const std::string prefix = part + ": ";
   try {
-    const sim::BayonetSpec spec = sim::parse_bayonet(o.bayonet);
+    const auto spec = parse();
     sim::CellSettings cell;
     if (!o.clearance.empty()) cell.clearance = from_mm(number_option("--clearance", o.clearance));
     const sim::Section peg = sim::Section::make(parse_shape(o.peg));
-    sim::bayonet_geometry(spec, sim::BayonetFit{&peg, cell.peg_length, cell.peg_tip_chamfer, cell.clearance,
-                                                cell.hole_depth, cell.hole_chamfer});
+    fit(spec, cell, peg);
   } catch (const UsageError&) {
     throw;
   } catch (const std::exception& e) {
     const std::string m = e.what();
-    throw UsageError{"--bayonet: " + (m.rfind(prefix, 0) == 0 ? m.substr(prefix.size()) : m)};
+    throw UsageError{option + ": " + (m.rfind(prefix, 0) == 0 ? m.substr(prefix.size()) : m)};
   }
 }
 
-// --thread: as --bayonet, the exact backend and the round peg unless named, and the spec fitted to the peg and hole
-// as `armmon run` fits it.
+void check_bayonet(Options& o) {
+  check_turning_part(
+      o, "--bayonet", "bayonet", "slots", [&] { return sim::parse_bayonet(o.bayonet); },
+      [](const sim::BayonetSpec& spec, const sim::CellSettings& cell, const sim::Section& peg) {
+        sim::bayonet_geometry(spec, sim::BayonetFit{&peg, cell.peg_length, cell.peg_tip_chamfer, cell.clearance,
+                                                    cell.hole_depth, cell.hole_chamfer});
+      });
+}
+
 void check_thread(Options& o) {
-  if (o.contact == "hull") throw UsageError{"--thread: needs --contact exact (the hull backend has no thread)"};
-  if (!o.bayonet.empty()) throw UsageError{"--thread: a peg takes a bayonet or a thread, not both"};
-  o.contact = "exact";
-  if (o.peg.empty()) o.peg = "round";
-  const std::string prefix = "thread: ";  // sim::thread's messages say it; --thread says it once
-  try {
-    const sim::ThreadSpec spec = sim::parse_thread(o.thread);
-    sim::CellSettings cell;
-    if (!o.clearance.empty()) cell.clearance = from_mm(number_option("--clearance", o.clearance));
-    const sim::Section peg = sim::Section::make(parse_shape(o.peg));
-    // The block's half-width as armmon run takes it when the cell leaves it at 0 (main.cc).
-    const double half_width = cell.block_half_width > 0 ? cell.block_half_width : 0.060;
-    sim::thread_geometry(spec, sim::ThreadFit{&peg, cell.peg_length, cell.clearance, cell.hole_depth, half_width});
-  } catch (const UsageError&) {
-    throw;
-  } catch (const std::exception& e) {
-    const std::string m = e.what();
-    throw UsageError{"--thread: " + (m.rfind(prefix, 0) == 0 ? m.substr(prefix.size()) : m)};
-  }
+  // The hull's refusal first, as for a bayonet alone.
+  if (o.contact != "hull" && !o.bayonet.empty()) throw UsageError{"--thread: a peg takes a bayonet or a thread, not both"};
+  check_turning_part(
+      o, "--thread", "thread", "thread", [&] { return sim::parse_thread(o.thread); },
+      [](const sim::ThreadSpec& spec, const sim::CellSettings& cell, const sim::Section& peg) {
+        // The block's half-width as armmon run takes it when the cell leaves it at 0 (main.cc).
+        const double half_width = cell.block_half_width > 0 ? cell.block_half_width : 0.060;
+        sim::thread_geometry(spec, sim::ThreadFit{&peg, cell.peg_length, cell.clearance, cell.hole_depth, half_width});
+      });
 }
 
 Options parse(const std::vector<std::string>& args) {
