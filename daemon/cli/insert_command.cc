@@ -542,6 +542,8 @@ Json run_record(const Run& r) {
                             "search_reach_mm"}) {
       j.set(key, number_field(r, key));
     }
+    // Only when the approach was turned off a singular configuration, so other campaigns keep their records.
+    if (r.values.count("approach_turned_deg")) j.set("approach_turned_deg", number_field(r, "approach_turned_deg"));
     const auto failed = r.values.find("failed_stage");
     j.set("failed_stage", failed == r.values.end() || failed->second == "-" ? Json{} : Json::of(failed->second));
     for (const char* key : {"time_s", "peak_force_N", "depth_mm", "tilt_deg", "yaw_deg", "lateral_mm"}) {

@@ -18,7 +18,7 @@
 (define-module (armmon bayonet)
   #:use-module (armmon core)
   #:use-module (armmon strategy-support)
-  #:use-module ((armmon strategy) #:select (strategy-plan plan-ref approach orient-1 orient-2 peak-force))
+  #:use-module ((armmon strategy) #:select (strategy-plan plan-ref approach/turning orient-1 orient-2 peak-force))
   #:use-module (ice-9 optargs)
   #:use-module ((srfi srfi-1) #:select (delete-duplicates))
   #:export (bayonet-plan bayonet-insert bayonet-stages seat-verdict seat-pins find-entry push-to-foot turn-to-stop confirm-lock))
@@ -345,25 +345,14 @@ sensor read in any stage) and stages (each result)."
                 (if (eq? (completion-reason c) 'constraint)
                     (spin (- left step) (cons c cs))
                     (stage 'turn-back #f (completion-reason c) (reverse (cons c cs)) (cons 'turned moved))))))))
-    ;; The yaw the round peg's stages take the estimate at: half the spacing, unless the approach's straight lines
-    ;; were refused as singular there (below).
+    ;; The yaw the round peg's stages take the estimate at: half the spacing, or a spacing more either way when the
+    ;; approach's moves were refused as singular there ((armmon strategy)'s approach/turning: for the pins the same
+    ;; yaw, for the arm another tilt; trial 6 of the campaign files).
     (define turn half)
-    ;; Over some spots of the table the tilted approach pose puts the tool's axis along the forearm's (joint 5 near
-    ;; 0, the wrist's singularity): the controller refuses the straight moves down to the face, and the guarded
-    ;; descent after them, before anything moves (trial 6 of the campaign files: joint 5 at -4 degrees 10 mm over
-    ;; the face; VAL II's joint-interpolated MOVE reaches the 1 mm pose, but the descent must be straight). A pin
-    ;; spacing more either way is the same yaw for the pins, and turns the tilt's direction, and with it the tool's
-    ;; axis, away from the forearm: the approach runs again from there (its transfer lifts the tool first). Only on
-    ;; that refusal: every other trial's moves are unchanged.
     (define (approach/turned plan hole)
-      (let try ((turns (delete-duplicates (map (lambda (t) (floor-remainder t 360))
-                                               (list half (+ half (plan-ref plan 'period)) (- half (plan-ref plan 'period)))))))
-        (set! turn (car turns))
-        (catch 'singularity
-          (lambda ()
-            (let ((r (approach plan (pose* hole (make-pose 0 0 0 0 0 turn)))))
-              (if (= turn half) r (append r (list (cons 'turned-for-singularity turn))))))
-          (lambda (key . args) (if (null? (cdr turns)) (apply throw key args) (try (cdr turns)))))))
+      (let ((r (approach/turning plan hole #:base half #:step (plan-ref plan 'period))))
+        (set! turn (cdr r))
+        (car r)))
     (let loop ((steps (append (list approach/turned orient-1 orient-2 turn-back) bayonet-stages)) (done '()))
       (if (null? steps)
           (finish 'locked #f #f done)

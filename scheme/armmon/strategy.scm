@@ -29,8 +29,9 @@
   #:use-module (armmon core)
   #:use-module (armmon strategy-support)
   #:use-module (ice-9 optargs)
+  #:use-module ((srfi srfi-1) #:select (delete-duplicates))
   #:use-module (srfi srfi-11)
-  #:export (strategy-plan oriented-insert approach orient-1 orient-2 insert strategy-stages
+  #:export (strategy-plan oriented-insert approach approach/turning orient-1 orient-2 insert strategy-stages
             plan-ref point-in-outline? transfer spiral-search spiral-points back-off estimate-readings peak-force))
 
 (define (vx v) (vector-ref v 0))
@@ -590,6 +591,34 @@ ends below the top face by the chamfer or more (approach-check). Returns what it
                       (cons 'contact-behind (reading r 'contact-behind))
                       (cons 'transfer (map completion-reason moves)))))))
 
+;; Over some spots of the table a tilted approach pose puts the tool's axis along the forearm's (joint 5 near 0, the
+;; wrist's singularity): the controller refuses the straight moves down to the face, or the guarded descent after
+;; them, before the refused move starts (docs/strategy.md, "The singular transfer"). The section's symmetry turns
+;; the estimate onto the same hole with the tilt, and with it the tool's axis, pointing another way.
+(define (symmetry-step plan)
+  "The least turn (deg) of the hole estimate that leaves the plan's section on the same hole: its symmetry, a
+quarter turn for a circle (any turn would do; a quarter moves the tilt off the forearm without reversing it), #f
+for a section with none."
+  (let ((s (assq-ref (shape-info (plan-ref plan 'shape)) 'symmetry)))
+    (cond ((zero? s) 90) ((< s 360) s) (else #f))))
+
+(define* (approach/turning plan hole #:key (base 0) (step (symmetry-step plan)))
+  "The approach against the estimate HOLE turned by BASE (deg about its z; 0: as it is). If the controller refuses
+the approach's moves as passing a singular configuration of the arm (the error `singularity`, raised before the
+refused move starts), the approach runs again, its transfer lifting the tool first, against the estimate turned
+by BASE + STEP, then BASE - STEP (STEP #f: no retry; the error stands). Only on that refusal: every other trial's
+moves are unchanged. Returns a pair: the approach's result (with `turned-for-singularity`, the turn it took, when
+it is not BASE) and the turn."
+  (let* ((norm (lambda (t) (floor-remainder t 360)))
+         (first (norm base)))
+    (let try ((turns (delete-duplicates (map norm (if step (list base (+ base step) (- base step)) (list base))))))
+      (let ((t (car turns)))
+        (catch 'singularity
+          (lambda ()
+            (let ((r (approach plan (if (and (exact? t) (zero? t)) hole (pose* hole (make-pose 0 0 0 0 0 t))))))
+              (cons (if (= t first) r (append r (list (cons 'turned-for-singularity t)))) t)))
+          (lambda (key . args) (if (null? (cdr turns)) (apply throw key args) (try (cdr turns)))))))))
+
 (define (corner-frame plan)
   "The compliance frame at the target point, x along its direction d, z along the tool's."
   (let ((p (plan-ref plan 'target-point)) (d (plan-ref plan 'direction)))
@@ -867,7 +896,10 @@ attempt's, in order) and plan-offset (#(x y): where the search moved the estimat
       (let loop ((stages strategy-stages) (done done) (searches searches) (hole hole))
         (if (null? stages)
             (finish 'inserted #f (reverse done) start n searches retries)
-            (let* ((r (note ((car stages) plan hole)))
+            (let* ((turned (and (eq? (car stages) approach) (approach/turning plan hole)))
+                   (r (note (if turned (car turned) ((car stages) plan hole))))
+                   ;; The rest of the trial works against the estimate the approach took.
+                   (hole (if (and turned (not (eqv? (cdr turned) 0))) (pose* hole (make-pose 0 0 0 0 0 (cdr turned))) hole))
                    (name (assq-ref r 'stage))
                    (again (lambda (done searches)
                             ;; Back off and try the trial again from the approach, while attempts are left.

@@ -62,6 +62,10 @@
   (format #t " search_first=~a search_s=~a search_mm=~a search_reach_mm=~a"
           (if (plan-ref (strategy-plan shape #:vision-error vision) 'search-first) 1 0)
           (if s (fmt (assq-ref s 'time)) "-") (if s (fmt (assq-ref s 'path)) "-") (if s (fmt (assq-ref s 'farthest)) "-")))
+;; The turn the approach took when the arm's moves were refused as singular ((armmon strategy)'s approach/turning);
+;; only then, so that other trials' lines stay as they were.
+(let ((turns (filter identity (map (lambda (s) (assq-ref s 'turned-for-singularity)) (assq-ref result 'stages)))))
+  (when (pair? turns) (format #t " approach_turned_deg=~a" (fmt (car turns)))))
 ;; The world the trial drew (ground truth, after the strategy returned), for the per-trial campaign file.
 (display (drawn-world-fields))
 ;; Each stage as stage=END/TIME/YAW/DWELLS/CHECK: how its last command ended, its time, the true yaw at its end

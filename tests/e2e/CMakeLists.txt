@@ -338,6 +338,15 @@ add_test(NAME insert/bayonet-singular-transfer COMMAND ${ARMMON} run --contact e
 set_tests_properties(insert/bayonet-singular-transfer PROPERTIES LABELS sim
                      PASS_REGULAR_EXPRESSION "\\(turned-for-singularity \\. 180\\.0\\).*outcome=locked self_judged=locked"
                      ENVIRONMENT "GUILE_AUTO_COMPILE=0;BAYONET_DEBUG=1" TIMEOUT 600)
+# docs/strategy.md, "Recovery", the singular transfer: trial 1 of the round peg's search campaign at 4x the paper's
+# error (docs/data/search/round-4x-seed5.jsonl), whose approach's descent was refused as singular; it runs again
+# against the estimate turned a quarter turn and the peg is seated. It ended on `error (singularity)` before.
+add_test(NAME insert/oriented-singular-transfer COMMAND ${ARMMON} run --peg round --seed 16247700015443706586
+         --timing ideal --vision-error 25.4,5 --vision-model gaussian --perturb nominal --start home --block drawn
+         ${CMAKE_SOURCE_DIR}/scheme/examples/oriented-insert.scm - 25.4 5)
+set_tests_properties(insert/oriented-singular-transfer PROPERTIES LABELS sim
+                     PASS_REGULAR_EXPRESSION "^outcome=inserted self_judged=inserted .* approach_turned_deg=90"
+                     ENVIRONMENT "GUILE_AUTO_COMPILE=0" TIMEOUT 600)
 # docs/bayonet.md, "Tilt and position errors": trial 8 of the grasp campaign (--grasp-error 2,1, ideal timing), whose
 # peg, held 1.9 degrees tilted, wedged in the bore 2.5 mm short of the foot (short-of-foot); push-to-foot's dwell and
 # push again are compliant in tilt, and it locks.
