@@ -153,14 +153,21 @@ find-entry is skipped (push-to-foot, compliant in yaw, frees them); on the foot 
   "Has the wrist's joint 6 room to turn ANGLE degrees the way SIGN (+1: about the tool's z), with wrist-margin?"
   (< (abs (+ (q6) (* sign angle))) (- (plan-ref plan 'wrist-limit) (plan-ref plan 'wrist-margin))))
 
-(define (sweep plan sign limit)
+(define (sweep plan hole sign limit)
   "Turn the way SIGN at most LIMIT degrees under the light press, compliant along z and laterally and in yaw (so
 a pin caught on a slot's wall stalls rather than jams), until the pins drop past their radius (a constraint stop on
-z). A torque stop (a pin struck a slot's wall, its edge under it) is followed by a dwell pressing down with no
-turn, compliant in yaw, which lets the pin slide in. Returns three values: why it ended (dropped,
+z). A torque stop (a pin struck a slot's wall, its edge under it) or a stall (the watchdog: a pin pushed on a wall,
+held by friction) is followed by a dwell pressing down with no turn, compliant in yaw and in tilt, which lets the
+pin slide in. Returns three values: why it ended (dropped,
 pin-on-slot-edge, no-drop or a completion's reason), the degrees turned and the completions."
   (let* ((gz (plan-ref plan 'gain-z)) (gy (plan-ref plan 'gain-yaw-pins))
          (rate (* sign (plan-ref plan 'search-rate))) (drop (plan-ref plan 'drop)))
+    ;; Press down with no turn, compliant in yaw (the contact's torque turns the pin off the wall and into the entry)
+    ;; and in tilt about the tip, as push-to-foot's dwell after a short stop: a peg held tilted in the gripper
+    ;; (--grasp-error) hangs one pin lower than the others, and the tilt spring held it on the entry's edge.
+    (define (dwell)
+      (mcomply (gains plan gy #:tilt #t) (vector 0 0 (* gz press) 0 0 0) (vector 0 0 stop-force 0 0 0)
+               (vector 0 0 drop 0 0 segment) #:timeout (watchdog (/ drop (* gz press)))))
     (let loop ((turned 0) (cs '()))
       (if (>= turned limit)
           (values 'no-drop turned (reverse cs))
@@ -173,17 +180,14 @@ pin-on-slot-edge, no-drop or a completion's reason), the degrees turned and the 
                  (why (completion-reason c)) (axis (completion-ref c 'axis)))
             (cond
              ((and (eq? why 'constraint) (eqv? axis 2)) (values 'dropped (+ turned moved) (reverse (cons c cs))))
-             ((and (eq? why 'force) (eqv? axis 5))
-              ;; Struck a wall: press down, turning freely with the contact's torque.
-              (let ((d (mcomply (gains plan gy) (vector 0 0 (* gz press) 0 0 0)
-                                (vector 0 0 stop-force 0 0 0) (vector 0 0 drop 0 0 segment)
-                                #:timeout (watchdog (/ drop (* gz press))))))
+             ;; Struck a wall (a torque stop), or stalled against one (the watchdog: the pins neither dropping nor
+             ;; turning, the yaw's push on the wall holding them by friction): the dwell.
+             ((or (and (eq? why 'force) (eqv? axis 5)) (eq? why 'timeout))
+              (let ((d (dwell)))
                 (values (if (and (eq? (completion-reason d) 'constraint) (eqv? (completion-ref d 'axis) 2))
                             'dropped 'pin-on-slot-edge)
                         (+ turned moved) (reverse (cons* d c cs)))))
              ((eq? why 'constraint) (loop (+ turned moved) (cons c cs)))
-             ;; Stalled (the watchdog) with the pins neither dropping nor turning: on a slot's edge.
-             ((eq? why 'timeout) (values 'pin-on-slot-edge (+ turned moved) (reverse (cons c cs))))
              (else (values why (+ turned moved) (reverse (cons c cs))))))))))
 
 (define (find-entry plan hole)
@@ -203,11 +207,11 @@ period`), a pin that stays on a slot's edge (`pin-on-slot-edge`), a wrist with n
                       (else #f))))
     (if (not order)
         (stage 'find-entry #f 'wrist-limit '() (cons 'joint-6 (q6)))
-        (call-with-values (lambda () (sweep plan (car order) back))
+        (call-with-values (lambda () (sweep plan hole (car order) back))
           (lambda (why turned cs)
             (if (not (eq? why 'no-drop))
                 (stage 'find-entry (eq? why 'dropped) why cs (cons 'turned (* (car order) turned)))
-                (call-with-values (lambda () (sweep plan (cadr order) forward))
+                (call-with-values (lambda () (sweep plan hole (cadr order) forward))
                   (lambda (why2 turned2 cs2)
                     (stage 'find-entry (eq? why2 'dropped) (if (eq? why2 'no-drop) 'no-entry-within-period why2)
                            (append cs cs2) (cons 'turned (- (* (cadr order) turned2) (* (cadr order) turned))))))))))))

@@ -347,6 +347,16 @@ add_test(NAME insert/bayonet-grasp-wedged COMMAND ${ARMMON} run --contact exact 
 set_tests_properties(insert/bayonet-grasp-wedged PROPERTIES LABELS sim
                      PASS_REGULAR_EXPRESSION "outcome=locked self_judged=locked .* push-to-foot=force/[^ ]*/-/[12]/ok"
                      ENVIRONMENT "GUILE_AUTO_COMPILE=0" TIMEOUT 600)
+# docs/bayonet.md, "Tilt and position errors": trial 9 of the grasp campaign (--grasp-error 2,1, ideal timing), whose
+# search stalled against an entry's wall with the pins 1.4 of their 1.5 mm drop down (the yaw's push held them by
+# friction, the peg 1.6 degrees tilted); it ended pin-on-slot-edge. The sweep's dwell now follows a stall as it does a
+# torque stop, compliant in yaw and in tilt, and the trial locks.
+add_test(NAME insert/bayonet-grasp-stalled COMMAND ${ARMMON} run --contact exact --bayonet default
+         --seed 3681697457321254924 --timing ideal --vision-model gaussian --perturb nominal --start home --block drawn
+         --grasp-error 2,1 ${CMAKE_SOURCE_DIR}/scheme/examples/bayonet-insert.scm)
+set_tests_properties(insert/bayonet-grasp-stalled PROPERTIES LABELS sim
+                     PASS_REGULAR_EXPRESSION "outcome=locked self_judged=locked .* find-entry=dropped/[^ ]*/ok"
+                     ENVIRONMENT "GUILE_AUTO_COMPILE=0" TIMEOUT 600)
 # The worked example on the L (scheme/examples/nonconvex-insert.scm): its derivation printed, one trial inserted.
 add_test(NAME insert/nonconvex-example COMMAND ${ARMMON} run --contact exact --peg l-shape --seed 3
          ${CMAKE_SOURCE_DIR}/scheme/examples/nonconvex-insert.scm)
