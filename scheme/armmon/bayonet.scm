@@ -218,32 +218,49 @@ period`), a pin that stays on a slot's edge (`pin-on-slot-edge`), a wrist with n
 
 (define (push-to-foot plan hole)
   "Push the pins down the entries to the slots' foot, compliant in yaw so that an entry's wall turns a pin that
-rubs it into line. A stop short of the foot (a pin on an entry's edge) is followed by a dwell pressing down,
-compliant in yaw, and the push again, twice at most. Self-check: the push stopped on force with the arm's depth
-at foot-tip-depth within 1 mm; `short-of-foot` otherwise."
+rubs it into line. A stop short of the foot (a pin on an entry's edge, or the peg rubbing the bore) is followed by a
+press: the light press, force-controlled and compliant in yaw, in steps of the pins' radius (each a constraint stop
+on z: it sank) down to just above the foot; first stiff in tilt, and where a step stalls (the watchdog) short of
+the foot again compliant in tilt. Then the push again (compliant in tilt after the second press), twice at most.
+Self-check: the push stopped on force with the arm's depth at foot-tip-depth within 1 mm; `short-of-foot`
+otherwise."
   (set-stage! 'push-to-foot)
   (let* ((gy (plan-ref plan 'gain-yaw-pins)) (gz (plan-ref plan 'gain-z)) (foot (plan-ref plan 'foot-tip-depth))
+         (drop (plan-ref plan 'drop))
          (at-foot? (lambda () (< (abs (- (depth hole) foot)) 1))))
+    ;; The push at v-insert stops on seat-force wherever the bore's friction reaches it (a peg held tilted in the
+    ;; gripper, --grasp-error, rubs the wall: the grasp campaign's pushes stopped within 0.1 to 0.4 mm, 10 to 20 ms),
+    ;; while the light press, force-controlled, sinks on: step by step to 0.3 mm above the foot, each step ending on
+    ;; its constraint, a stalled step (the watchdog) ending the press. Stiff in tilt first: compliant in tilt, the
+    ;; press's force through the true tip (up to 3.8 mm from the nominal one, about which the sensor reads) is a
+    ;; torque that tilts the tool on for as long as it presses (1.7 degrees in 20 s in grasp trial 17, which then
+    ;; wedged). Compliant in tilt only where the stiff press stalled: the bore's two-point contact (its couple reads
+    ;; as a torque about the tip) then sets the peg upright.
+    (define (press-down tilt)
+      (let step ((cs '()))
+        (let ((travel (min drop (- foot (depth hole) 0.3))))
+          (if (< travel 0.1)
+              (values #t (reverse cs))
+              (let ((d (mcomply (gains plan gy #:tilt tilt) (vector 0 0 (* gz press) 0 0 0) (vector 0 0 stop-force 0 0 0)
+                                (vector 0 0 travel 0 0 segment) #:timeout (watchdog (/ travel (* gz press))))))
+                (if (and (eq? (completion-reason d) 'constraint) (eqv? (completion-ref d 'axis) 2))
+                    (step (cons d cs))
+                    (values #f (reverse (cons d cs)))))))))
     (let loop ((c (descend plan hole #:yaw gy)) (tries 0) (cs '()))
       (if (and (eq? (completion-reason c) 'force) (not (at-foot?)) (< tries 2))
-          ;; The dwell and the push again are compliant in tilt too: a peg held tilted in the gripper wedges in the
-          ;; bore short of the foot (two-point contact: the couple reads as a torque about the tip), and turning
-          ;; with that torque sets it upright. Only after a stop short of the foot: a push that reached it is as it
-          ;; was.
-          (let ((d (mcomply (gains plan gy #:tilt #t) (vector 0 0 (* gz press) 0 0 0) (vector 0 0 stop-force 0 0 0)
-                            (vector 0 0 (plan-ref plan 'drop) 0 0 segment)
-                            #:timeout (watchdog (/ (plan-ref plan 'drop) (* gz press))))))
-            (loop (descend plan hole #:yaw gy #:tilt #t) (+ tries 1) (cons* d c cs)))
+          (call-with-values (lambda () (press-down (= tries 1)))
+            (lambda (sank ds)
+              (loop (descend plan hole #:yaw gy #:tilt (= tries 1)) (+ tries 1) (append (reverse ds) (cons c cs)))))
           (stage 'push-to-foot (and (eq? (completion-reason c) 'force) (at-foot?))
                  (cond ((not (eq? (completion-reason c) 'force)) (completion-reason c))
                        ((at-foot?) 'force)
                        (else 'short-of-foot))
                  (reverse (cons c cs)) (cons 'tip-depth (depth hole)) (cons 'dwells tries))))))
 
-(define (turn-once plan sign)
-  "Turn SIGN (+1: the locking way) under the light press, stiff in yaw, until the torque stop or turn + 10 degrees."
-  (let* ((gz (plan-ref plan 'gain-z)) (rate (* sign (plan-ref plan 'turn-rate)))
-         (limit (+ (plan-ref plan 'turn) 10)))
+(define* (turn-once plan sign #:key (limit (+ (plan-ref plan 'turn) 10)))
+  "Turn SIGN (+1: the locking way) under the light press, stiff in yaw, until the torque stop or LIMIT degrees (turn +
+10)."
+  (let* ((gz (plan-ref plan 'gain-z)) (rate (* sign (plan-ref plan 'turn-rate))))
     (let loop ((turned 0) (cs '()))
       (if (>= turned limit)
           (values #f turned (reverse cs))
@@ -260,8 +277,10 @@ at foot-tip-depth within 1 mm; `short-of-foot` otherwise."
 (define (turn-to-stop plan hole)
   "Turn the locking way until the torque stop (a force stop on rz). Self-check: the stop came at the nominal turn
 plus the pins' play (stop-play), within stop-tolerance. It starts by letting the yaw go (a pin pressed on an
-entry's wall by the search holds a torque that would read as the stop). A stop far short (under half the turn) is turning the wrong
-way (an entry's side): the turn is tried the other way once, and reported (`reversed`). No stop by turn + 10
+entry's wall by the search holds a torque that would read as the stop). A stop short of the lock is let go again
+and the turn goes on the same way, once (pins bound in the turn's play); a stop still far short (under half the
+turn) is turning the wrong way (an entry's side): let go, the turn is tried the other way once, and reported
+(`reversed`). No stop by turn + 10
 degrees (`no-torque-stop`), a stop at another angle, or a turn ended by the force along z (`axial-force-stop`) is a
 failure; so is a wrist with no room (joint 6)."
   (set-stage! 'turn-to-stop)
@@ -269,19 +288,31 @@ failure; so is a wrist with no room (joint 6)."
   ;; against an entry's wall by the search holds a torque that would read as the stop at once. No force stop on z
   ;; here: this also eases the axial force back to the press, and push-to-foot's stop on the foot may leave more
   ;; than stop-force (41 N under paper timing, its loop's delay: a stop on it ended this and the turn at once).
-  (mcomply (gains plan (plan-ref plan 'gain-yaw-pins) #:tilt #t) (vector 0 0 (* (plan-ref plan 'gain-z) press) 0 0 0)
-           (vector 0 0 0 0 0 0) (vector 0 0 0 0 0 segment) #:timeout (* 10 (plan-ref plan 'delay)))
+  (define (let-go)
+    (mcomply (gains plan (plan-ref plan 'gain-yaw-pins) #:tilt #t) (vector 0 0 (* (plan-ref plan 'gain-z) press) 0 0 0)
+             (vector 0 0 0 0 0 0) (vector 0 0 0 0 0 segment) #:timeout (* 10 (plan-ref plan 'delay))))
+  (let-go)
   (let* ((turn (plan-ref plan 'turn)) (expected (+ turn (plan-ref plan 'stop-play)))
+         (tolerance (plan-ref plan 'stop-tolerance))
          (room (- (plan-ref plan 'wrist-limit) (plan-ref plan 'wrist-margin))))
-    (define (try sign reversed earlier)
-      (if (> (abs (+ (q6) (* sign (+ turn 10)))) room)
+    ;; BASE degrees already turned the way SIGN, RESUMED once a stop short of the lock was let go and the turn went on.
+    (define* (try sign reversed earlier #:key (base 0) (resumed #f))
+      (if (> (abs (+ (q6) (* sign (- (+ turn 10) base)))) room)
           (stage 'turn-to-stop #f 'wrist-limit earlier (cons 'joint-6 (q6)) (cons 'reversed reversed))
-          (call-with-values (lambda () (turn-once plan sign))
-            (lambda (stopped angle cs)
-              (let ((all (append earlier cs)))
-                (cond ((and stopped (< (abs (- angle expected)) (plan-ref plan 'stop-tolerance)))
+          (call-with-values (lambda () (turn-once plan sign #:limit (- (+ turn 10) base)))
+            (lambda (stopped turned cs)
+              (let ((all (append earlier cs)) (angle (+ base turned)))
+                (cond ((and stopped (< (abs (- angle expected)) tolerance))
                        (stage 'turn-to-stop #t 'torque-stop all (cons 'turned (* sign angle)) (cons 'reversed reversed)))
+                      ;; A stop short of the lock: let go (compliant in yaw and tilt: a peg held tilted in the gripper,
+                      ;; --grasp-error, binds its pins in the turn's 0.5 mm of play, and the stiff turn holds the torque
+                      ;; that reads as the stop) and go on the same way, once (grasp trial 80: a stop 6.9 degrees in,
+                      ;; the pins at the foot; the reversal that followed then stopped at once on that torque).
+                      ((and stopped (< angle (- expected tolerance)) (not resumed))
+                       (let-go)
+                       (try sign reversed all #:base angle #:resumed #t))
                       ((and stopped (< angle (/ turn 2)) (not reversed))
+                       (let-go)
                        (try (- sign) #t all))
                       (stopped (stage 'turn-to-stop #f 'stop-at-wrong-angle all (cons 'turned (* sign angle))
                                       (cons 'reversed reversed)))

@@ -357,6 +357,24 @@ add_test(NAME insert/bayonet-grasp-stalled COMMAND ${ARMMON} run --contact exact
 set_tests_properties(insert/bayonet-grasp-stalled PROPERTIES LABELS sim
                      PASS_REGULAR_EXPRESSION "outcome=locked self_judged=locked .* find-entry=dropped/[^ ]*/ok"
                      ENVIRONMENT "GUILE_AUTO_COMPILE=0" TIMEOUT 600)
+# docs/bayonet.md, "Tilt and position errors": trial 17 of the grasp campaign (--grasp-error 2,1, ideal timing), whose
+# push stopped on the bore's friction 0.3 mm after the drop, each push again as soon; the light press, force-controlled
+# down to the foot (stiff in tilt first), sinks it, and the trial locks. It ended short-of-foot before.
+add_test(NAME insert/bayonet-grasp-pressed COMMAND ${ARMMON} run --contact exact --bayonet default
+         --seed 8370401632533425341 --timing ideal --vision-model gaussian --perturb nominal --start home --block drawn
+         --grasp-error 2,1 ${CMAKE_SOURCE_DIR}/scheme/examples/bayonet-insert.scm)
+set_tests_properties(insert/bayonet-grasp-pressed PROPERTIES LABELS sim
+                     PASS_REGULAR_EXPRESSION "outcome=locked self_judged=locked .* push-to-foot=force/[^ ]*/-/[12]/ok"
+                     ENVIRONMENT "GUILE_AUTO_COMPILE=0" TIMEOUT 600)
+# docs/bayonet.md, "Tilt and position errors": trial 80 of the grasp campaign, whose turn stopped 6.9 degrees in (the
+# pins bound in the turn's play, the peg tilted in the gripper); the reversal that followed stopped at once on the
+# torque still held (stop-at-wrong-angle). turn-to-stop now lets go and goes on the same way once, and it locks.
+add_test(NAME insert/bayonet-grasp-resumed-turn COMMAND ${ARMMON} run --contact exact --bayonet default
+         --seed 16326467834133241218 --timing ideal --vision-model gaussian --perturb nominal --start home --block drawn
+         --grasp-error 2,1 ${CMAKE_SOURCE_DIR}/scheme/examples/bayonet-insert.scm)
+set_tests_properties(insert/bayonet-grasp-resumed-turn PROPERTIES LABELS sim
+                     PASS_REGULAR_EXPRESSION "outcome=locked self_judged=locked .* turn-to-stop=torque-stop/[^ ]*/ok"
+                     ENVIRONMENT "GUILE_AUTO_COMPILE=0" TIMEOUT 600)
 # The worked example on the L (scheme/examples/nonconvex-insert.scm): its derivation printed, one trial inserted.
 add_test(NAME insert/nonconvex-example COMMAND ${ARMMON} run --contact exact --peg l-shape --seed 3
          ${CMAKE_SOURCE_DIR}/scheme/examples/nonconvex-insert.scm)
