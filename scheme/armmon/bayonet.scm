@@ -63,10 +63,10 @@ bring the tip into the bore). Raises `no-bayonet` when the cell has none."
          (gain-yaw-pins (/ (* 0.5 (/ 180 pi)) (* k-torsion delay)))
          ;; In tilt, about the tip, the same: a peg held tilted in the gripper (--grasp-error, docs/cell.md) is held
          ;; upright by the bore's walls against the tilt spring, which the sensor reads as a torque about the tip; a
-         ;; tilt gain turns the tool with it. Only where the pins turn (turn-back's spin, turn-to-stop's let-go and
-         ;; turn): of the campaigns' first 8 trials at 2 degrees and 1 mm (ideal timing) 3 locked without it, 6 with
-         ;; it; with it in the descents and the search too 7, but a nominal trial's turn then jammed at once (seed 1
-         ;; of the campaigns' world: stop-at-wrong-angle).
+         ;; tilt gain turns the tool with it. Where the pins turn (turn-back's spin, turn-to-stop's let-go and turn),
+         ;; in find-entry's dwell and after push-to-foot's stiff press stalled; not in the descents and the sweeps
+         ;; (with it there too a nominal trial's turn jammed at once: seed 1 of the campaigns' world), nor in long
+         ;; presses first (the press's force through the true tip tilts the tool on: docs/bayonet.md).
          (gain-tilt-pins (/ (* 0.5 (/ 180 pi)) (* k-tilt delay)))
          (search-rate (min turn-rate (* 0.5 gain-yaw-pins torque-stop)))
          ;; The pull's force builds speed x delay x k-axial: half the pull force.
