@@ -259,6 +259,21 @@ void Cell::build_world() {
   X_BE_ = X_FB.inverse() * X_FE_;
   X_BT_ = X_FB.inverse() * X_FT_peg_;
   btCompoundShape* peg_shape = build_peg_shape(peg_, to_bt(X_BT_), settings_.contact_margin, shapes_);
+  peg_shape_ = peg_shape;
+  X_body_T_ = X_BT_;
+  {
+    // The payload split for the gripper (docs/cell.md "The gripper"): the peg a steel prism of its section, its
+    // inertia the equal-area cylinder's (exact for the round peg); the gripper the rest of the payload, its centre
+    // of mass where gripper and peg together have the payload's.
+    const double L = settings_.peg_length, area = peg_.section.area();
+    peg_mass_ = kPegDensity * area * L;
+    const double r2 = area / M_PI;
+    peg_inertia_P_ = Eigen::Vector3d(peg_mass_ * (3 * r2 + L * L) / 12, peg_mass_ * (3 * r2 + L * L) / 12, peg_mass_ * r2 / 2);
+    X_BP_ = X_BT_ * Eigen::Translation3d(0, 0, -0.5 * L);
+    const double gripper_mass = settings_.payload_mass - peg_mass_;
+    if (gripper_mass > 0)
+      p_FG_ = (settings_.payload_mass * X_FB.translation() - peg_mass_ * (X_FB * X_BP_).translation()) / gripper_mass;
+  }
   const Pose X_WF = settings_.arm.X_W0 * puma_fk(q_start_);
   btRigidBody::btRigidBodyConstructionInfo peg_info(settings_.payload_mass, nullptr, peg_shape,
                                                     to_bt(Eigen::Vector3d(settings_.payload_inertia)));
@@ -343,6 +358,19 @@ void Cell::build_world() {
 
 void Cell::compute_compliance() {
   const Pose X_WF = arm_->X_WF();
+  if (gripper_open_) {
+    // The gripper rides rigidly on the flange: the element carries its weight alone (its inertia under the arm's
+    // accelerations is left out), the peg nothing.
+    const Pose X_WE = X_WF * X_FE_;
+    const Eigen::Vector3d weight_W = gripper_mass() * settings_.sensor.gravity_W;
+    const Eigen::Vector3d torque_W = (X_WF * p_FG_ - X_WE.translation()).cross(weight_W);
+    spring_force_W_.setZero();
+    spring_torque_at_com_W_.setZero();
+    spring_reaction_W_ << weight_W, torque_W;
+    const Eigen::Matrix3d R_EW = X_WE.rotation().transpose();
+    true_wrench_E_ << R_EW * weight_W, R_EW * torque_W;
+    return;
+  }
   const Pose X_WB = from_bt(peg_body_->getWorldTransform());
   WristSpringState state;
   state.X_WE_flange = X_WF * X_FE_;
@@ -369,7 +397,95 @@ Vector6 Cell::flange_twist_W() const {
   return twist;
 }
 
-Pose Cell::X_WB_peg() const { return from_bt(peg_body_->getWorldTransform()); }
+Pose Cell::X_WB_peg() const {
+  const Pose X_W_body = from_bt(peg_body_->getWorldTransform());
+  return gripper_open_ ? Pose(X_W_body * X_BP_.inverse()) : X_W_body;
+}
+
+void Cell::set_body_frame(const Pose& X_ON, double mass, const Eigen::Vector3d& inertia) {
+  // The body's frame moves from O to N (both on the peg), its mass and inertia become the new ones; the motion of
+  // the peg is kept (its velocity at N's origin).
+  const Pose X_WO = from_bt(peg_body_->getWorldTransform());
+  const Pose X_WN = X_WO * X_ON;
+  const Eigen::Vector3d w_W = from_bt(peg_body_->getAngularVelocity());
+  const Eigen::Vector3d v_W = from_bt(peg_body_->getLinearVelocity()) + w_W.cross(X_WN.translation() - X_WO.translation());
+  const btTransform X_NO = to_bt(Pose(X_ON.inverse()));
+  const int children = peg_shape_->getNumChildShapes();
+  for (int i = 0; i < children; ++i)
+    peg_shape_->updateChildTransform(i, X_NO * peg_shape_->getChildTransform(i), i + 1 == children);
+  X_body_T_ = X_ON.inverse() * X_body_T_;
+  if (contact_registration_) contact_registration_->set_peg_frame(to_bt(X_body_T_));
+  peg_body_->setMassProps(mass, to_bt(inertia));
+  peg_body_->setGravity(world_->getGravity());  // the weight follows the mass
+  peg_body_->setCenterOfMassTransform(to_bt(X_WN));
+  peg_body_->updateInertiaTensor();
+  peg_body_->setLinearVelocity(to_bt(v_W));
+  peg_body_->setAngularVelocity(to_bt(w_W));
+  world_->updateSingleAabb(peg_body_.get());
+}
+
+void Cell::open_gripper() {
+  if (gripper_open_) throw std::logic_error("gripper: already open");
+  if (!(gripper_mass() > 0))
+    throw std::logic_error("gripper: the peg (" + std::to_string(peg_mass_) + " kg of steel) outweighs the payload");
+  // Nothing but the hole holds a let-go peg: open elsewhere, it would fall to the table, which the cell has no
+  // way back from.
+  const PegInHole in = peg_in_hole();
+  const double mouth = peg_.section.circumradius() + settings_.clearance;
+  if (in.depth < kGripperOpenDepth || in.lateral > mouth)
+    throw std::logic_error("gripper: the peg would drop: its tip is not " + millimetres(kGripperOpenDepth) +
+                           " into the hole (nothing but the hole holds it)");
+  set_body_frame(X_BP_, peg_mass_, peg_inertia_P_);
+  gripper_open_ = true;
+  compute_compliance();
+}
+
+void Cell::close_gripper() {
+  if (!gripper_open_) throw std::logic_error("gripper: already closed");
+  const Pose X_WF = arm_->X_WF();
+  // Where the peg is in the open jaws against where they let it go (its centre-of-mass frame, in F).
+  const Pose X_FP_grasp = X_FE_ * X_BE_.inverse() * X_BP_;
+  const Pose d = X_FP_grasp.inverse() * (X_WF.inverse() * from_bt(peg_body_->getWorldTransform()));
+  const double lateral = d.translation().head<2>().norm(), axial = std::abs(d.translation().z());
+  const double tilt = std::acos(std::clamp(d.rotation()(2, 2), -1.0, 1.0));
+  if (lateral > kJawsLateralReach || axial > kJawsAxialReach || tilt > kJawsTiltReach) {
+    char text[200];
+    std::snprintf(text, sizeof text,
+                  "gripper: the peg has left the jaws (%.2f mm sideways, %.2f mm along them, %.1f deg tilted; they "
+                  "reach %.0f, %.0f mm, %.0f deg): they would close on nothing",
+                  lateral * 1e3, axial * 1e3, tilt * 180 / M_PI, kJawsLateralReach * 1e3, kJawsAxialReach * 1e3,
+                  kJawsTiltReach * 180 / M_PI);
+    throw std::logic_error(text);
+  }
+  set_body_frame(X_BP_.inverse(), settings_.payload_mass, settings_.payload_inertia);
+  {
+    // The joined body moves as the peg and the gripper (which rode the flange) did together: their momentum shared.
+    const Pose X_WB = from_bt(peg_body_->getWorldTransform());
+    const Vector6 flange = flange_twist_W();
+    const Eigen::Vector3d p_WG = X_WF * p_FG_;
+    const Eigen::Vector3d v_G = flange.head<3>() + flange.tail<3>().cross(p_WG - X_WF.translation());
+    const double share = peg_mass_ / settings_.payload_mass;
+    const Eigen::Vector3d v_B = share * from_bt(peg_body_->getLinearVelocity()) + (1 - share) * v_G;
+    const Eigen::Matrix3d R_WB = X_WB.rotation();
+    const Eigen::Vector3d inertia_share = peg_inertia_P_.cwiseQuotient(settings_.payload_inertia).cwiseMin(1.0);
+    const Eigen::Vector3d w_B = R_WB * (inertia_share.cwiseProduct(R_WB.transpose() * from_bt(peg_body_->getAngularVelocity())) +
+                                        (Eigen::Vector3d::Ones() - inertia_share).cwiseProduct(R_WB.transpose() * flange.tail<3>()));
+    peg_body_->setLinearVelocity(to_bt(v_B));
+    peg_body_->setAngularVelocity(to_bt(w_B));
+  }
+  // The grasp is re-made where the peg is: the spring re-attached so that it now carries the gripper's weight, which
+  // the flange carried while open (its sag), and nothing more.
+  const Pose X_WB = from_bt(peg_body_->getWorldTransform());
+  Pose X_WE_payload = X_WF * X_FE_;
+  const Eigen::Matrix3d R_WE = X_WE_payload.rotation();
+  const Eigen::Vector3d weight_W = gripper_mass() * settings_.sensor.gravity_W;
+  X_WE_payload.translation() += R_WE * (R_WE.transpose() * weight_W).cwiseQuotient(settings_.compliance.stiffness.head<3>());
+  X_BE_ = X_WB.inverse() * X_WE_payload;
+  X_FT_peg_ = X_FE_ * X_BE_.inverse() * X_BT_;
+  gripper_open_ = false;
+  ++regrasps_;
+  compute_compliance();
+}
 
 Vector6 Cell::peg_twist_W() const {
   Vector6 twist;
@@ -455,7 +571,7 @@ void Cell::update_contact() {
 
 Pose Cell::X_WT_arm() const { return arm_->X_WF() * X_FT_; }
 
-Pose Cell::X_WT_peg() const { return from_bt(peg_body_->getWorldTransform()) * X_BT_; }
+Pose Cell::X_WT_peg() const { return from_bt(peg_body_->getWorldTransform()) * X_body_T_; }
 
 Pose Cell::locate_hole() { return locate_hole(settings_.vision.position_error_radius, settings_.vision.yaw_error); }
 

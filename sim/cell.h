@@ -6,6 +6,7 @@
 
 #include <array>
 
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -66,6 +67,17 @@ struct ComplianceSettings {
 /// The narrowest peg the gripper holds (m): its jaws close to 10 mm, and a section whose narrowest caliper width is
 /// below that cannot be grasped (Cell throws "peg: ... too small for the gripper").
 inline constexpr double kGripperSmallestGrasp = 0.010;
+
+/// The peg's material density (kg/m³, steel): the peg's share of the payload when the gripper opens (docs/cell.md
+/// "The gripper").
+inline constexpr double kPegDensity = 7850.0;
+/// How far the peg may have moved in the open jaws for them to take it again (m, rad): its axis at the grasp
+/// sideways, along the jaws, and its tilt (docs/cell.md "The gripper").
+/// The gripper opens only with the peg's tip this far into the hole (m).
+inline constexpr double kGripperOpenDepth = 0.002;
+inline constexpr double kJawsLateralReach = 0.002;
+inline constexpr double kJawsAxialReach = 0.005;
+inline constexpr double kJawsTiltReach = 5.0 * M_PI / 180.0;
 
 /// The table under the block (m): a slab this half-wide, its top face under the block's bottom.
 inline constexpr double kTableHalfWidth = 0.4;
@@ -234,6 +246,20 @@ class Cell {
   Vector6 flange_twist_W() const;
   /// The wrist spring's damping per axis of E (N s/m, N·m s/rad), from the compliance's damping ratios.
   const Vector6& spring_damping() const { return damping_; }
+  /// The gripper (docs/cell.md "The gripper"). Open: the peg is a free body of its own mass and inertia, held only
+  /// by its contacts with the block; the gripper rides rigidly on the flange and the sensor carries its weight
+  /// alone. Closed: gripper and peg are one body on the wrist spring again, the grasp re-made where the peg is
+  /// (X_FT_peg() follows it). open_gripper throws std::logic_error when already open, or when the peg would drop
+  /// (its tip not in the hole: nothing but the hole can hold it); close_gripper when already closed, or when the
+  /// peg has left the jaws' reach (kJaws*Reach). Neither steps the world.
+  void open_gripper();
+  void close_gripper();
+  bool gripper_open() const { return gripper_open_; }
+  /// How many times the gripper has been closed again (regrasps).
+  int regrasps() const { return regrasps_; }
+  /// The peg's mass and the gripper's (kg): the payload split (docs/cell.md "The gripper").
+  double peg_mass() const { return peg_mass_; }
+  double gripper_mass() const { return settings_.payload_mass - peg_mass_; }
   /// Starting joint angles: over the true hole (start = over_hole) or at the home pose (start = home).
   const JointVector& q_start() const { return q_start_; }
 
@@ -241,6 +267,7 @@ class Cell {
   void build_world();
   void compute_compliance();
   void update_contact();
+  void set_body_frame(const Pose& X_new_old, double mass, const Eigen::Vector3d& inertia);
 
   CellSettings nominal_;  // as given
   WorldDraw drawn_;
@@ -252,6 +279,16 @@ class Cell {
   std::optional<ThreadGeometry> thread_;    // validated from settings_.thread
   HoleGeometry hole_;
   Pose X_FT_, X_FT_peg_, X_FE_, X_BE_, X_BT_, X_WH_, X_WK_;
+  // The gripper. The body's frame is B (the payload's centre of mass) while closed, P (the peg's own) while open;
+  // X_body_T_ is the tip in whichever it is.
+  bool gripper_open_ = false;
+  int regrasps_ = 0;
+  double peg_mass_ = 0;                  // kg
+  Eigen::Vector3d peg_inertia_P_ = Eigen::Vector3d::Zero();  // kg m², principal, about the peg's centre of mass
+  Eigen::Vector3d p_FG_ = Eigen::Vector3d::Zero();           // m: the gripper's centre of mass in F
+  Pose X_BP_ = Pose::Identity();         // the peg's centre-of-mass frame in B (T's axes)
+  Pose X_body_T_ = Pose::Identity();
+  btCompoundShape* peg_shape_ = nullptr;
   JointVector q_start_;
   std::int64_t steps_ = 0;
 

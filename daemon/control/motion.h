@@ -79,6 +79,13 @@ class Motion {
   /// True for a motion the controller runs while a protective stop is latched (one that holds the arm, or backs
   /// it out of the stop's cause); any other motion is refused until the stop is cleared.
   virtual bool runs_while_stopped() const { return false; }
+  /// True for a motion the controller runs while the gripper is open (docs/cell.md "The gripper"): one that holds
+  /// the arm, or turns joint 6 alone (the open jaws clear the peg only as they turn about its axis). Any other is
+  /// refused (gripper-open).
+  virtual bool runs_with_gripper_open(const ValController& controller) const {
+    (void)controller;
+    return false;
+  }
   /// The command's parameters in the paper's units as `name key=value ...` (for a trace's `# command` row), or
   /// empty. Called once when the motion starts, outside the control cycle: it may allocate.
   virtual std::string describe() const { return {}; }

@@ -187,6 +187,11 @@ void ValController::start(std::unique_ptr<Motion> motion) {
   if (latched_.cause != ProtectiveCause::none && !motion->runs_while_stopped()) {
     motion = std::make_unique<LatchedRefusal>(latched_);
   }
+  if (cell_.gripper_open() && !motion->runs_with_gripper_open(*this)) {
+    throw MotionError("gripper-open",
+                      "the gripper is open: the arm may only hold still or turn joint 6 alone (move-joints) until "
+                      "(gripper-close!)");
+  }
   const Pose X_WT_nominal = X_WT_command();
   motion->start(*this);
   X_WT_nominal_ = X_WT_nominal;  // the ALTER port starts afresh with each motion

@@ -183,7 +183,15 @@ void BackOff::complete(const ValController& controller, Completion& c) const {
 
 JointMove::JointMove(const JointVector& q_target) : q_target_(q_target) {}
 
+bool JointMove::runs_with_gripper_open(const ValController& controller) const {
+  // Joints 1 to 5 where they are (a target made from the encoders' reading, within 0.05 degrees of the command):
+  // only the wrist's last joint turns, about the tool's axis, the peg's; start() holds the others as commanded.
+  constexpr double kSame = 0.05 * M_PI / 180;  // rad
+  return ((q_target_ - controller.q_command()).head<5>().cwiseAbs().maxCoeff() <= kSame);
+}
+
 void JointMove::start(ValController& controller) {
+  if (controller.cell().gripper_open()) q_target_.head<5>() = controller.q_command().head<5>();
   int joint = -1;
   if (!sim::within_limits(q_target_, &joint)) {
     std::ostringstream target;

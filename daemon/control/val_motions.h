@@ -42,6 +42,7 @@ class StraightMove : public Motion {
 class JointMove : public Motion {
  public:
   explicit JointMove(const JointVector& q_target);
+  bool runs_with_gripper_open(const ValController& controller) const override;  // joint 6 alone
   void start(ValController& controller) override;
   MotionResult cycle(ValController& controller, bool abort_requested) override;
   void complete(const ValController& controller, Completion& completion) const override;
@@ -60,6 +61,7 @@ class Dwell : public Motion {
  public:
   explicit Dwell(double seconds) : seconds_(seconds) {}
   bool runs_while_stopped() const override { return true; }  // it holds the arm (zero-sensor! settles with one)
+  bool runs_with_gripper_open(const ValController&) const override { return true; }
   void start(ValController& controller) override;
   MotionResult cycle(ValController& controller, bool abort_requested) override;
   void complete(const ValController& controller, Completion& completion) const override;

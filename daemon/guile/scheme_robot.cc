@@ -7,6 +7,7 @@
 #include <cmath>
 #include <chrono>
 #include <cstdio>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
 
@@ -315,6 +316,57 @@ ARMMON_DEFINE(scm_armmon_set_stage_x, "set-stage!", kCell | kControl | kSandbox,
     return before;
   });
   return previous.empty() ? SCM_BOOL_F : scm_from_utf8_symbol(previous.c_str());
+}
+
+namespace {
+// Opens or closes the gripper on the control thread between motions; "" or why not (the cell's sentence, without
+// its "gripper: ").
+std::string change_gripper(bool open) {
+  return on_control_thread([open](World& w) -> std::string {
+    if (w.controller.busy()) return "a motion is running";
+    try {
+      if (open) {
+        w.cell.open_gripper();
+      } else {
+        w.cell.close_gripper();
+      }
+    } catch (const std::logic_error& e) {
+      const std::string why = e.what();
+      return why.rfind("gripper: ", 0) == 0 ? why.substr(9) : why;
+    }
+    return {};
+  });
+}
+}  // namespace
+
+ARMMON_DEFINE(scm_armmon_gripper_open_x, "gripper-open!", kCell | kControl | kSandbox, 0, 0, 0, (), "",
+              "opens the gripper's jaws: the peg is let go where it stands, held by nothing but the hole (a "
+              "thread's flanks, a plain hole's walls: there it slides down), and the sensor carries the gripper "
+              "alone (its compensated reading shifts by the peg's weight, about 3 N up along the tool for the "
+              "cell's steel peg). While open the arm may only hold still (dwell, zero-sensor!) or turn joint 6 "
+              "alone (move-joints with joints 1 to 5 as they are): any other motion is refused (gripper-open), "
+              "since the open jaws clear the peg only as they turn about its axis. An error (gripper) when the "
+              "jaws are open already, while a motion runs, or when the peg's tip is not 2 mm into the hole: let "
+              "go anywhere else the peg would drop, and nothing could pick it up. Returns #t.") {
+  if (const std::string why = change_gripper(true); !why.empty()) throw SchemeError("gripper", why);
+  return SCM_BOOL_T;
+}
+
+ARMMON_DEFINE(scm_armmon_gripper_close_x, "gripper-close!", kCell | kControl | kSandbox, 0, 0, 0, (), "",
+              "closes the gripper's jaws on the peg where it now is: the new grasp is the peg's pose in the jaws "
+              "(a wrist turned back with the jaws open holds the round peg turned by as much the other way), and "
+              "the tool frame stays the nominal one (the peg's axis is the gripper's). The wrist spring carries "
+              "the gripper's weight as the flange did, so the sensor's reading does not jump. An error (gripper) "
+              "when the jaws are closed already, while a motion runs, or when the peg has left their reach (2 mm "
+              "sideways, 5 mm along, 5 degrees of tilt from where it was let go): they would close on nothing. "
+              "Returns #t.") {
+  if (const std::string why = change_gripper(false); !why.empty()) throw SchemeError("gripper", why);
+  return SCM_BOOL_T;
+}
+
+ARMMON_DEFINE(scm_armmon_gripper_open_p, "gripper-open?", kCell | kSandbox, 0, 0, 0, (), "",
+              "#t while the gripper's jaws are open (gripper-open!), #f while they hold the peg.") {
+  return scm_from_bool(on_control_thread([](World& w) { return w.cell.gripper_open(); }));
 }
 
 ARMMON_DEFINE(scm_armmon_set_sensor_frame_x, "set-sensor-frame!", kCell | kControl | kSandbox, 1, 0, 0,

@@ -169,4 +169,9 @@ ContactEngineRegistration::ContactEngineRegistration(btCollisionDispatcher& disp
 
 ContactEngineRegistration::~ContactEngineRegistration() = default;
 
+void ContactEngineRegistration::set_peg_frame(const btTransform& X_BP) {
+  create_.X_BP = X_BP;
+  create_swapped_.X_BP = X_BP;
+}
+
 }  // namespace armmon::sim::contact

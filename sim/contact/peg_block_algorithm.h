@@ -23,6 +23,9 @@ class ContactEngineRegistration {
   ~ContactEngineRegistration();
   ContactEngineRegistration(const ContactEngineRegistration&) = delete;
   ContactEngineRegistration& operator=(const ContactEngineRegistration&) = delete;
+  /// The peg's tip frame in its body's frame from now on (the cell's gripper moves the body's frame to the peg's
+  /// own centre of mass while open); the pair's algorithms read it every step.
+  void set_peg_frame(const btTransform& X_BP);
 
   struct CreateFunc : btCollisionAlgorithmCreateFunc {
     const btCollisionObject* peg = nullptr;
