@@ -607,6 +607,7 @@ Json run_record(const Run& r) {
       for (const char* key : {"clicks", "click_depth_mm", "cross_threads", "torque_Nmm", "turned_deg", "joint6_deg"}) {
         thread.set(key, number_field(r, key));
       }
+      if (r.values.count("regrasps")) thread.set("regrasps", number_field(r, "regrasps"));  // since the gripper opens
       for (const char* key : {"engaged", "recovered"}) {  // yes or no
         const auto it = r.values.find(key);
         thread.set(key, Json::of(it != r.values.end() && it->second == "yes"));

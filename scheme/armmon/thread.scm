@@ -12,6 +12,7 @@
 ;;;   (wind plan H) (find-start plan H) (turn-in plan H) (back-out plan H) -> each thread stage alone
 ;;;   (engage plan H)                                            -> wind, find-start and turn-in, as one try
 ;;;   (wind-target plan Q6 PSI)                                  -> the joint-6 angle the wind turns to, or #f
+;;;   (regrasp plan H TO)                                        -> open, joint 6 to TO, close, check the hold
 ;;;   thread-stages                                              -> the three thread stages, in order
 ;;;
 ;;; What it knows of the world is what a real cell's program would: the arm's pose and joints, the force sensor,
@@ -28,7 +29,7 @@
   #:use-module ((armmon strategy) #:select (strategy-plan plan-ref approach orient-1 orient-2 spiral-search))
   #:use-module (ice-9 optargs)
   #:export (thread-plan thread-insert thread-stages wind find-start turn-in back-out engage wind-target
-            tool-psi tip-depth))
+            regrasp grasp-yaw reset-grasp-yaw! tool-psi peg-psi tip-depth))
 
 ;; The forces the thread works with: physical choices for these parts, as the strategy's press.
 (define preload 3.0)       ; N: the click search's axial preload: 30 times the sensor's noise, under the press, so
@@ -43,6 +44,18 @@
 (define search-segment 10.0) ; deg a search command turns: the click's fall spans 20-30 degrees (two segments)
 (define turn-segment 20.0) ; deg a turning-in command turns (0.14 mm of advance at the 2.5 mm pitch)
 (define retries 1)         ; tries after a detected cross-thread (the back-out returns the wrist: the stroke holds)
+(define regrasp-max 3)     ; regrasps a stage may make (the default thread's seat needs one at most; a back-out one)
+(define regrasp-depth 2.5) ; mm, the arm's depth below which the tip is on the thread and may be let go (the cell
+                           ; opens only with the tip 2 mm in: the starts' ramps hold it from 2.35 mm)
+(define peg-weight 3.0)    ; N: the cell's steel peg (0.308 kg, docs/cell.md "The gripper"), what the open jaws
+                           ; take off the sensor
+
+;; The peg's yaw in the grasp (degrees, about the tool's z), as the regrasps turned it: a turn of joint 6 by -B with
+;; the jaws open leaves the peg where it stands, so it is then B further round in the jaws. The strategy knows it
+;; from the joint angles it turned; thread-insert starts each trial at 0 (the grasp the program was written for).
+(define %grasp-yaw 0.0)
+(define (grasp-yaw) "The peg's yaw in the grasp from this trial's regrasps (degrees)." %grasp-yaw)
+(define (reset-grasp-yaw!) "Back to the nominal grasp (yaw 0): a new trial's peg." (set! %grasp-yaw 0.0))
 
 ;; The default thread's start, in the hole's nominal frame: where, turning backwards under the preload, the tip
 ;; falls off the two starts' ramps (the click), and where it seats. Both threads are cut at phase 0 (sim/thread.cc:
@@ -80,6 +93,7 @@ bring the tip into the countersink upright). Raises `no-thread` when the cell ha
        (preload . ,preload) (press-thread . ,press) (land-force . ,land-force) (torque-limit . ,torque-limit)
        (turn-rate . ,turn-rate) (start-yaw . ,start-yaw) (seat-yaw . ,seat-yaw) (window . ,window)
        (seat-turn . ,seat-turn) (wrist-limit . ,wrist-limit) (wrist-margin . ,wrist-margin) (retries . ,retries)
+       (regrasp-max . ,regrasp-max) (regrasp-depth . ,regrasp-depth)
        ;; The click: the tip falls off the start's ramps 0.42-0.44 mm (a third of the thread's depth; measured,
        ;; thread-cell and the bare world); a crest slipping off a crest after a landing sank 0.19 mm (paper timing,
        ;; the default cell). A fall counts from a quarter of the thread's depth (0.34 mm); a search command stops
@@ -115,6 +129,11 @@ bring the tip into the countersink upright). Raises `no-thread` when the cell ha
   (let ((X (pose* (pose-inverse hole) (tool-pose))))
     (rad->deg (atan (vector-ref (vector-ref X 1) 0) (vector-ref (vector-ref X 0) 0)))))
 
+(define (peg-psi hole)
+  "The peg's yaw about the hole's axis in the estimate's frame (degrees): the tool's, plus the peg's yaw in the grasp
+(the regrasps'). The thread's start is cut at a fixed angle to the peg, so this is the angle the start follows."
+  (+ (tool-psi hole) %grasp-yaw))
+
 (define (q6) (vector-ref (joint-angles) 5))
 
 (define (stage name ok why completions . extra)
@@ -131,16 +150,59 @@ N·mm) of the sample that ended its last command."
   "(wind-target PLAN Q6 PSI): the joint-6 angle (degrees) to turn to from Q6, where the tool reads PSI, so that the
 tool stands `window` past the expected click (start-yaw) and both the search back across twice the window and the
 turn from its far end to the seat (seat-turn) stay within the wrist's stroke (wrist-limit less wrist-margin). Of
-the whole turns that fit, the one nearest the stroke's middle; #f when none fits (the block's yaw puts the start
-where one stroke cannot hold the search and the engagement: a regrasp would be needed)."
+the whole turns that fit, the one nearest the stroke's middle. When none fits (the block's yaw puts the start where
+one stroke cannot hold the search and the engagement: 245 of every 360 degrees of it) and the plan allows regrasps,
+the lowest turn whose search fits (the most room to turn in before turn-in's first regrasp); #f when not even that
+does. PSI is the peg's yaw (peg-psi), not the tool's, once a regrasp has turned the peg in the jaws."
   (let* ((w (plan-ref plan 'window)) (room (- (plan-ref plan 'wrist-limit) (plan-ref plan 'wrist-margin)))
          ;; The joint-6 angle at the expected click, modulo a turn.
          (click (+ q (wrap360 (- (plan-ref plan 'start-yaw) psi))))
          (low (+ (- room) w)) (high (- room (plan-ref plan 'seat-turn) w))
          (middle (/ (+ low high) 2))
          (k (round (/ (- middle click) 360)))
-         (best (+ click (* 360 k))))
-    (and (<= low best high) (+ best w))))
+         (best (+ click (* 360 k)))
+         (lowest (+ click (* 360 (ceiling (/ (- low click) 360))))))
+    (cond ((<= low best high) (+ best w))
+          ((and (> (plan-ref plan 'regrasp-max) 0) (<= lowest (- room w))) (+ lowest w))
+          (else #f))))
+
+(define (regrasp plan hole to)
+  "(regrasp PLAN H TO): the screwdriving cell's regrasp with the tip in the thread: open the jaws (the flanks hold
+the peg), turn joint 6 alone to TO degrees, close them on the peg where it stands, then press along the axis under
+the press for 10 loop delays, not turning, to check the thread holds it. The peg's yaw in the grasp (grasp-yaw)
+changes by the turn, from the joints. Self-check (`held`): the press check ends on its time with the arm sunk less
+than half a thread's depth (a peg that slipped down the thread or out of it lets the arm follow), and the sensor,
+while open, read the gripper alone (the compensation takes off the whole payload, so the peg's weight reads as a
+push up the tool's axis, peg-weight within half of it: the jaws let go and touch nothing). Failures: `slip` (the
+check sank, or the open reading was not the peg's weight), `gripper` (the cell refused: the peg not in the hole,
+or out of the jaws' reach)."
+  (set-stage! 'regrasp)
+  (let* ((gz (plan-ref plan 'gain-z)) (h (plan-ref plan 'thread-depth))
+         (q-before (q6)) (d0 (tip-depth hole))
+         (fz-closed (- (vector-ref (read-force) 2)))
+         (refused (lambda (key subr fmt args . rest) (apply format #f fmt args)))
+         (opened (catch 'gripper (lambda () (gripper-open!) #t) refused)))
+    (if (not (eq? opened #t))
+        (stage 'regrasp #f 'gripper '() (cons 'error opened))
+        (let* ((q (vector-copy (joint-angles)))
+               (_ (vector-set! q 5 to))
+               (spin (move-joints q))
+               ;; While open the sensor carries the gripper alone: the peg's weight is gone from it (a push up the
+               ;; tool's axis, the compensation having taken off the whole payload).
+               (fz-open (- (vector-ref (read-force) 2)))
+               (closed (catch 'gripper (lambda () (gripper-close!) #t) refused))
+               (turned (- (q6) q-before)))
+          (set! %grasp-yaw (- %grasp-yaw turned))
+          (if (not (eq? closed #t))
+              (stage 'regrasp #f 'gripper (list spin) (cons 'error closed) (cons 'turned turned))
+              (let* ((check (mcomply (gains plan) (vector 0 0 (* gz press) 0 0 0) (vector 0 0 stop-force 0 0 0)
+                                     (vector 0 0 (/ h 2) 0 0 0) #:timeout (* 10 (plan-ref plan 'delay))))
+                     (sank (- (tip-depth hole) d0))
+                     (let-go (< (abs (- fz-open peg-weight)) (* 0.5 peg-weight)))
+                     (held (and (eq? (completion-reason check) 'timeout) (< sank (/ h 2)) let-go)))
+                (stage 'regrasp held (if held 'held 'slip) (list spin check) (cons 'turned turned) (cons 'sank sank)
+                       (cons 'force-open fz-open) (cons 'force-closed fz-closed) (cons 'grasp-yaw %grasp-yaw)
+                       (cons 'joint-6 (q6)))))))))
 
 (define* (upright-over hole height #:optional (xy #f))
   "The tool's pose upright over the estimate at XY (a list, mm in H; default its present x, y) and its present
@@ -221,7 +283,7 @@ thread's start; on the top face it reads 0). Fails `wrist-stroke` when no whole 
   (let* ((xy (assq-ref plan 'wound-xy))
          (ups (lift-out plan hole xy))
          (up (car (last-pair ups)))
-         (target (and (eq? (completion-reason up) 'reached) (wind-target plan (q6) (tool-psi hole)))))
+         (target (and (eq? (completion-reason up) 'reached) (wind-target plan (q6) (peg-psi hole)))))
     (cond
      ;; The tip would not come out: its thread is in the hole's (the orientation's yaw compliance let the flanks
      ;; turn it in; a pull met 10 N and the unscrewing moved it up the helix, 0.6 mm in 128 degrees, paper timing).
@@ -326,8 +388,12 @@ along the axis under the press and laterally, stiff in yaw, until the torque-lim
 starts' ramps (ramp-turn), each advance window's advance and mean torque are kept. Self-check: the torque stop with
 the arm's depth within seat-tolerance of the nominal seat (`seated`). Cross-threading: the torque stop short of
 the seat (`torque-short-of-seat`: too much torque) or, past the ramps, less than min-advance of the pitch's
-advance over an advance window (`no-advance`: too little advance); its result says `cross-thread` #t. Failures
-otherwise: the wrist's stroke (`wrist-limit`), no seat by seat-turn + 60 degrees (`no-seat`), a command's reason."
+advance over an advance window (`no-advance`: too little advance); its result says `cross-thread` #t. When the next
+command would pass the wrist's stroke, a regrasp (open, joint 6 back to the stroke's far end, close: `regrasp`),
+regrasp-max times at most, with the arm's depth past regrasp-depth; the result has `regrasps`, `regrasp-turn` (the
+degrees joint 6 turned back with the jaws open) and `regrasp-stages` (each regrasp's result). Failures otherwise: the
+wrist's stroke with no regrasp left (`wrist-limit`), a regrasp's (`regrasp-slip`, `regrasp-refused`), no seat by
+seat-turn + 60 degrees (`no-seat`), a command's reason."
   (set-stage! 'turn-in)
   (let* ((gz (plan-ref plan 'gain-z)) (rate (plan-ref plan 'turn-rate)) (pitch (plan-ref plan 'pitch))
          (room (- (plan-ref plan 'wrist-limit) (plan-ref plan 'wrist-margin)))
@@ -348,10 +414,21 @@ otherwise: the wrist's stroke (`wrist-limit`), no seat by seat-turn + 60 degrees
                      ((<= (car (car ss)) (- t-now window))
                       (list (- (cadr now) (cadr (car ss))) (/ (apply + torques) (max 1 (length torques)))))
                      (else (find (cdr ss) (cons (abs (caddr (car ss))) torques))))))))
-    (let loop ((turned 0) (cs '()) (samples (list (list 0 d0 0))))
+    (let loop ((turned 0) (cs '()) (samples (list (list 0 d0 0))) (regrasps 0) (back 0) (gs '()))
+      (define (out t cs ok why cross . extra)
+        (apply result t cs ok why cross (cons 'regrasps regrasps) (cons 'regrasp-turn back)
+               (cons 'regrasp-stages (reverse gs)) extra))
       (cond
-       ((>= turned limit) (result turned cs #f 'no-seat #f))
-       ((> (+ (q6) turn-segment) room) (result turned cs #f 'wrist-limit #f))
+       ((>= turned limit) (out turned cs #f 'no-seat #f))
+       ((> (+ (q6) turn-segment) room)
+        (if (and (< regrasps (plan-ref plan 'regrasp-max)) (> (tip-depth hole) (plan-ref plan 'regrasp-depth)))
+            (let ((g (regrasp plan hole (- room))))
+              (set-stage! 'turn-in)
+              (if (assq-ref g 'ok)
+                  (loop turned cs samples (+ regrasps 1) (- back (assq-ref g 'turned)) (cons g gs))
+                  (let ((gs (cons g gs)) (regrasps (+ regrasps 1)))
+                    (out turned cs #f (if (eq? (assq-ref g 'why) 'slip) 'regrasp-slip 'regrasp-refused) #f))))
+            (out turned cs #f 'wrist-limit #f)))
        (else
         (let* ((rate (if (> (tip-depth hole) (- seat (/ pitch 2))) (plan-ref plan 'search-rate) rate))
                (c (mcomply (gains plan) (vector 0 0 (* gz press) 0 0 rate)
@@ -366,15 +443,15 @@ otherwise: the wrist's stroke (`wrist-limit`), no seat by seat-turn + 60 degrees
           (cond
            ((and (eq? (completion-reason c) 'force) (eqv? (completion-ref c 'axis) 5))
             (if (< (abs (- d seat)) tol)
-                (result t cs #t 'seated #f (cons 'torque torque))
-                (result t cs #f 'torque-short-of-seat #t (cons 'torque torque))))
+                (out t cs #t 'seated #f (cons 'torque torque))
+                (out t cs #f 'torque-short-of-seat #t (cons 'torque torque))))
            ((eq? (completion-reason c) 'constraint)
             (let ((w (window-advance samples)))
               (if (and w (< (car w) (* (plan-ref plan 'min-advance) pitch (/ window 360))) (< d (- seat tol)))
-                  (result t cs #f 'no-advance #t (cons 'advance-per-turn (* (car w) (/ 360 window)))
-                          (cons 'torque-mean (cadr w)))
-                  (loop t cs samples))))
-           (else (result t cs #f (completion-reason c) #f)))))))))
+                  (out t cs #f 'no-advance #t (cons 'advance-per-turn (* (car w) (/ 360 window)))
+                       (cons 'torque-mean (cadr w)))
+                  (loop t cs samples regrasps back gs))))
+           (else (out t cs #f (completion-reason c) #f)))))))))
 
 (define (hold-still)
   "A completion of no motion: an MCOMPLY with no gain, bias or limit for a millisecond."
@@ -383,25 +460,37 @@ otherwise: the wrist's stroke (`wrist-limit`), no seat by seat-turn + 60 degrees
 (define* (back-out plan hole #:key (to #f))
   "Back out a cross-threaded start: turn backwards at turn-rate, compliant along the axis with no press (the peg
 rides up its flanks freely) and laterally, to joint 6's angle TO (default: the plan's wound-q6, where the wind
-landed), then lift straight up, upright, to 1 mm above the top face. Self-check: the tip out of the thread (above
-the top face)."
+landed; thread-insert passes it less turn-in's regrasp-turn, so the amount is the whole turn made), then lift
+straight up, upright, to 1 mm above the top face. Where the stroke runs out on the way, a regrasp the other way
+(joint 6 to the stroke's top end with the jaws open), regrasp-max times at most while the arm's depth is past
+regrasp-depth; otherwise the turn stops there. Self-check: the tip out of the thread (above the top face)."
   (set-stage! 'back-out)
   (let* ((target (or to (assq-ref plan 'wound-q6) (q6))) (back (max 0 (- (q6) target))) (rate (plan-ref plan 'turn-rate))
          ;; In turn-segment commands (one MCOMPLY turns less than the 28.6 degree deviation limit).
-         (c (let loop ((left back) (c #f))
-              (if (< left 0.01)
-                  (or c (hold-still))
-                  (let* ((step (min turn-segment left))
-                         (c (mcomply (gains plan) (vector 0 0 0 0 0 (- rate)) (vector 0 0 stop-force 0 0 0)
-                                     (vector 0 0 0 0 0 step) #:timeout (watchdog (/ step rate)))))
-                    (if (eq? (completion-reason c) 'constraint)
-                        (loop (- left (abs (vector-ref (completion-ref c 'moved) 5))) c)
-                        c))))))
+         (room (- (plan-ref plan 'wrist-limit) (plan-ref plan 'wrist-margin)))
+         (made 0)  ; regrasps made on the way
+         (c (let loop ((left back) (c #f) (regrasps 0))
+              (cond
+               ((< left 0.01) (or c (hold-still)))
+               ((< (- (q6) (min turn-segment left)) (- room))
+                (if (and (< regrasps (plan-ref plan 'regrasp-max)) (> (tip-depth hole) (plan-ref plan 'regrasp-depth)))
+                    (let ((g (regrasp plan hole room)))
+                      (set-stage! 'back-out)
+                      (set! made (+ made 1))
+                      (if (assq-ref g 'ok) (loop left c (+ regrasps 1)) (or c (hold-still))))
+                    (or c (hold-still))))
+               (else
+                (let* ((step (min turn-segment left))
+                       (c (mcomply (gains plan) (vector 0 0 0 0 0 (- rate)) (vector 0 0 stop-force 0 0 0)
+                                   (vector 0 0 0 0 0 step) #:timeout (watchdog (/ step rate)))))
+                  (if (eq? (completion-reason c) 'constraint)
+                      (loop (- left (abs (vector-ref (completion-ref c 'moved) 5))) c regrasps)
+                      c)))))))
     (set-speed! 20)
     (let ((up (move-straight (upright-over hole 1 (assq-ref plan 'wound-xy)))))
       (set-speed! 50)
       (stage 'back-out (< (tip-depth hole) 0) (completion-reason up) (list c up) (cons 'turned (- back))
-             (cons 'joint-6 (q6))))))
+             (cons 'joint-6 (q6)) (cons 'regrasps made)))))
 
 ;; The thread stages in order, after the round tip's approach and orientation.
 (define thread-stages (list wind find-start turn-in))
@@ -436,12 +525,14 @@ again, `retries` times at most. Each stage judges itself from the arm's pose and
 OBSERVE, if given, is called with each stage's result as it ends and returns an alist kept under `observed` in it
 (the drawings' truth; the strategy never reads it). Returns an alist: outcome (self-judged: seated or failed),
 failed-stage (#f or its name), reason, time (s), cross-threads (detected), recovered (seated after one) and stages."
+  (reset-grasp-yaw!)
   (let* ((plan (thread-plan #:vision-error vision-error)) (start (sim-time))
          (note (lambda (r) (if observe (append r (list (cons 'observed (observe r)))) r))))
     (define (finish outcome failed why stages crosses)
       (set-stage! #f)
       `((outcome . ,outcome) (failed-stage . ,failed) (reason . ,why) (time . ,(- (sim-time) start))
         (cross-threads . ,crosses) (recovered . ,(and (eq? outcome 'seated) (> crosses 0)))
+        (regrasps . ,(apply + (map (lambda (r) (or (assq-ref r 'regrasps) 0)) stages)))
         (stages . ,(reverse stages))))
     (let round-peg ((steps (list approach orient-1 orient-2)) (done '()) (hole hole) (searched #f))
       (if (pair? steps)
@@ -472,7 +563,7 @@ failed-stage (#f or its name), reason, time (s), cross-threads (detected), recov
               (cond
                ((assq-ref last 'ok) (finish 'seated #f #f done crosses))
                ((and (assq-ref last 'cross-thread) (< tries (plan-ref plan 'retries)))
-                (let ((b (note (back-out plan hole))))
+                (let ((b (note (back-out plan hole #:to (- (assq-ref plan 'wound-q6) (or (assq-ref last 'regrasp-turn) 0))))))
                   (if (assq-ref b 'ok)
                       (try (+ tries 1) (cons b done) (+ crosses 1) plan)
                       (finish 'failed 'back-out (assq-ref b 'why) (cons b done) (+ crosses 1)))))

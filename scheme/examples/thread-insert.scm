@@ -6,8 +6,8 @@
 ;;; arm's pose and joints and the force sensor) and, read after it returned, the truth's (outcome=, (armmon truth)):
 ;;; seated when the tip stands within a tenth of the pitch of the nominal seated depth with a tilt under 1 degree;
 ;;; the clicks found (or engaged=yes: the orientation left the tip on the helix), the cross-threads the strategy
-;;; detected and whether it recovered; the world the trial drew; and each stage as
-;;; STAGE=END/TIME/-/0/CHECK, as scheme/examples/bayonet-insert.scm prints them. Exits 1 when not seated (by
+;;; detected and whether it recovered, the regrasps made (docs/thread.md); the world the trial drew; and each stage
+;;; as STAGE=END/TIME/-/0/CHECK, as scheme/examples/bayonet-insert.scm prints them. Exits 1 when not seated (by
 ;;; either), 2 on bad arguments. With THREAD_DEBUG set in the environment it also writes the strategy's whole result.
 (use-modules (armmon thread) ((armmon strategy) #:select (plan-ref)) (armmon truth) (armmon example) (ice-9 format) (srfi srfi-1))
 
@@ -45,12 +45,12 @@
 (define clicks (length (filter (lambda (s) (and (eq? (assq-ref s 'stage) 'find-start) (assq-ref s 'ok))) stages)))
 ;; A wind that found the tip already on the helix (the orientation turned it in): turn-in went on from there.
 (define engaged (any (lambda (s) (and (eq? (assq-ref s 'stage) 'wind) (eq? (assq-ref s 'why) 'engaged))) stages))
-(format #t "outcome=~a self_judged=~a failed_stage=~a reason=~a time_s=~a depth_mm=~a tilt_deg=~a torque_Nmm=~a turned_deg=~a clicks=~a click_depth_mm=~a engaged=~a cross_threads=~a recovered=~a joint6_deg=~a stages=~a"
+(format #t "outcome=~a self_judged=~a failed_stage=~a reason=~a time_s=~a depth_mm=~a tilt_deg=~a torque_Nmm=~a turned_deg=~a clicks=~a click_depth_mm=~a engaged=~a cross_threads=~a recovered=~a regrasps=~a joint6_deg=~a stages=~a"
         (if seated 'seated 'failed) self-judged (or (assq-ref result 'failed-stage) "-") (or (assq-ref result 'reason) "-")
         (fmt (assq-ref result 'time)) (fmt depth) (fmt (assq-ref truth 'tilt))
         (fmt (let ((t (last-of 'turn-in 'torque))) (and t (abs t)))) (fmt (last-of 'turn-in 'turned)) clicks (fmt (last-of 'find-start 'click-depth))
         (if engaged "yes" "no") (assq-ref result 'cross-threads) (if (assq-ref result 'recovered) "yes" "no")
-        (fmt (vector-ref (joint-angles) 5))
+        (assq-ref result 'regrasps) (fmt (vector-ref (joint-angles) 5))
         (string-join (map (lambda (s) (format #f "~a:~a" (assq-ref s 'stage) (if (assq-ref s 'ok) "ok" "no"))) stages) ","))
 ;; The world the trial drew (ground truth, after the strategy returned), as oriented-insert.scm prints it.
 (format #t " lateral_mm=~a~a" (fmt (assq-ref truth 'lateral)) (drawn-world-fields))

@@ -20,6 +20,7 @@ armmon_scheme_test(search-plan test-search-plan.scm quick)
 armmon_scheme_test(recovery test-recovery.scm sim --pace fast)
 armmon_scheme_test(bayonet test-bayonet.scm sim --contact exact --bayonet default)
 armmon_scheme_test(bayonet-pressed test-bayonet-pressed.scm sim --contact exact --bayonet default)
+armmon_scheme_test(gripper test-gripper.scm sim --contact exact)
 armmon_scheme_test(thread-cell-ideal test-thread-cell.scm sim --contact exact --thread default --timing ideal)
 armmon_scheme_test(thread-cell-paper test-thread-cell.scm sim --contact exact --thread default --timing paper)
 # (armmon thread)'s cross-threading check and back-out: a start the test tilts 8 degrees is caught by turn-in and
@@ -312,13 +313,18 @@ foreach(timing paper ideal)
                        PASS_REGULAR_EXPRESSION "outcome=seated self_judged=seated .* clicks=[12] .* find-start=click/"
                        ENVIRONMENT "GUILE_AUTO_COMPILE=0" TIMEOUT 600)
 endforeach()
-# The wrist's one stroke (docs/thread.md): seed 1 of the campaigns' world draws the block's yaw where the search and
-# the engagement do not fit joint 6's +-266 degrees; the wind says so before touching, and the trial fails.
-add_test(NAME insert/thread-wrist-stroke COMMAND ${ARMMON} run --contact exact --thread default --seed 1 --timing ideal
+# The wrist's one stroke and the regrasp (docs/thread.md): seed 1 of the campaigns' world draws the block's yaw where
+# the search and the engagement do not fit joint 6's +-266 degrees (refused `wrist-stroke` before the gripper
+# opened); turn-in now regrasps (open, joint 6 back, close) and the thread seats.
+add_test(NAME insert/thread-regrasp COMMAND ${ARMMON} run --contact exact --thread default --seed 1 --timing ideal
          --vision-model gaussian --perturb nominal --start home --block drawn ${CMAKE_SOURCE_DIR}/scheme/examples/thread-insert.scm)
-set_tests_properties(insert/thread-wrist-stroke PROPERTIES LABELS sim
-                     PASS_REGULAR_EXPRESSION "outcome=failed self_judged=failed failed_stage=wind reason=wrist-stroke"
+set_tests_properties(insert/thread-regrasp PROPERTIES LABELS sim
+                     PASS_REGULAR_EXPRESSION "outcome=seated self_judged=seated .* regrasps=[1-9] .*turn-in:ok"
                      ENVIRONMENT "GUILE_AUTO_COMPILE=0" TIMEOUT 600)
+# The gripper's refusals at the Scheme face, one line each (the cell's own checks: tests/sim/test_gripper.cc).
+armmon_usage_test(gripper-open-in-free-air 1 "^armmon: error \\(gripper\\) in gripper-open!: the peg would drop: its tip is not 2 mm into the hole"
+  eval "(gripper-open!)")
+armmon_usage_test(gripper-close-when-closed 1 "^armmon: error \\(gripper\\) in gripper-close!: already closed\n$" eval "(gripper-close!)")
 # docs/bayonet.md, "The one failure": seed 63 of the campaigns' world under ideal timing, whose pins jammed part-way
 # down the entries in seat-pins' descent; judged `neither` (failed) before seat-verdict took such a stop as at the
 # entries. Since turn-back became a compliant spin its pins fall straight to the foot (the part-way branch is

@@ -144,7 +144,7 @@ TEST_CASE("gripper: the peg in the thread stays while open, the sensor reads the
   CHECK(X_TT.translation().norm() < 0.5e-3);
 }
 
-TEST_CASE("gripper: let go in a plain hole the peg falls to the bottom, out of the jaws' reach; the monitor holds "
+TEST_CASE("gripper: let go in a plain hole the peg falls to the bottom, out of the jaws' reach, and the monitor holds "
           "the arm",
           "[sim][gripper]") {
   RobotSettings settings;
