@@ -47,6 +47,8 @@
 (define regrasp-max 3)     ; regrasps a stage may make (the default thread's seat needs one at most; a back-out one)
 (define regrasp-depth 2.5) ; mm, the arm's depth below which the tip is on the thread and may be let go (the cell
                            ; opens only with the tip 2 mm in: the starts' ramps hold it from 2.35 mm)
+(define regrasp-speed 90.0) ; deg/s: joint 6's turn with the jaws open (our choice: nothing resists it, and VAL II's
+                           ; 30 deg/s default took 32 s of a trial for a 500-degree turn back)
 (define peg-weight 3.0)    ; N: the cell's steel peg (0.308 kg, docs/cell.md "The gripper"), what the open jaws
                            ; take off the sensor
 
@@ -186,7 +188,10 @@ or out of the jaws' reach)."
         (stage 'regrasp #f 'gripper '() (cons 'error opened))
         (let* ((q (vector-copy (joint-angles)))
                (_ (vector-set! q 5 to))
+               (speed (set-speed! 1 regrasp-speed))  ; the previous pair: the linear speed is put back at once
+               (_l (set-speed! (car speed) regrasp-speed))
                (spin (move-joints q))
+               (_s (apply set-speed! speed))
                ;; While open the sensor carries the gripper alone: the peg's weight is gone from it (a push up the
                ;; tool's axis, the compensation having taken off the whole payload).
                (fz-open (- (vector-ref (read-force) 2)))
