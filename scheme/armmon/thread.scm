@@ -56,8 +56,12 @@
 ;; the jaws open leaves the peg where it stands, so it is then B further round in the jaws. The strategy knows it
 ;; from the joint angles it turned; thread-insert starts each trial at 0 (the grasp the program was written for).
 (define %grasp-yaw 0.0)
+(define %regrasps 0)       ; the regrasps made (the jaws opened) since the last reset
 (define (grasp-yaw) "The peg's yaw in the grasp from this trial's regrasps (degrees)." %grasp-yaw)
-(define (reset-grasp-yaw!) "Back to the nominal grasp (yaw 0): a new trial's peg." (set! %grasp-yaw 0.0))
+(define (reset-grasp-yaw!)
+  "Back to the nominal grasp (yaw 0, no regrasps counted): a new trial's peg."
+  (set! %grasp-yaw 0.0)
+  (set! %regrasps 0))
 
 ;; The default thread's start, in the hole's nominal frame: where, turning backwards under the preload, the tip
 ;; falls off the two starts' ramps (the click), and where it seats. Both threads are cut at phase 0 (sim/thread.cc:
@@ -186,7 +190,8 @@ or out of the jaws' reach)."
          (opened (catch 'gripper (lambda () (gripper-open!) #t) refused)))
     (if (not (eq? opened #t))
         (stage 'regrasp #f 'gripper '() (cons 'error opened))
-        (let* ((q (vector-copy (joint-angles)))
+        (let* ((_n (set! %regrasps (+ %regrasps 1)))
+               (q (vector-copy (joint-angles)))
                (_ (vector-set! q 5 to))
                (speed (set-speed! 1 regrasp-speed))  ; the previous pair: the linear speed is put back at once
                (_l (set-speed! (car speed) regrasp-speed))
@@ -537,7 +542,7 @@ failed-stage (#f or its name), reason, time (s), cross-threads (detected), recov
       (set-stage! #f)
       `((outcome . ,outcome) (failed-stage . ,failed) (reason . ,why) (time . ,(- (sim-time) start))
         (cross-threads . ,crosses) (recovered . ,(and (eq? outcome 'seated) (> crosses 0)))
-        (regrasps . ,(apply + (map (lambda (r) (or (assq-ref r 'regrasps) 0)) stages)))
+        (regrasps . ,%regrasps)
         (stages . ,(reverse stages))))
     (let round-peg ((steps (list approach orient-1 orient-2)) (done '()) (hole hole) (searched #f))
       (if (pair? steps)
