@@ -55,6 +55,8 @@ std::string MComplyMotion::describe() const {
          " max_speed=" + format_vector6(to_paper_offset(parameters_.max_speed)) +
          " frame=" + format_vector6(to_paper_offset(sim::offset_from_pose(X_TC_))) +
          " timeout=" + std::to_string(parameters_.timeout) + (parameters_.cumulative ? " mode=dashpot" : " mode=spring");
+  // Only a ramped start says so: a step's row stays the paper's.
+  if (parameters_.start_ramp.maxCoeff() > 0) out += " start_ramp=" + format_vector6(parameters_.start_ramp);
   return out;
 }
 

@@ -55,6 +55,7 @@ void validate(const MComplyParameters& p) {
   check_non_negative(p.constraint, "constraint");
   check_non_negative(p.max_speed, "max_speed");
   if (!std::isfinite(p.timeout) || p.timeout < 0) fail("timeout", -1, "finite and >= 0 s", p.timeout);
+  check_non_negative(p.start_ramp, "start_ramp");
   for (int i = 0; i < 6; ++i) {
     if (!std::isfinite(p.deviation_limit[i]) || p.deviation_limit[i] <= 0) {
       fail("deviation_limit", i, "finite and > 0", p.deviation_limit[i]);
@@ -71,6 +72,13 @@ void validate(const MComplyParameters& p) {
 }
 
 Matrix6 accommodation_from_gains(const Vector6& gain) noexcept { return gain.asDiagonal(); }
+
+double start_ramp_share(double ramp, double elapsed, double period) noexcept {
+  if (!(ramp > 0)) return 1;
+  // The ramp's integral from the start: t^2 / (2 ramp) while it rises, t - ramp / 2 once at full speed.
+  const auto travelled = [ramp](double t) { return t < ramp ? t * t / (2 * ramp) : t - ramp / 2; };
+  return (travelled(elapsed + period) - travelled(elapsed)) / period;
+}
 
 MComplyStep mcomply_step(const MComplyParameters& p, const MComplyState& state, const Vector6& f,
                          bool sample_saturated, double period, bool abort_requested) noexcept {
@@ -106,7 +114,13 @@ MComplyStep mcomply_step(const MComplyParameters& p, const MComplyState& state, 
   }
   if (p.timeout > 0 && state.elapsed >= p.timeout) return stop(StopReason::timeout, -1, ProtectiveCause::none);
 
-  Vector6 v = p.accommodation * f + p.bias;
+  Vector6 v = p.accommodation * f;
+  for (int i = 0; i < 6; ++i) {
+    const double ramp = p.start_ramp[i];
+    const double share = p.cumulative ? start_ramp_share(ramp, state.elapsed, period)
+                                      : (ramp > 0 ? std::fmin(1.0, (state.elapsed + period) / ramp) : 1.0);
+    v[i] += share * p.bias[i];
+  }
   for (int i = 0; i < 6; ++i) {
     if (p.max_speed[i] > 0) v[i] = std::fmax(-p.max_speed[i], std::fmin(p.max_speed[i], v[i]));
   }

@@ -38,6 +38,12 @@ struct MComplyParameters {
   /// s of simulated time from the start of the command; the command stops with `timeout` once elapsed >= timeout.
   /// 0 = none; >= 0.
   double timeout = 60;
+  /// s, per axis: bias_i ramps linearly from 0 to its value over start_ramp_i from the command's start, instead of
+  /// starting as a step (the paper's). A step to speed v rings the payload on the wrist's spring by up to
+  /// v sqrt(K m); a ramp over T_r is a constant acceleration v / T_r, whose ring is at most 2 m v / T_r whatever the
+  /// spring (and none for a mode whose period is T_r). 0 = a step (the default); >= 0 and finite. Each cycle commands
+  /// the ramp's integral over the cycle, so the travel is the same under every period (see mcomply_step).
+  Vector6 start_ramp = Vector6::Zero();
   /// Protective limit, m and rad: a commanded |moved_i| beyond it is a protective stop (deviation) and is not sent.
   /// Each > 0 and finite: a protective limit cannot be switched off by a 0, only set wide.
   Vector6 deviation_limit = (Vector6() << 0.1, 0.1, 0.1, 0.5, 0.5, 0.5).finished();
@@ -88,16 +94,23 @@ struct MComplyStep {
 ///   4. |f_i| > threshold_i, lowest axis first        -> force        (strict; threshold_i = 0: unlimited)
 ///   5. |state.moved_i| > constraint_i, lowest first  -> constraint   (strict; 0: unlimited)
 ///   6. state.elapsed >= timeout                     -> timeout      (0: none)
-/// Otherwise v = accommodation * f + bias, each |v_i| clipped to max_speed_i where set, and
+/// Otherwise v_i = (accommodation * f)_i + r_i bias_i, each |v_i| clipped to max_speed_i where set, and
 ///   cumulative: alter = v * T, moved = state.moved + v * T   (a dashpot: the port accumulates the increments)
 ///   spring:     alter = moved = v * (1 s)                    (accommodation read as a compliance in m/N, bias as an
 ///                                                             offset in m, both from the nominal pose)
+/// where r_i = start_ramp_share(start_ramp_i, elapsed, period) in cumulative mode (the ramp's mean over the cycle)
+/// and min(1, (elapsed + period) / start_ramp_i) in spring mode (its value at the cycle's end); 1 with no ramp;
 /// then 7. a non-finite alter or moved -> protective_stop(non_finite); 8. |moved_i| > deviation_limit_i ->
 /// protective_stop(deviation). The constraint is checked on the offset already commanded, so a position-guarded
 /// move overshoots its constraint by at most one cycle's increment.
 /// Never throws, never allocates; assumes validate(parameters) passed.
 MComplyStep mcomply_step(const MComplyParameters& parameters, const MComplyState& state, const Vector6& wrench_C,
                          bool sample_saturated, double period, bool abort_requested) noexcept;
+
+/// The mean over the cycle [elapsed, elapsed + period] of the start ramp min(1, t / ramp) (1 when ramp is 0): the
+/// share of the bias a dashpot cycle commands, so that the offsets sum to the ramp's integral, t^2 / (2 ramp) up to
+/// the ramp's end and t - ramp / 2 after it, under every period. Assumes period > 0.
+double start_ramp_share(double ramp, double elapsed, double period) noexcept;
 
 /// The state for the next cycle: moved from the step, one more cycle, `period` (s) more elapsed.
 MComplyState advance(const MComplyState& state, const MComplyStep& step, double period) noexcept;

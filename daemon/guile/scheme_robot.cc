@@ -503,10 +503,10 @@ ARMMON_DEFINE(scm_armmon_peg_in_hole, "peg-in-hole", kCell | kTruth | kSandbox, 
                 {"pose", pose_to_scm(pose_to_mm(p.X_HT))}});
 }
 
-ARMMON_DEFINE_BEHIND(scm_armmon_sys_mcomply, "%mcomply", "mcomply", kCell | kControl | kMotion | kSandbox, 9, 0, 0,
+ARMMON_DEFINE_BEHIND(scm_armmon_sys_mcomply, "%mcomply", "mcomply", kCell | kControl | kMotion | kSandbox, 10, 0, 0,
                             (SCM gain, SCM bias, SCM threshold, SCM constraint, SCM timeout, SCM accommodation,
-                      SCM frame, SCM cumulative, SCM max_speed),
-                     "GAIN BIAS THRESHOLD CONSTRAINT TIMEOUT ACCOMMODATION FRAME CUMULATIVE? MAX-SPEED",
+                      SCM frame, SCM cumulative, SCM max_speed, SCM start_ramp),
+                     "GAIN BIAS THRESHOLD CONSTRAINT TIMEOUT ACCOMMODATION FRAME CUMULATIVE? MAX-SPEED START-RAMP",
                      "the primitive behind mcomply; use mcomply.") {
   MComplyParameters p;
   if (is_given(accommodation)) {
@@ -523,6 +523,22 @@ ARMMON_DEFINE_BEHIND(scm_armmon_sys_mcomply, "%mcomply", "mcomply", kCell | kCon
   const Pose X_TC = is_given(frame) ? pose_from_mm(pose_arg(frame, 7, "compliance frame in T")) : Pose::Identity();
   p.cumulative = scm_is_true(cumulative);
   if (is_given(max_speed)) p.max_speed = from_paper_offset(vector6_nonnegative_arg(max_speed, 9, "max speed in mm/s and deg/s"));
+  if (is_given(start_ramp)) {
+    // A number ramps every axis's bias; a 6-vector each its own (0: a step).
+    if (scm_is_real(start_ramp)) {
+      const double ramp = number_arg(start_ramp, 10, "start ramp in s");
+      if (ramp < 0) throw SchemeError("wrong-type-arg", "argument 10 (start ramp in s): must not be negative");
+      p.start_ramp = Vector6::Constant(ramp);
+    } else {
+      p.start_ramp = vector6_arg(start_ramp, 10, "start ramp in s, a number or one per axis");
+      for (int i = 0; i < 6; ++i) {
+        if (p.start_ramp[i] < 0) {
+          throw SchemeError("wrong-type-arg", "argument 10 (start ramp in s, one per axis): element " +
+                                                  std::to_string(i) + " is negative (0 means a step)");
+        }
+      }
+    }
+  }
   validate(p);
   return run_motion([p, X_TC](World&) { return std::make_unique<MComplyMotion>(p, X_TC); });
 }
@@ -602,7 +618,8 @@ ARMMON_DEFINE(scm_armmon_cell_info, "cell-info", kCell | kSandbox, 0, 0, 0, (), 
               "alter-period, sensor-period and sensor-delay (s), alter-step-limit: the ALTER port's step guard as a "
               "speed #(x y z rx ry rz) in mm/s and deg/s (the most an ALTER offset may move per cycle, over the "
               "period), stiffness: the nominal wrist spring at the flange #(x y z rx ry rz) in N/mm and N·mm/deg "
-              "(z along the tool), payload-mass (kg: the gripper and peg on that spring, as the payload compensation "
+              "(z along the tool), damping-ratio: the wrist spring's damping #(x y z rx ry rz) as fractions of critical "
+              "against the payload, payload-mass (kg: the gripper and peg on that spring, as the payload compensation "
               "takes it), contact (the block's collision model: hull or exact), and bayonet: #f, or the nominal "
               "bayonet as an alist of pins, pin-diameter, pin-length, pin-height (the pins' axes above the tip), "
               "slot-width, foot-depth (the slots' floor below the top face), all mm, and turn (deg, the locking "
@@ -638,6 +655,7 @@ ARMMON_DEFINE(scm_armmon_cell_info, "cell-info", kCell | kSandbox, 0, 0, 0, (), 
                 {"sensor-delay", scm_from_double(info.cell.sensor.transport_delay)},
                 {"alter-step-limit", vector6_to_scm(to_paper_offset(info.alter_step_speed))},
                 {"stiffness", vector6_to_scm(to_paper_stiffness(info.cell.compliance.stiffness))},
+                {"damping-ratio", vector6_to_scm(info.cell.compliance.damping_ratio)},
                 {"payload-mass", scm_from_double(info.cell.payload_mass)},
                 {"contact", symbol(sim::to_string(info.cell.contact))},
                 {"bayonet", info.cell.bayonet ? bayonet_to_scm(*info.cell.bayonet) : SCM_BOOL_F},

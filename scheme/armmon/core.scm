@@ -16,16 +16,20 @@
                      (filter (lambda (name) (not (memq name truth))) (%primitive-names 'public))))
 
 (define* (mcomply gain bias threshold constraint
-                  #:key (timeout 60) (accommodation #f) (frame #f) (cumulative? #t) (max-speed #f))
+                  #:key (timeout 60) (accommodation #f) (frame #f) (cumulative? #t) (max-speed #f) (start-ramp #f))
   "(mcomply GAIN BIAS THRESHOLD CONSTRAINT [#:timeout S] [#:accommodation M] [#:frame X] [#:cumulative? B]
-[#:max-speed V]): the paper's hybrid force-position command. Four 6-vectors (vectors or lists) in the compliance
+[#:max-speed V] [#:start-ramp S]): the paper's hybrid force-position command. Four 6-vectors (vectors or lists) in the compliance
 frame C (default: the centre of the peg's tip, tool axes). Every ALTER cycle the commanded speed is
 gain*force + bias, component by component (or ACCOMMODATION, a 6x6 matrix, times the force), and the offsets
 accumulate. It ends when |force_i| > threshold_i or |moved_i| > constraint_i on any axis (0: unlimited), or after
 TIMEOUT simulated seconds (0: none). Units: gain (mm/s)/N and (deg/s)/(N·mm); bias mm/s and deg/s; threshold
 N and N·mm; constraint mm and degrees. FRAME is C's pose in the tool frame (mm). With #:cumulative? #f each
-cycle's offset is (gain*force + bias) x 1 s from the nominal pose (a spring). Returns a completion alist."
-  (%mcomply gain bias threshold constraint timeout accommodation frame cumulative? max-speed))
+cycle's offset is (gain*force + bias) x 1 s from the nominal pose (a spring). #:max-speed V clips each axis's |speed|
+(mm/s, deg/s; 0: none). #:start-ramp S (simulated seconds >= 0, a number for every axis or a 6-vector, one per
+axis; #f or 0: a step, the paper's) ramps the bias linearly from 0 over S from the command's start: a step to
+speed v rings the payload on the wrist's spring by up to v sqrt(K m), a ramp by at most 2 m v / S and not at all
+for a ring of period S (docs/mcomply.md). Returns a completion alist."
+  (%mcomply gain bias threshold constraint timeout accommodation frame cumulative? max-speed start-ramp))
 
 (define* (guarded-move pose thresholds #:key (frame #f) (timeout #f))
   "(guarded-move X THRESHOLDS [#:frame X_TC] [#:timeout S]): a straight-line move of the tool to pose X (mm, W)

@@ -45,6 +45,32 @@
 (let ((c (mcomply #(0 0 0 0 0 0) #(20 0 0 0 0 0) #(0 0 0 0 0 0) #(0 0 0 0 0 0) #:timeout 0.5 #:max-speed #(4 0 0 0 0 0))))
   (check-close "max-speed clips 20 to 4 mm/s" (* 4 (completion-ref c 'cycles) 0.028) (x-of (completion-ref c 'moved)) 1e-9))
 
+;; #:start-ramp ramps the bias from 0 over S seconds: the travel is v (t - S / 2) once past it (here 28 ms cycles,
+;; the paper's, so the ramp's integral is commanded cycle by cycle), on the ramped axes only.
+(let* ((c (mcomply #(0 0 0 0 0 0) #(10 10 0 0 0 0) #(0 0 0 0 0 0) #(0 0 0 0 0 0) #:timeout 0.5
+                   #:start-ramp #(0.1 0 0 0 0 0)))
+       (t (* (completion-ref c 'cycles) 0.028)))
+  (check-close "start-ramp: x travels v (t - ramp / 2)" (* 10 (- t 0.05)) (x-of (completion-ref c 'moved)) 1e-9)
+  (check-close "start-ramp: y, not ramped, steps" (* 10 t) (y-of (completion-ref c 'moved)) 1e-9))
+(let ((c (mcomply #(0 0 0 0 0 0) #(0 0 -10 0 0 0) #(0 0 0 0 0 0) #(0 0 0 0 0 0) #:timeout 0.5 #:start-ramp 0.1)))
+  (check-close "start-ramp: a number ramps every axis" (* -10 (- (* (completion-ref c 'cycles) 0.028) 0.05))
+               (z-of (completion-ref c 'moved)) 1e-9))
+;; Bad ramps: one line naming the argument, and nothing moves.
+(let ((before (pose-position (tool-pose)))
+      (bad (lambda (ramp) (lambda () (mcomply #(0 0 0 0 0 0) #(5 0 0 0 0 0) #(0 0 0 0 0 0) #(0 0 0 0 0 0)
+                                              #:timeout 0.2 #:start-ramp ramp)))))
+  (check-error "start-ramp negative" 'wrong-type-arg (bad -0.04) "start ramp in s" "must not be negative")
+  (check-error "start-ramp NaN" 'wrong-type-arg (bad (/ 0. 0.)) "start ramp in s" "finite")
+  (check-error "start-ramp a symbol" 'wrong-type-arg (bad 'slow) "start ramp in s" "a number or one per axis")
+  (check-error "start-ramp five axes" 'wrong-type-arg (bad #(0 0 0.04 0 0)) "start ramp" "6 elements")
+  (check-error "start-ramp a negative axis" 'wrong-type-arg (bad #(0 0 -0.04 0 0 0)) "start ramp" "element 2 is negative")
+  (catch #t (bad -1)
+    (lambda (k . args)
+      (check-true "start-ramp: the error is one line"
+                  (not (string-index (apply simple-format #f (cadr args) (or (caddr args) '())) #\newline)))))
+  (check-close "start-ramp: a refused command moves nothing" 0
+               (- (x-of (pose-position (tool-pose))) (x-of before)) 1e-9))
+
 ;; #:cumulative? #f: the spring; the offset is (gain*f + bias) x 1 s from the nominal pose, not growing.
 (let ((c (mcomply #(0 0 0 0 0 0) #(2 0 0 0 0 0) #(0 0 0 0 0 0) #(0 0 0 0 0 0) #:timeout 0.5 #:cumulative? #f)))
   (check-close "spring offset" 2 (x-of (completion-ref c 'moved)) 1e-9))
