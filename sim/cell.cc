@@ -17,6 +17,7 @@
 #include "sim/contact/peg_hole_contact.h"
 #include "sim/contact/solver_settings.h"
 #include "sim/contact/threaded_hole.h"
+#include "sim/grasp_coupling.h"
 #include "sim/spatial.h"
 #include "sim/wrist_spring.h"
 
@@ -155,6 +156,8 @@ Cell::Cell(const CellSettings& given)
   for (int i = 0; i < 6; ++i) {
     if (!(settings.compliance.stiffness[i] > 0)) throw std::invalid_argument("stiffness: must be positive");
     if (!(settings.compliance.damping_ratio[i] >= 0)) throw std::invalid_argument("damping-ratio: must not be negative");
+    if (!(settings.compliance.grasp_stiffness[i] > 0)) throw std::invalid_argument("grasp-stiffness: must be positive");
+    if (!(settings.compliance.sensor_stiffness[i] > 0)) throw std::invalid_argument("sensor-stiffness: must be positive");
   }
   if (!(peg_.section.min_width() >= kGripperSmallestGrasp))
     throw std::invalid_argument("peg: the section is " + millimetres(peg_.section.min_width()) +
@@ -218,13 +221,28 @@ Cell::Cell(const CellSettings& given)
   const double damping_mass[6] = {settings.payload_mass, settings.payload_mass, settings.payload_mass,
                                   settings.payload_inertia.x(), settings.payload_inertia.y(),
                                   settings.payload_inertia.z()};
+  stiffness_ = settings.compliance.wrist_stiffness(settings.arm.model);
   for (int i = 0; i < 6; ++i) {
-    damping_[i] = 2.0 * settings.compliance.damping_ratio[i] * std::sqrt(settings.compliance.stiffness[i] * damping_mass[i]);
+    damping_[i] = 2.0 * settings.compliance.damping_ratio[i] * std::sqrt(stiffness_[i] * damping_mass[i]);
+  }
+  if (settings.arm.model == ArmModel::servo) {
+    // The servo's gravity feed-forward carries the payload as its tool load: the NOMINAL one, as the controller's
+    // model knows it (a perturbed payload is carried by the servo's stiffness, like the sensor's compensation).
+    settings_.arm.tool_load.mass = nominal_.payload_mass;
+    settings_.arm.tool_load.com_F = Eigen::Vector3d(0, 0, 0.5 * (nominal_.gripper_length + nominal_.peg_length));
+    settings_.arm.tool_load.inertia_F = nominal_.payload_inertia;
+    nominal_stiffness_ = nominal_.compliance.series_stiffness();
+    PumaArmSettings nominal_arm = settings_.arm;
+    nominal_arm.servo_natural_frequency = nominal_.arm.servo_natural_frequency;
+    JointVector kd;
+    puma_servo_gains(nominal_arm, &nominal_kp_, &kd);
+    nominal_servo_lag_ = servo_ramp_lag(nominal_arm);
   }
   build_world();
 }
 
 Cell::~Cell() {
+  if (coupling_) world_->removeMultiBodyConstraint(coupling_.get());
   arm_.reset();
   if (world_) {
     world_->removeRigidBody(peg_body_.get());
@@ -281,7 +299,7 @@ void Cell::build_world() {
   Pose X_WB = X_WF * X_FB;
   const Eigen::Matrix3d R_WE = (X_WF * X_FE_).rotation();
   const Eigen::Vector3d weight_W = settings_.payload_mass * settings_.sensor.gravity_W;
-  X_WB.translation() += R_WE * (R_WE.transpose() * weight_W).cwiseQuotient(settings_.compliance.stiffness.head<3>());
+  X_WB.translation() += R_WE * (R_WE.transpose() * weight_W).cwiseQuotient(stiffness_.head<3>());
   peg_info.m_startWorldTransform = to_bt(X_WB);
   peg_info.m_friction = settings_.friction;
   peg_info.m_linearDamping = 0;
@@ -345,6 +363,12 @@ void Cell::build_world() {
   table_body_ = std::make_unique<btRigidBody>(table_info);
   world_->addRigidBody(table_body_.get());
 
+  if (settings_.arm.model == ArmModel::servo) {
+    // The grasp and the sensor between the arm's last link and the payload, solved with the contacts.
+    coupling_ = std::make_unique<GraspCoupling>(&arm_->multibody(), 5, peg_body_.get(), stiffness_, damping_);
+    world_->addMultiBodyConstraint(coupling_.get());
+  }
+
   // Payload compensation knows the NOMINAL payload, as a real cell's calibration would.
   WristSensorSettings sensor_settings = settings_.sensor;
   sensor_settings.payload_mass = nominal_.payload_mass;
@@ -372,6 +396,23 @@ void Cell::compute_compliance() {
     return;
   }
   const Pose X_WB = from_bt(peg_body_->getWorldTransform());
+  if (coupling_) {
+    const Pose X_WE_flange = X_WF * X_FE_;
+    const Pose X_WE_peg = X_WB * X_BE_;
+    const Eigen::Matrix3d R_WE = X_WE_flange.rotation();
+    // The deflection, flange minus payload, in E's axes: the coupling's rows act on it in the coming step.
+    const Eigen::Vector3d position_error_E = R_WE.transpose() * (X_WE_flange.translation() - X_WE_peg.translation());
+    const Eigen::Vector3d rotation_error_E =
+        R_WE.transpose() * rotation_vector_from_matrix(X_WE_flange.rotation() * X_WE_peg.rotation().transpose());
+    Vector6 deflection_E;
+    deflection_E << position_error_E, rotation_error_E;
+    coupling_->set_state(R_WE, X_WE_flange.translation(), X_WE_peg.translation(), deflection_E);
+    // The sensor's gauges read its structure's elastic deflection, the same force as the series grasp's spring
+    // carries; the grasp's losses pass no strain to them. Its convention is the wrench the environment exerts on
+    // the peg: the reverse of the spring's pull (stiffness times deflection, towards the flange).
+    true_wrench_E_ = -stiffness_.cwiseProduct(deflection_E);
+    return;
+  }
   WristSpringState state;
   state.X_WE_flange = X_WF * X_FE_;
   state.X_WE_peg = X_WB * X_BE_;
@@ -381,7 +422,7 @@ void Cell::compute_compliance() {
   state.p_com_W = X_WB.translation();
   state.v_com_W = from_bt(peg_body_->getLinearVelocity());
   state.w_peg_W = from_bt(peg_body_->getAngularVelocity());
-  const WristSpringWrench spring = wrist_spring(state, settings_.compliance.stiffness, damping_);
+  const WristSpringWrench spring = wrist_spring(state, stiffness_, damping_);
   spring_force_W_ = spring.force_W;
   spring_torque_at_com_W_ = spring.torque_at_com_W;
   spring_reaction_W_ = spring.reaction_W;
@@ -425,6 +466,8 @@ void Cell::set_body_frame(const Pose& X_ON, double mass, const Eigen::Vector3d& 
 }
 
 void Cell::open_gripper() {
+  if (coupling_)
+    throw std::logic_error("gripper: the servo arm's grasp (its implicit coupling) does not open yet; --arm rigid has the gripper");
   if (gripper_open_) throw std::logic_error("gripper: already open");
   if (!(gripper_mass() > 0))
     throw std::logic_error("gripper: the peg (" + std::to_string(peg_mass_) + " kg of steel) outweighs the payload");
@@ -479,7 +522,7 @@ void Cell::close_gripper() {
   Pose X_WE_payload = X_WF * X_FE_;
   const Eigen::Matrix3d R_WE = X_WE_payload.rotation();
   const Eigen::Vector3d weight_W = gripper_mass() * settings_.sensor.gravity_W;
-  X_WE_payload.translation() += R_WE * (R_WE.transpose() * weight_W).cwiseQuotient(settings_.compliance.stiffness.head<3>());
+  X_WE_payload.translation() += R_WE * (R_WE.transpose() * weight_W).cwiseQuotient(stiffness_.head<3>());
   X_BE_ = X_WB.inverse() * X_WE_payload;
   X_FT_peg_ = X_FE_ * X_BE_.inverse() * X_BT_;
   gripper_open_ = false;
@@ -494,10 +537,15 @@ Vector6 Cell::peg_twist_W() const {
 }
 
 void Cell::step() {
-  // The spring's wrench was computed for the present state at the end of the last step.
-  peg_body_->applyCentralForce(to_bt(spring_force_W_));
-  peg_body_->applyTorque(to_bt(spring_torque_at_com_W_));
-  arm_->apply_flange_wrench(spring_reaction_W_);
+  if (coupling_) {
+    // The servo's torques; the coupling's state was set from the present state at the end of the last step.
+    arm_->apply_servo(settings_.physics_step);
+  } else {
+    // The spring's wrench was computed for the present state at the end of the last step.
+    peg_body_->applyCentralForce(to_bt(spring_force_W_));
+    peg_body_->applyTorque(to_bt(spring_torque_at_com_W_));
+    arm_->apply_flange_wrench(spring_reaction_W_);
+  }
   world_->stepSimulation(settings_.physics_step, 0, settings_.physics_step);
   ++steps_;
   update_contact();
@@ -568,6 +616,34 @@ void Cell::update_contact() {
   }
   contact_.bottom = contact_.bottom || (was_on_bottom && steps_off_bottom_ < kBottomDebounceSteps);
 }
+
+Matrix6 tip_compliance_T(const JointVector& q, const JointVector& kp, const Pose& X_FT, const Pose& X_FE,
+                         const Vector6& chain) {
+  const Pose X_0F = puma_fk(q);
+  const Matrix6 J_0 = puma_jacobian(q);  // flange twist in frame 0
+  // The tip's twist in T's axes (T has the flange's axes): v_T = v_F + w x p_FT.
+  const Eigen::Matrix3d R_T0 = X_0F.linear().transpose();
+  const Eigen::Vector3d p_FT_T = X_FT.translation();
+  Matrix6 J_T;
+  J_T.topRows<3>() = R_T0 * J_0.topRows<3>();
+  J_T.bottomRows<3>() = R_T0 * J_0.bottomRows<3>();
+  for (int j = 0; j < 6; ++j) {
+    const Eigen::Vector3d w = J_T.block<3, 1>(3, j);
+    J_T.block<3, 1>(0, j) += w.cross(p_FT_T);
+  }
+  const Matrix6 servo = J_T * kp.cwiseInverse().asDiagonal() * J_T.transpose();
+  // The grasp and sensor deflect at E; a twist at E moves T by v_E + w x p_ET.
+  Matrix6 A = Matrix6::Identity();
+  const Eigen::Vector3d p_ET = X_FT.translation() - X_FE.translation();
+  A.block<3, 3>(0, 3) << 0, p_ET.z(), -p_ET.y(), -p_ET.z(), 0, p_ET.x(), p_ET.y(), -p_ET.x(), 0;
+  return servo + A * chain.cwiseInverse().asDiagonal() * A.transpose();
+}
+
+Matrix6 Cell::tip_compliance_T() const {
+  return sim::tip_compliance_T(arm_->joint_positions(), nominal_kp_, X_FT_, X_FE_, nominal_stiffness_);
+}
+
+Vector6 Cell::nominal_tip_stiffness_T() const { return tip_compliance_T().diagonal().cwiseInverse(); }
 
 Pose Cell::X_WT_arm() const { return arm_->X_WF() * X_FT_; }
 

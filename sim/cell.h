@@ -41,6 +41,7 @@ namespace contact {
 class PegHoleContact;
 class ContactEngineRegistration;
 }  // namespace contact
+class GraspCoupling;
 
 /// The block's collision model (docs/contact.md). Both give the same peg and hole; they differ in how contacts are
 /// found.
@@ -55,13 +56,27 @@ bool parse_contact_backend(const std::string& name, ContactBackend* backend);
 /// Parses "hull", "exact" or "both" (hull, then exact) for commands that compare the backends; false otherwise.
 bool parse_contact_backends(const std::string& name, std::vector<ContactBackend>* backends);
 
-/// The sensor and gripper as one 6-axis spring-damper at the sensing element E (on the flange, flange axes).
-/// It carries all of the arm + sensor + workpiece compliance that the peg tip sees (design §4, §4a).
+/// What lies between the flange and the peg, as one 6-axis spring-damper at the sensing element E (on the flange,
+/// flange axes). The rigid arm (ArmModel::rigid): one spring, `stiffness`, that carries all of the arm + sensor +
+/// workpiece compliance the peg tip sees (design §4, §4a). The servo arm: the wrist sensor's own structure and the
+/// gripper's grasp on the peg in series; the arm's compliance is its servo's, through the Jacobian (PumaArm).
+/// Numbers and reasons: docs/cell.md.
 struct ComplianceSettings {
-  /// N/m along E's x y z, N·m/rad about them.
+  /// The rigid arm's flange spring: N/m along E's x y z, N·m/rad about them.
   Vector6 stiffness = (Vector6() << 1.0e5, 1.0e5, 2.0e5, 1.0e3, 1.0e3, 5.0e2).finished();
-  /// Fraction of critical damping per axis (dimensionless), against the payload's mass and inertia.
+  /// The servo arm's grasp, same units.
+  Vector6 grasp_stiffness = (Vector6() << 5.0e5, 5.0e5, 1.0e6, 2.0e3, 2.0e3, 1.0e3).finished();
+  /// The servo arm's sensor structure (the flexures its strain gauges read), same units.
+  Vector6 sensor_stiffness = (Vector6() << 1.0e7, 1.0e7, 2.0e7, 2.0e4, 2.0e4, 2.0e4).finished();
+  /// Fraction of critical damping per axis (dimensionless), against the payload's mass and inertia. On the servo
+  /// arm these are the grasp's losses; the sensor reads the elastic part only.
   Vector6 damping_ratio = (Vector6() << 0.3, 0.3, 0.3, 0.3, 0.3, 0.3).finished();
+  /// The servo arm's grasp and sensor in series, per axis.
+  Vector6 series_stiffness() const {
+    return (grasp_stiffness.cwiseInverse() + sensor_stiffness.cwiseInverse()).cwiseInverse();
+  }
+  /// The spring between flange and payload on the given arm.
+  Vector6 wrist_stiffness(ArmModel arm) const { return arm == ArmModel::servo ? series_stiffness() : stiffness; }
 };
 
 /// The narrowest peg the gripper holds (m): its jaws close to 10 mm, and a section whose narrowest caliper width is
@@ -169,6 +184,11 @@ struct PegInHole {
   Pose X_HT = Pose::Identity();  ///< the peg's tip frame in the true hole frame (unwrapped; for drawings and checks)
 };
 
+/// The tip's compliance at joint angles q, at T in T's axes ((m, rad) per (N, N·m)): joint stiffness kp through
+/// the tool Jacobian, plus a 6-axis spring `chain` (N/m, N·m/rad) at E in E's axes (E and T on the flange, F axes).
+Matrix6 tip_compliance_T(const JointVector& q, const JointVector& kp, const Pose& X_FT, const Pose& X_FE,
+                         const Vector6& chain);
+
 class Cell {
  public:
   /// Throws ShapeError (bad shape or dimension, naming the parameter) or std::invalid_argument.
@@ -235,6 +255,17 @@ class Cell {
   double first_bottom_time() const { return first_bottom_time_; }
   /// The wrench the sensing element carries, in the sensor's convention (environment on the peg), at E in E.
   const Vector6& true_wrench_E() const { return true_wrench_E_; }
+  /// The arm model this cell runs (settings().arm.model).
+  ArmModel arm_model() const { return nominal_.arm.model; }
+  /// Servo arm: the tip's nominal compliance at the present joint angles, at T in T's axes ((m, rad) per (N, N·m)):
+  /// the servo's joint stiffness through the tool Jacobian plus the grasp and the sensor (no friction, no contact),
+  /// all three as the nominal cell has them (a perturbed world's are not what the controller knows).
+  Matrix6 tip_compliance_T() const;
+  /// Servo arm: its per-axis stiffness, 1 / the compliance's diagonal (N/m, N·m/rad): what a force along one axis
+  /// meets.
+  Vector6 nominal_tip_stiffness_T() const;
+  /// Servo arm: the nominal servo's ramp lag (servo_ramp_lag, s): the arm's share of a force loop's delay.
+  double nominal_servo_lag() const { return nominal_servo_lag_; }
   /// The sensing element E in the flange frame; E and T in the payload's body frame B (at its centre of mass).
   const Pose& X_FE() const { return X_FE_; }
   const Pose& X_BE() const { return X_BE_; }
@@ -246,6 +277,9 @@ class Cell {
   Vector6 flange_twist_W() const;
   /// The wrist spring's damping per axis of E (N s/m, N·m s/rad), from the compliance's damping ratios.
   const Vector6& spring_damping() const { return damping_; }
+  /// The spring between flange and payload per axis of E (N/m, N·m/rad), as this cell has it (perturbed or not):
+  /// the rigid arm's flange spring, the servo arm's grasp and sensor in series.
+  const Vector6& spring_stiffness() const { return stiffness_; }
   /// The gripper (docs/cell.md "The gripper"). Open: the peg is a free body of its own mass and inertia, held only
   /// by its contacts with the block; the gripper rides rigidly on the flange and the sensor carries its weight
   /// alone. Closed: gripper and peg are one body on the wrist spring again, the grasp re-made where the peg is
@@ -304,7 +338,13 @@ class Cell {
   std::unique_ptr<btRigidBody> table_body_;
   std::unique_ptr<PumaArm> arm_;
   std::unique_ptr<WristSensor> sensor_;
+  Vector6 stiffness_;  // the spring between flange and payload (ComplianceSettings::wrist_stiffness), N/m, N·m/rad
   Vector6 damping_;  // N s/m, N·m s/rad
+  // Servo arm: what the nominal cell's tip compliance is built from (cell-info reports the nominal cell).
+  Vector6 nominal_stiffness_ = Vector6::Zero();
+  JointVector nominal_kp_ = JointVector::Zero();
+  double nominal_servo_lag_ = 0;
+  std::unique_ptr<GraspCoupling> coupling_;  // servo arm: the grasp and sensor, solved with the contacts
   Vector6 true_wrench_E_ = Vector6::Zero();
   Eigen::Vector3d spring_force_W_ = Eigen::Vector3d::Zero();         // on the payload, N
   Eigen::Vector3d spring_torque_at_com_W_ = Eigen::Vector3d::Zero();  // on the payload about its centre of mass, N·m

@@ -7,31 +7,17 @@
 #include <BulletDynamics/Featherstone/btMultiBodyJointMotor.h>
 #include <BulletDynamics/Featherstone/btMultiBodyLinkCollider.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "sim/puma_kinematics.h"
 
 namespace armmon::sim {
 namespace {
 
-struct LinkDynamics {
-  double mass;                 // kg
-  Eigen::Vector3d com_i;       // m, in DH frame i
-  Eigen::Vector3d inertia_i;   // kg m², principal, in DH frame i
-  double motor_inertia;        // kg m², Jm
-  double gear_ratio;           // G
-};
-
-// Corke's puma560 model (design §6).
-const std::array<LinkDynamics, 6>& puma560_dynamics() {
-  static const std::array<LinkDynamics, 6> links{{
-      {0.0, {0, 0, 0}, {0, 0.35, 0}, 200e-6, -62.61},
-      {17.4, {-0.3638, 0.006, 0.2275}, {0.13, 0.524, 0.539}, 200e-6, 107.8},
-      {4.8, {-0.0203, -0.0141, 0.070}, {0.066, 0.086, 0.0125}, 200e-6, -53.71},
-      {0.82, {0, 0.019, 0}, {1.8e-3, 1.3e-3, 1.8e-3}, 33e-6, 76.04},
-      {0.34, {0, 0, 0}, {0.3e-3, 0.4e-3, 0.3e-3}, 33e-6, 71.92},
-      {0.09, {0, 0, 0.032}, {0.15e-3, 0.15e-3, 0.04e-3}, 33e-6, 76.69},
-  }};
-  return links;
-}
+// The rigid arm's gear ratios, Corke's to four figures: what its multibody was built with, kept so that its
+// traces stay the same bit for bit (the servo arm's links take puma_dynamics.h's full figures).
+constexpr double kRigidGearRatio[6] = {-62.61, 107.8, -53.71, 76.04, 71.92, 76.69};
 
 // The constant part of DH link i's transform, Tz(d) Tx(a) Rx(alpha): from its joint frame to DH frame i.
 Pose dh_constant(const DhParameters& p) {
@@ -47,6 +33,34 @@ constexpr double kMinimumLinkMass = 0.05;     // kg
 constexpr double kMinimumLinkInertia = 1e-4;  // kg m²
 
 }  // namespace
+
+const char* to_string(ArmModel model) { return model == ArmModel::servo ? "servo" : "rigid"; }
+
+bool parse_arm_model(const std::string& name, ArmModel* model) {
+  if (name == "rigid") {
+    *model = ArmModel::rigid;
+  } else if (name == "servo") {
+    *model = ArmModel::servo;
+  } else {
+    return false;
+  }
+  return true;
+}
+
+void puma_servo_gains(const PumaArmSettings& settings, JointVector* kp, JointVector* kd) {
+  // Each joint's own inertia at the design pose qn (motors included), the tool load with it.
+  const JointVector q_design = (JointVector() << 0, M_PI / 4, M_PI, 0, M_PI / 4, 0).finished();
+  const Matrix6 M = puma_mass_matrix(q_design, settings.reflected_inertia, settings.tool_load);
+  const double w = settings.servo_natural_frequency;
+  for (int i = 0; i < 6; ++i) {
+    (*kp)[i] = M(i, i) * w * w;
+    (*kd)[i] = 2 * settings.servo_damping_ratio * M(i, i) * w;
+  }
+}
+
+double servo_ramp_lag(const PumaArmSettings& settings) {
+  return settings.rate_feedforward ? 0.0 : 2 * settings.servo_damping_ratio / settings.servo_natural_frequency;
+}
 
 PumaArm::PumaArm(btMultiBodyDynamicsWorld& world, const PumaArmSettings& settings, const JointVector& q_initial)
     : world_(world), settings_(settings) {
@@ -70,7 +84,11 @@ PumaArm::PumaArm(btMultiBodyDynamicsWorld& world, const PumaArmSettings& setting
     com_in_link_[i] = constant * dyn[i].com_i;
     Eigen::Vector3d inertia = (R_J_i * dyn[i].inertia_i.asDiagonal() * R_J_i.transpose()).diagonal().cwiseAbs();
     if (settings.reflected_inertia) {
-      inertia.z() += dyn[i].gear_ratio * dyn[i].gear_ratio * dyn[i].motor_inertia;
+      if (settings.model == ArmModel::servo) {
+        inertia.z() += reflected_inertia(dyn[i]);
+      } else {
+        inertia.z() += kRigidGearRatio[i] * kRigidGearRatio[i] * dyn[i].motor_inertia;
+      }
     }
     inertia = inertia.cwiseMax(kMinimumLinkInertia);
     const double mass = std::max(dyn[i].mass, kMinimumLinkMass);
@@ -105,16 +123,33 @@ PumaArm::PumaArm(btMultiBodyDynamicsWorld& world, const PumaArmSettings& setting
   body_->forwardKinematics(world_to_local, local_origin);
   body_->updateCollisionObjectWorldTransforms(world_to_local, local_origin);
 
-  for (int i = 0; i < 6; ++i) {
-    motors_[i] = std::make_unique<btMultiBodyJointMotor>(body_.get(), i, 0.0, 1.0);
-    motors_[i]->setPositionTarget(q_initial[i], settings.servo_position_gain);
-    motors_[i]->setVelocityTarget(0, settings.servo_velocity_gain);
-    world_.addMultiBodyConstraint(motors_[i].get());
+  if (settings.model == ArmModel::rigid) {
+    for (int i = 0; i < 6; ++i) {
+      motors_[i] = std::make_unique<btMultiBodyJointMotor>(body_.get(), i, 0.0, 1.0);
+      motors_[i]->setPositionTarget(q_initial[i], settings.servo_position_gain);
+      motors_[i]->setVelocityTarget(0, settings.servo_velocity_gain);
+      world_.addMultiBodyConstraint(motors_[i].get());
+    }
+    return;
+  }
+  puma_servo_gains(settings, &kp_, &kd_);
+  for (int i = 0; i < 6; ++i) viscous_[i] = settings.joint_friction ? joint_viscous_friction(dyn[i]) : 0.0;
+  const btVector3 g_W = world.getGravity();
+  g_0_ = settings.X_W0.linear().transpose() * Eigen::Vector3d(g_W.x(), g_W.y(), g_W.z());
+  q_target_ = q_initial;
+  qd_target_.setZero();
+  if (settings.joint_friction) {
+    for (int i = 0; i < 6; ++i) {
+      motors_[i] = std::make_unique<btMultiBodyJointMotor>(body_.get(), i, 0.0, 0.0);
+      world_.addMultiBodyConstraint(motors_[i].get());
+    }
   }
 }
 
 PumaArm::~PumaArm() {
-  for (auto& motor : motors_) world_.removeMultiBodyConstraint(motor.get());
+  for (auto& motor : motors_) {
+    if (motor) world_.removeMultiBodyConstraint(motor.get());
+  }
   for (auto& collider : colliders_) world_.removeCollisionObject(collider.get());
   world_.removeMultiBody(body_.get());
 }
@@ -132,10 +167,33 @@ JointVector PumaArm::joint_velocities() const {
 }
 
 void PumaArm::set_servo_target(const JointVector& q, const JointVector& qd, double dt) {
+  if (settings_.model == ArmModel::servo) {
+    q_target_ = q;
+    qd_target_ = qd;
+    return;
+  }
   for (int i = 0; i < 6; ++i) {
     motors_[i]->setPositionTarget(q[i], settings_.servo_position_gain);
     motors_[i]->setVelocityTarget(qd[i], settings_.servo_velocity_gain);
     motors_[i]->setMaxAppliedImpulse(settings_.torque_limit[i] * dt);
+  }
+}
+
+void PumaArm::apply_servo(double dt) {
+  if (settings_.model != ArmModel::servo) return;
+  for (int i = 0; i < 6; ++i) {
+    // The friction motor's bound is an impulse per step: Tc dt.
+    if (motors_[i]) motors_[i]->setMaxAppliedImpulse(joint_coulomb_friction(puma560_dynamics()[i]) * dt);
+  }
+  const JointVector q = joint_positions(), qd = joint_velocities();
+  JointVector tau = kp_.cwiseProduct(q_target_ - q) -
+                    kd_.cwiseProduct(settings_.rate_feedforward ? JointVector(qd - qd_target_) : qd);
+  if (settings_.gravity_feedforward) tau += puma_gravity_torques(q_target_, g_0_, settings_.tool_load);
+  for (int i = 0; i < 6; ++i) {
+    const double limit = settings_.torque_limit[i];
+    saturated_[i] = std::abs(tau[i]) >= limit;
+    tau_motor_[i] = std::clamp(tau[i], -limit, limit);
+    body_->addJointTorque(i, tau_motor_[i] - viscous_[i] * qd[i]);
   }
 }
 
@@ -157,6 +215,7 @@ void PumaArm::apply_flange_wrench(const Vector6& W_W) {
 }
 
 JointVector PumaArm::motor_torques(double dt) const {
+  if (settings_.model == ArmModel::servo) return tau_motor_;
   JointVector tau;
   for (int i = 0; i < 6; ++i) tau[i] = motors_[i]->getAppliedImpulse(0) / dt;
   return tau;

@@ -89,7 +89,13 @@ Perturbation draw_perturbation(PerturbLevel level, const CellSettings& nominal, 
 
 void apply_perturbation(const Perturbation& p, CellSettings* actual) {
   actual->friction = p.friction;
-  actual->compliance.stiffness *= p.compliance_scale;  // the one place (see the header)
+  // The one place (see the header): every stiffness in series at the tip, so the tip's stiffness scales by it at
+  // every pose: the rigid arm's flange spring; the servo arm's grasp, sensor structure and servo (whose Kp goes as
+  // its natural frequency squared, PumaArmSettings; its damping ratio stays).
+  actual->compliance.stiffness *= p.compliance_scale;
+  actual->compliance.grasp_stiffness *= p.compliance_scale;
+  actual->compliance.sensor_stiffness *= p.compliance_scale;
+  actual->arm.servo_natural_frequency *= std::sqrt(p.compliance_scale);
   actual->payload_mass *= p.payload_mass_scale;
   actual->payload_inertia *= p.payload_mass_scale;  // the same parts, heavier or lighter
   actual->payload_com_offset_F = p.com_offset_F;

@@ -463,6 +463,8 @@ std::string rerun_command(const Json& header, const Shard& shard, const std::str
   // Files from before the header named it were made with the cell's default then, the hull backend, unless their
   // page says otherwise (the non-convex campaigns ran on the exact one).
   if (!member(c, "contact").is_null()) cmd += " --contact " + member(c, "contact").as_string();
+  // No arm: the rigid arm, the only one there was before the header named it.
+  if (!member(c, "arm").is_null()) cmd += " --arm " + member(c, "arm").as_string();
   if (!member(c, "bayonet").is_null()) cmd += " --bayonet " + quoted(member(c, "bayonet").as_string());
   if (const Json& g = member(c, "grasp_error"); !g.is_null())
     cmd += " --grasp-error " + member(g, "tilt_deg").dump() + "," + member(g, "offset_mm").dump();

@@ -46,7 +46,7 @@ using campaign::Json;
 
 const char* kInsertUsage =
     "usage: armmon insert --peg SHAPE|--peg-file FILE|--bayonet SPEC|--thread SPEC [--clearance MM] [--contact hull|exact] [--trials N]\n"
-    "                     [--seed S] [--jobs J]\n"
+    "                     [--seed S] [--jobs J] [--arm rigid|servo]\n"
     "                     [--vision-error MM,DEG] [--assumed-error MM,DEG] [--vision-model uniform|gaussian]\n"
     "                     [--perturb none|nominal|wide] [--start home|over-hole] [--block drawn|fixed]\n"
     "                     [--grasp-error DEG,MM]\n"
@@ -75,6 +75,7 @@ const char* kInsertUsage =
     "  --results FILE writes the per-trial file (JSON Lines, docs/campaigns.md), a line per trial as it finishes.\n"
     "  --keep-traces failed deletes the traces of trials that inserted (default all).\n"
     "  --alter-period, --sensor-period, --sensor-delay (ms) are laid over every timing run (docs/timing.md).\n"
+    "  --arm servo runs the trials on the servo arm (docs/cell.md; the campaign file records it).\n"
     "  --grasp-error DEG,MM: each trial's peg sits in the gripper tilted up to DEG and offset up to MM (docs/cell.md).\n"
     "  Defaults: --trials 10 --seed 1 --jobs 1 --vision-error 6.35,5 --assumed-error 6.35,5 --vision-model uniform\n"
     "  --perturb none --start home --block drawn --timing both; --clearance: the cell's.";
@@ -125,6 +126,7 @@ struct Options {
   std::string thread;    // --thread as given: screw-thread insertions
   std::string clearance;  // as given (mm), empty: the cell's default
   std::string contact;    // the contact backend as given, empty: the cell's default
+  std::string arm;        // the arm model as given (rigid or servo), empty: the cell's default
   int trials = 10;
   std::uint64_t seed = 1;
   int jobs = 1;
@@ -256,6 +258,10 @@ Options parse(const std::vector<std::string>& args) {
     } else if (a == "--contact") {
       o.contact = value();
       if (o.contact != "hull" && o.contact != "exact") throw UsageError{"--contact: expected hull or exact"};
+    } else if (a == "--arm") {
+      o.arm = value();
+      sim::ArmModel model;
+      if (!sim::parse_arm_model(o.arm, &model)) throw UsageError{"--arm: expected rigid or servo, got '" + o.arm + "'"};
     } else if (a == "--trials") {
       o.trials = static_cast<int>(integer_option(a, value(), 1, 100000));
     } else if (a == "--seed") {
@@ -403,6 +409,7 @@ std::string child_command(const Options& o, const std::string& timing, std::uint
   for (const auto& [option, text] : o.timing_settings) c += " " + option + " " + quote(text);
   if (!o.clearance.empty()) c += " --clearance " + quote(o.clearance);
   if (!o.contact.empty()) c += " --contact " + o.contact;
+  if (!o.arm.empty()) c += " --arm " + o.arm;
   if (!o.bayonet.empty()) c += " --bayonet " + quote(o.bayonet);
   if (!o.thread.empty()) c += " --thread " + quote(o.thread);
   if (!trace.empty()) c += " --trace " + quote(trace);
@@ -678,6 +685,8 @@ Json header_record(const Options& o) {
   }
   // The backend by name, the cell's default resolved: a campaign re-runs the same even if the default moves.
   c.set("contact", Json::of(o.contact.empty() ? std::string(sim::to_string(sim::CellSettings{}.contact)) : o.contact));
+  // The servo arm only, so campaigns on the rigid arm keep their header (an absent arm reads as rigid).
+  if (o.arm == "servo") c.set("arm", Json::of(o.arm));
   c.set("perturb", Json::of(o.perturb));
   c.set("trials", Json::number(static_cast<std::int64_t>(o.trials)));
   c.set("seed", Json::number(o.seed));

@@ -12,6 +12,7 @@
 #include "daemon/cli/bench.h"
 #include "daemon/cli/bench_realtime.h"
 #include "daemon/cli/campaign_command.h"
+#include "daemon/cli/servo_response_command.h"
 #include "daemon/cli/client.h"
 #include "daemon/cli/command_line.h"
 #include "daemon/cli/fidelity_command.h"
@@ -46,6 +47,8 @@ const char* kCellHelp =
     "  --depth MM           hole depth                                           [25]\n"
     "  --contact NAME       the block's collision model: hull (Bullet's GJK on convex pieces) or exact\n"
     "                       (sim/contact: the hole's exact distance)             [hull]\n"
+    "  --arm NAME           the arm: rigid (stiff joint motors, a 5 ms set-point filter, the flange spring)\n"
+    "                       or servo (PD torque servos, the grasp and the sensor; docs/cell.md)  [rigid]\n"
     "  --bayonet SPEC       pins on the (round) peg, L-slots in the hole; --contact exact only. SPEC is\n"
     "                       key=value,... in mm and degrees: pins, pin (diameter), length, height (above\n"
     "                       the tip), slot (width), foot (depth), turn; or default (docs/contact.md)\n"
@@ -94,6 +97,7 @@ const char* kUsage =
     "  run FILE.scm [ARG...]     run a task script; (command-line) gives its arguments\n"
     "  eval 'EXPR'               evaluate EXPR, print its value with write, exit 0 (1 on an error)\n"
     "  bench                     real-time factor of the simulation on this machine\n"
+    "  servo-response            the servo arm's step, sweep and tip stiffness as CSV (docs/cell.md)\n"
     "  fidelity --sweep NAME     Whitney's peg-in-hole conditions against the contact model (docs/fidelity.md)\n"
     "  plot TRACE.csv -o FILE.png  force and position against time from a trace\n"
     "  view TRACE.csv            the cell in 3-D in a browser, replaying a trace (docs/view.md)\n"
@@ -108,7 +112,7 @@ const char* kUsage =
     "armmon --version the version. A mistake on the command line exits 2.\n";
 
 // The cell options (repl, run, eval, serve), each taking a value.
-const std::vector<std::string> kCellOptions = {"--peg",   "--peg-file", "--clearance", "--depth",        "--contact",      "--bayonet", "--thread", "--seed",
+const std::vector<std::string> kCellOptions = {"--peg",   "--peg-file", "--clearance", "--depth",        "--contact",      "--arm",      "--bayonet", "--thread", "--seed",
                                                "--timing", "--alter-period", "--sensor-period", "--sensor-delay",
                                                "--pace",  "--rt-priority", "--trace",       "--start",        "--block",
                                                "--vision-error", "--vision-model", "--perturb",
@@ -183,6 +187,10 @@ std::vector<std::string> parse_cell_options(const std::vector<std::string>& args
     } else if (a == "--contact") {
       if (!sim::parse_contact_backend(value(), &options.robot.cell.contact))
         throw UsageError{"--contact: expected hull or exact", 1};
+    } else if (a == "--arm") {
+      const std::string name = value();
+      if (!sim::parse_arm_model(name, &options.robot.cell.arm.model))
+        throw UsageError{"--arm: expected rigid or servo, got '" + name + "'"};
     } else if (a == "--bayonet") {
       try {
         options.robot.cell.bayonet = sim::parse_bayonet(value());
@@ -370,6 +378,17 @@ int main(int argc, char** argv) {
       }
       return run_bench(args);
     }
+    if (command == "servo-response") {
+      if (wants_help(args)) {
+        std::puts("usage: armmon servo-response [--out DIR]\n"
+                  "  Writes servo-step.csv, servo-sweep.csv and tip-stiffness.csv into DIR (default .): the servo arm's\n"
+                  "  tool's response to a 1 mm step and to sinusoids of its z offset at the start pose (friction off),\n"
+                  "  and the tip's nominal stiffness over the workspace; prints the rise time, the -3 dB bandwidth and\n"
+                  "  the gains. tools/servo_figures.sh draws docs/cell.md's figures from them.");
+        return 0;
+      }
+      return run_servo_response(args);
+    }
     if (command == "view") {
       if (wants_help(args)) {
         std::puts(kViewUsage);
@@ -517,7 +536,7 @@ int main(int argc, char** argv) {
       return run_eval(options, rest[0]);
     }
     std::fprintf(stderr, "armmon: unknown command '%s'%s (armmon --help)\n", command.c_str(),
-                 did_you_mean(command, {"repl", "run", "eval", "bench", "fidelity", "plot", "insert", "campaign", "serve", "client", "view"}).c_str());
+                 did_you_mean(command, {"repl", "run", "eval", "bench", "servo-response", "fidelity", "plot", "insert", "campaign", "serve", "client", "view"}).c_str());
     return 2;
   } catch (const UsageError& e) {
     if (e.exit_status == 2) return usage_error(command, e.message);

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "daemon/control/trace.h"
 
+#include <cmath>
 #include <sstream>
 #include <stdexcept>
 
@@ -86,6 +87,18 @@ std::string describe_settings(const RobotSettings& s, const sim::Cell& cell, con
       << to_deg(k.joint_speed) << "\n# min_manipulability_m3 = " << k.min_manipulability << '\n';
   put6(out, "alter_step_limit_m_rad", controller.alter_step_limit());  // per cycle of this period
   put6(out, "torque_limit_N.m", c.arm.torque_limit);
+  if (c.arm.model == sim::ArmModel::servo) {
+    // The servo arm's own lines (the rigid arm's header is as it always was): its servo design and gains, and the
+    // grasp and sensor the stiffness above does not describe; its servo has no set-point filter.
+    out << "# arm = servo\n# servo_natural_frequency_Hz = " << c.arm.servo_natural_frequency / (2 * M_PI)
+        << "\n# servo_damping_ratio = " << c.arm.servo_damping_ratio
+        << "\n# gravity_feedforward = " << c.arm.gravity_feedforward << "\n# joint_friction = " << c.arm.joint_friction
+        << '\n';
+    put6(out, "grasp_stiffness_N/m_N.m/rad", c.compliance.grasp_stiffness);
+    put6(out, "sensor_stiffness_N/m_N.m/rad", c.compliance.sensor_stiffness);
+    put6(out, "servo_stiffness_N.m/rad", cell.arm().servo_stiffness());
+    put6(out, "servo_damping_N.m.s/rad", cell.arm().servo_damping());
+  }
   return out.str();
 }
 

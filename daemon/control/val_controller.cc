@@ -249,9 +249,14 @@ bool ValController::before_physics_step(bool abort_requested, ProtectiveCause ex
   const JointVector q_target = q_command_ + (q_next_ - q_command_) * std::min(1.0, s);
   q_interpolated_ = q_target;
   const double dt = cell_.physics_step();
-  const double follow = settings_.servo_time_constant > 0 ? 1.0 - std::exp(-dt / settings_.servo_time_constant) : 1.0;
   const JointVector q_previous = q_servo_;
-  q_servo_ += follow * (q_target - q_servo_);
+  if (cell_.arm_model() == sim::ArmModel::servo) {
+    // The servo arm's joint servos follow it with their own dynamics (sim/puma_arm.h): no filter here.
+    q_servo_ = q_target;
+  } else {
+    const double follow = settings_.servo_time_constant > 0 ? 1.0 - std::exp(-dt / settings_.servo_time_constant) : 1.0;
+    q_servo_ += follow * (q_target - q_servo_);
+  }
   cell_.arm().set_servo_target(q_servo_, (q_servo_ - q_previous) / dt, dt);
   return cycle_due;
 }

@@ -27,8 +27,9 @@ struct ControllerSettings {
   /// (71 mm/s, 41 deg/s) whatever the period: 2 mm per 28 ms cycle, 71 um per 1 ms cycle.
   Vector6 alter_step_limit = (Vector6() << 0.002, 0.002, 0.002, 0.02, 0.02, 0.02).finished();
   double alter_step_limit_period = 0.028;   ///< s: VAL II's cycle, for which alter_step_limit is given
-  /// The joint servo follows its set-point as a first-order lag with this time constant (s): the PUMA's servo
-  /// bandwidth, and what keeps a fast force loop off the payload's resonance (design §4a). 0: no lag.
+  /// The rigid arm's joint servo follows its set-point as a first-order lag with this time constant (s): the PUMA's
+  /// servo bandwidth, and what keeps a fast force loop off the payload's resonance (design §4a). 0: no lag. The
+  /// servo arm (sim::ArmModel::servo) has its servo's own lag instead and ignores it.
   double servo_time_constant = 0.005;
   /// Below this manipulability (|det J|, m³) the arm is taken to be at a singularity. The start pose has 0.066;
   /// 0.005 is about 4 degrees of joint 5 from the wrist singularity there.

@@ -617,8 +617,14 @@ ARMMON_DEFINE(scm_armmon_cell_info, "cell-info", kCell | kSandbox, 0, 0, 0, (), 
               "peg-tip-chamfer, peg-length and gripper-length (mm; chamfers as their horizontal width at 45 degrees), "
               "alter-period, sensor-period and sensor-delay (s), alter-step-limit: the ALTER port's step guard as a "
               "speed #(x y z rx ry rz) in mm/s and deg/s (the most an ALTER offset may move per cycle, over the "
-              "period), stiffness: the nominal wrist spring at the flange #(x y z rx ry rz) in N/mm and N·mm/deg "
-              "(z along the tool), damping-ratio: the wrist spring's damping #(x y z rx ry rz) as fractions of critical "
+              "period), arm: the arm model (rigid or servo, docs/cell.md), servo-lag (s: how far behind a ramp of "
+              "its set-point the arm follows: the rigid arm's 5 ms set-point filter's time constant, the servo arm's "
+              "2 zeta / w_n), stiffness: on the rigid arm the nominal wrist spring at the flange, on the servo arm the "
+              "peg tip's nominal stiffness at the present pose (the servo through the arm's Jacobian, the grasp and "
+              "the sensor in series; per axis, at the tip in the tool's axes), #(x y z rx ry rz) in N/mm and "
+              "N·mm/deg (z along the tool), wrist-stiffness: the spring between flange and payload at the sensing "
+              "element (the rigid arm's flange spring; the servo arm's grasp and sensor in series), same units, "
+              "damping-ratio: the wrist spring's damping #(x y z rx ry rz) as fractions of critical "
               "against the payload, payload-mass (kg: the gripper and peg on that spring, as the payload compensation "
               "takes it), contact (the block's collision model: hull or exact), and bayonet: #f, or the nominal "
               "bayonet as an alist of pins, pin-diameter, pin-length, pin-height (the pins' axes above the tip), "
@@ -634,11 +640,17 @@ ARMMON_DEFINE(scm_armmon_cell_info, "cell-info", kCell | kSandbox, 0, 0, 0, (), 
     double alter_period, sensor_period;
     Vector6 alter_step_speed;  // m/s and rad/s
     std::optional<sim::ThreadGeometry> thread;
+    double servo_lag;          // s
+    Vector6 stiffness;         // N/m, N·m/rad: the rigid arm's flange spring, the servo arm's tip at the pose
   };
   const Info info = on_control_thread([](World& w) {
     return Info{w.cell.settings(), w.settings.timing.name, std::string(to_string(w.settings.pace)),
                 w.controller.period(), w.cell.sensor().settings().period,
-                w.controller.alter_step_limit() / w.controller.period(), w.cell.thread()};
+                w.controller.alter_step_limit() / w.controller.period(), w.cell.thread(),
+                w.cell.arm_model() == sim::ArmModel::servo ? w.cell.nominal_servo_lag()
+                                                           : w.controller.settings().servo_time_constant,
+                w.cell.arm_model() == sim::ArmModel::servo ? w.cell.nominal_tip_stiffness_T()
+                                                           : w.cell.settings().compliance.stiffness};
   });
   return alist({{"seed", scm_from_uint64(info.cell.seed)},
                 {"timing", symbol(info.timing.c_str())},
@@ -654,7 +666,10 @@ ARMMON_DEFINE(scm_armmon_cell_info, "cell-info", kCell | kSandbox, 0, 0, 0, (), 
                 {"sensor-period", scm_from_double(info.sensor_period)},
                 {"sensor-delay", scm_from_double(info.cell.sensor.transport_delay)},
                 {"alter-step-limit", vector6_to_scm(to_paper_offset(info.alter_step_speed))},
-                {"stiffness", vector6_to_scm(to_paper_stiffness(info.cell.compliance.stiffness))},
+                {"arm", symbol(sim::to_string(info.cell.arm.model))},
+                {"servo-lag", scm_from_double(info.servo_lag)},
+                {"stiffness", vector6_to_scm(to_paper_stiffness(info.stiffness))},
+                {"wrist-stiffness", vector6_to_scm(to_paper_stiffness(info.cell.compliance.wrist_stiffness(info.cell.arm.model)))},
                 {"damping-ratio", vector6_to_scm(info.cell.compliance.damping_ratio)},
                 {"payload-mass", scm_from_double(info.cell.payload_mass)},
                 {"contact", symbol(sim::to_string(info.cell.contact))},

@@ -165,24 +165,42 @@ period. Raises `bad-shape` for a self-intersecting or degenerate shape or one wi
 
 ;;; --- the plan, group by group -----------------------------------------------------------------------------
 
-;; The least transport delay the strategy allows for (s): the paper cell's 2 ms. Cell-info's `sensor-delay` is
-;; 1 ms under modern timing and 0 under ideal, but the loop also holds the servo's lag (a first-order 5 ms,
-;; docs/cell.md), which cell-info does not give: with less than 2 ms here the gains K x delay = 0.5 leave too
-;; little margin for it (the ideal and modern plans were measured with this floor, docs/results.md).
+;; The least transport delay the strategy allows for on the rigid arm (s): the paper cell's 2 ms. Cell-info's
+;; `sensor-delay` is 1 ms under modern timing and 0 under ideal, but the loop also holds the rigid arm's servo lag
+;; (its first-order 5 ms set-point filter, docs/cell.md): with less than 2 ms here the gains K x delay = 0.5 leave
+;; too little margin for it (the ideal and modern plans were measured with this floor, docs/results.md).
 (define transport-allowance 0.002)
+
+;; The servo arm (cell-info's arm, docs/cell.md) has no filter: its joint servos follow a ramp of the set-point
+;; servo-lag behind (2 zeta / w_n, 12.7 ms), which cell-info gives, and the loop holds it whole.
+(define (servo-arm?) (eq? (cell-ref 'arm) 'servo))
 
 (define (loop-delay)
   "The loop's delay (s): one ALTER period plus the age of the newest sample (one sensor period and the sensor's
-transport delay from cell-info, at least transport-allowance)."
-  (+ (cell-ref 'alter-period) (cell-ref 'sensor-period) (max (cell-ref 'sensor-delay) transport-allowance)))
+transport delay from cell-info); on the rigid arm the transport delay at least transport-allowance, on the servo
+arm plus its servo-lag (cell-info's)."
+  (if (servo-arm?)
+      (+ (cell-ref 'alter-period) (cell-ref 'sensor-period) (cell-ref 'sensor-delay) (cell-ref 'servo-lag))
+      (+ (cell-ref 'alter-period) (cell-ref 'sensor-period) (max (cell-ref 'sensor-delay) transport-allowance))))
 
 (define (tip-stiffness)
-  "The cell's nominal wrist spring as the peg's tip sees it, which is all the compliance there is (docs/cell.md):
-k-axial and k-lateral (N/mm), k-torsion and k-tilt (N·mm/rad), as four values. The spring sits at the flange
+  "The peg's tip's nominal stiffness (docs/cell.md): k-axial and k-lateral (N/mm), k-torsion and k-tilt
+(N·mm/rad), as four values. On the rigid arm it is the wrist spring, all the compliance there is, at the flange
 (cell-info's `stiffness`, N/mm and N·mm/deg); across the axis the tip, gripper-length + peg-length below it, sees
 the lateral spring in series with the tilt spring on that lever. Each is taken to a whole N/mm or N·mm/rad: the
 gains were tuned with those values (37 N/mm across the tip, where the series springs give 37.17), and rounding
-drops the unit conversion's last bits."
+drops the unit conversion's last bits. On the servo arm cell-info's `stiffness` is the tip's own at the pose
+(the servo through the arm's Jacobian in series with the grasp and the sensor): its z, the softer of x and y, its
+rz and the softer of rx and ry, each taken up to the next whole value (up because the gains divide by it)."
+  (if (servo-arm?) (servo-tip-stiffness) (rigid-tip-stiffness)))
+
+(define (servo-tip-stiffness)
+  (let* ((k (cell-ref 'stiffness))
+         (per-rad (lambda (i) (* (vector-ref k i) (/ 180 pi))))
+         (up (lambda (x) (ceiling (- x 1e-9)))))   ; a whole value read with the conversion's last bits stays itself
+    (values (up (vz k)) (up (min (vx k) (vy k))) (up (per-rad 5)) (up (min (per-rad 3) (per-rad 4))))))
+
+(define (rigid-tip-stiffness)
   (let* ((k (cell-ref 'stiffness))
          (per-rad (lambda (i) (* (vector-ref k i) (/ 180 pi))))
          (lever (+ (cell-ref 'gripper-length) (cell-ref 'peg-length)))
@@ -293,8 +311,8 @@ with its delay. The approach's guarded move is VAL II's accelerated straight mov
 (define (turn-start-bound)
   "The fastest turn (deg/s) whose start keeps the payload's ring within ring-share of the contact force: a turn
 about the tip sweeps the flange, gripper-length + peg-length above it, across the flange's own lateral spring
-(cell-info's stiffness: 100 N/mm, stiffer than the tip's 37, so the ring is larger)."
-  (let ((k-flange (let ((k (cell-ref 'stiffness))) (min (vx k) (vy k)))))
+(cell-info's wrist-stiffness: 100 N/mm on the rigid arm, stiffer than the tip's 37, so the ring is larger)."
+  (let ((k-flange (let ((k (cell-ref 'wrist-stiffness))) (min (vx k) (vy k)))))
     (rad->deg (/ (start-speed contact-force k-flange) (+ (cell-ref 'gripper-length) (cell-ref 'peg-length))))))
 
 (define (far-side outline p d)
@@ -548,13 +566,22 @@ point is dip + chamfer + 3 mm below the top face."
          (c (guarded-move goal (vector f f f 0 0 0) #:timeout (watchdog (/ (abs down) (plan-ref plan 'v-approach))))))
     (set-speed! 50)
     ;; Hold still while the wrist's spring settles from the stop (as zero-sensor! does), so that the wrench the
-    ;; approach's check reads is the resting contact's, not the impact's ringing.
-    (when (eq? (completion-reason c) 'force) (hold settle-time))
+    ;; approach's check reads is the resting contact's, not the impact's ringing. The servo arm's stop leaves the
+    ;; set-point where the trajectory was, ahead of the arm by the servo's following error (about v * 2/omega_n:
+    ;; 0.25 mm at 20 mm/s on a 25 Hz servo, 42 N on the 174 N/mm tip): held still, it would press that hard, so
+    ;; it settles under force control along the tool's z to the constant press instead.
+    (when (eq? (completion-reason c) 'force) (if (servo-arm?) (settle plan) (hold settle-time)))
     c))
 
 ;; s, zero-sensor!'s settling time: a physical choice, the wrist's spring-damper (0.3 of critical, 40-60 Hz with
 ;; the payload, docs/cell.md) rings down to the sensor's noise in well under it, whatever the loop's timing.
 (define settle-time 0.25)
+
+(define (settle plan)
+  "Press along the tool's z to the plan's constant press for settle-time (an MCOMPLY ended by its timeout)."
+  (let ((gz (plan-ref plan 'gain-z)))
+    (mcomply (vector 0 0 gz 0 0 0) (vector 0 0 (* gz press) 0 0 0) #(0 0 0 0 0 0) #(0 0 0 0 0 0)
+             #:timeout settle-time)))
 
 (define (hold seconds)
   "Hold the arm still for SECONDS (an MCOMPLY with no gain, bias or limit, ended by its timeout)."
