@@ -19,7 +19,7 @@ PushReplay push_replay_bodies(const Cell& cell) {
   r.friction = s.friction;
   r.contact_margin = s.contact_margin;
   r.gravity_W = s.sensor.gravity_W;
-  r.stiffness = s.compliance.stiffness;
+  r.stiffness = cell.spring_stiffness();  // the flange spring, or the servo arm's grasp and sensor
   r.damping = cell.spring_damping();
   r.physics_step = s.physics_step;
   r.backend = s.contact;

@@ -127,12 +127,15 @@ double thread_cpu_seconds() {
 
 // The clocks of every scene: --timing and the free settings (paper by default).
 TimingSettings g_timing = paper_timing();
+// The arm of every scene: --arm (rigid by default).
+sim::ArmModel g_arm = sim::ArmModel::rigid;
 
 RobotSettings scene_settings(const Scene& scene, double physics_step, sim::ContactBackend backend) {
   RobotSettings settings;
   settings.timing = g_timing;
   settings.cell.peg_shape = parse_shape(scene.peg);
   settings.cell.contact = backend;
+  settings.cell.arm.model = g_arm;
   if (std::string(scene.peg) == "triangle") settings.cell.block_half_width = kTriangleBlockHalfWidth;
   settings.timing.physics_step = physics_step;
   return settings;
@@ -365,6 +368,9 @@ int run_bench(const std::vector<std::string>& args) {
         const auto timing = timing_by_name(args[++i]);
         if (!timing) usage_error("--timing: expected paper, ideal or modern, got '" + args[i] + "'");
         g_timing = *timing;
+      } else if (args[i] == "--arm") {
+        if (i + 1 >= args.size()) usage_error("--arm needs a value");
+        if (!sim::parse_arm_model(args[++i], &g_arm)) usage_error("--arm: expected rigid or servo, got '" + args[i] + "'");
       } else if (args[i] == "--alter-period" || args[i] == "--sensor-period" || args[i] == "--sensor-delay") {
         if (i + 1 >= args.size()) usage_error(args[i] + " needs a value");
         const double value = parse_timing_ms(args[i], args[i + 1]);
@@ -373,7 +379,7 @@ int run_bench(const std::vector<std::string>& args) {
         ++i;
       } else {
         usage_error("unknown argument " + args[i] + did_you_mean(args[i], {"--seconds", "--step", "--repeat", "--scene", "--contact",
-                                                                          "--timing", "--alter-period", "--sensor-period",
+                                                                          "--timing", "--arm", "--alter-period", "--sensor-period",
                                                                           "--sensor-delay", "--realtime"}));
       }
     }

@@ -362,6 +362,7 @@ int main(int argc, char** argv) {
       }
       if (wants_help(args)) {
         std::puts("usage: armmon bench [--seconds S] [--step MS] [--scene NAME] [--repeat N] [--contact NAME] [--timing NAME]\n"
+                  "                   [--arm NAME]\n"
                   "  Prints the real-time factor (simulated s per wall s, one core) of each scene under each contact\n"
                   "  backend, side by side, and the machine.\n"
                   "  --seconds S    simulated seconds timed per scene                          [5]\n"
@@ -372,6 +373,7 @@ int main(int argc, char** argv) {
                   "                 (mujoco: where armmon was built with libmujoco-dev; the push scenes in MuJoCo,\n"
                   "                 the arm replayed from the exact backend's run: docs/performance.md)\n"
                   "  --timing NAME  the scenes' clocks: paper, ideal or modern                  [paper]\n"
+                  "  --arm NAME     the scenes' arm: rigid or servo (docs/cell.md)              [rigid]\n"
                   "  --alter-period MS, --sensor-period MS, --sensor-delay MS  over the profile (docs/timing.md)\n"
                   "  --realtime     the control thread's cycle lateness instead (armmon bench --realtime --help)");
         return 0;
