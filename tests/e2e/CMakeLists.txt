@@ -111,6 +111,9 @@ set_tests_properties(cli/trace-determinism PROPERTIES LABELS sim)
 add_test(NAME cli/cell-info-is-nominal COMMAND ${CMAKE_COMMAND} -DARMMON=${ARMMON}
          -P ${CMAKE_CURRENT_SOURCE_DIR}/nominal_cell_info.cmake)
 set_tests_properties(cli/cell-info-is-nominal PROPERTIES LABELS quick)
+add_test(NAME cli/cell-info-is-nominal-servo COMMAND ${CMAKE_COMMAND} -DARMMON=${ARMMON} -DARM=servo
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/nominal_cell_info.cmake)
+set_tests_properties(cli/cell-info-is-nominal-servo PROPERTIES LABELS quick)
 # The plot of a trace: a PNG a person can read (gnuplot draws it).
 add_test(NAME cli/plot COMMAND ${CMAKE_COMMAND} -DARMMON=${ARMMON} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/plot
          -P ${CMAKE_CURRENT_SOURCE_DIR}/plot.cmake)
@@ -199,6 +202,20 @@ armmon_usage_test(grasp-error-tilt-too-large 2
 armmon_usage_test(grasp-error-insert-negative-offset 2
   "^armmon: --grasp-error: the offset -1 mm is out of range \\[0, 5 mm\\] \\(armmon insert --help for usage\\)\n$"
   insert --bayonet default --grasp-error 2,-1)
+# The servo arm end to end: `armmon insert --arm servo` inserts (ideal timing; docs/cell.md lists what does not yet
+# on this arm), its campaign header records the arm and `campaign rerun` repeats it; a rigid header has none.
+add_test(NAME insert/arm-servo-campaign COMMAND ${CMAKE_COMMAND} -DARMMON=${ARMMON} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/arm-campaign
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/arm_campaign.cmake)
+set_tests_properties(insert/arm-servo-campaign PROPERTIES LABELS "sim;slow" TIMEOUT 600 ENVIRONMENT "GUILE_AUTO_COMPILE=0")
+# The arm model (docs/cell.md): cell-info names it, rigid by default; a bad name is a usage error, one line.
+armmon_usage_test(arm-default-rigid 0 "^$" eval "(unless (eq? (assq-ref (cell-info) 'arm) 'rigid) (exit 1))")
+armmon_usage_test(arm-servo-in-cell-info 0 "^$" eval --arm servo
+  "(unless (and (eq? (assq-ref (cell-info) 'arm) 'servo) (> (assq-ref (cell-info) 'servo-lag) 0.01)) (exit 1))")
+armmon_usage_test(arm-bogus 2 "^armmon run: --arm: expected rigid or servo, got 'bogus' \\(armmon run --help\\)\n$"
+  run --arm bogus ${EXAMPLES}/round-peg.scm)
+armmon_usage_test(arm-bogus-insert 2 "^armmon: --arm: expected rigid or servo, got 'bogus'" insert --peg round --arm bogus)
+armmon_usage_test(arm-servo-gripper-refused 1 "^armmon: error \\(gripper\\) in gripper-open!: the servo arm's grasp"
+  eval --arm servo --start over-hole "(begin (guarded-move (pose* (tool-pose) (make-pose 0 0 33 0 0 0)) #(20 20 20 0 0 0)) (gripper-open!))")
 armmon_usage_test(bayonet-example-needs-a-bayonet 2 "bayonet-insert.scm: the cell has no bayonet" run ${EXAMPLES}/bayonet-insert.scm)
 armmon_usage_test(bayonet-example-arguments 2 "bayonet-insert.scm: expected no arguments, MM DEG or MM DEG check; got 1"
   run --contact exact --bayonet default ${EXAMPLES}/bayonet-insert.scm 3)

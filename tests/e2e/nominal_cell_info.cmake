@@ -1,12 +1,16 @@
 # SPDX-License-Identifier: Apache-2.0
 # The strategy reads only the nominal cell (issue #13.5): `cell-info` is the same whatever the perturbation drew,
-# while `drawn-world` (ground truth) shows that something was drawn.
+# while `drawn-world` (ground truth) shows that something was drawn. -DARM=servo: the same on the servo arm.
+set(arm_args "")
+if(DEFINED ARM)
+  set(arm_args --arm ${ARM})
+endif()
 set(expr "(begin (write (cell-info)) (newline) (write (assq-ref (drawn-world) 'perturbation)))")
 foreach(run none:1 nominal:1 wide:1 nominal:2)
   string(REPLACE ":" ";" parts ${run})
   list(GET parts 0 level)
   list(GET parts 1 seed)
-  execute_process(COMMAND ${ARMMON} eval --perturb ${level} --seed ${seed} --start home --block drawn ${expr}
+  execute_process(COMMAND ${ARMMON} eval ${arm_args} --perturb ${level} --seed ${seed} --start home --block drawn ${expr}
                   RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
   if(NOT status EQUAL 0)
     message(FATAL_ERROR "--perturb ${level} --seed ${seed} failed (${status}): ${err}")

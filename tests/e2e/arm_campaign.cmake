@@ -1,0 +1,26 @@
+# SPDX-License-Identifier: Apache-2.0
+# `armmon insert --arm servo`: a trial on the servo arm runs through and inserts, the campaign file's header records
+# the arm, and `campaign rerun` spells it out; a rigid campaign's header has no arm (so its files stay as they were).
+file(MAKE_DIRECTORY ${OUT})
+foreach(arm servo rigid)
+  set(results ${OUT}/round-${arm}.jsonl)
+  file(REMOVE ${results})
+  execute_process(COMMAND ${ARMMON} insert --peg round --arm ${arm} --trials 1 --seed 7 --timing ideal
+                  --results ${results} RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT status EQUAL 0 OR NOT out MATCHES "round: inserted 1/1 \\(ideal 1/1\\)")
+    message(FATAL_ERROR "insert --arm ${arm} (${status}):\n${out}\n${err}")
+  endif()
+  file(STRINGS ${results} header LIMIT_COUNT 1)
+  execute_process(COMMAND ${ARMMON} campaign rerun ${results} RESULT_VARIABLE status OUTPUT_VARIABLE rerun ERROR_VARIABLE err)
+  if(NOT status EQUAL 0)
+    message(FATAL_ERROR "campaign rerun (${status}): ${err}")
+  endif()
+  if(arm STREQUAL "servo")
+    if(NOT header MATCHES "\"arm\":\"servo\"" OR NOT rerun MATCHES " --arm servo")
+      message(FATAL_ERROR "the servo arm is not recorded:\n${header}\n${rerun}")
+    endif()
+  elseif(header MATCHES "\"arm\"" OR rerun MATCHES "--arm")
+    message(FATAL_ERROR "a rigid campaign names an arm:\n${header}\n${rerun}")
+  endif()
+endforeach()
+message(STATUS "ok: ${rerun}")
