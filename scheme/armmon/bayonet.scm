@@ -98,6 +98,16 @@ bring the tip into the bore). Raises `no-bayonet` when the cell has none."
 
 (define (q6) (vector-ref (joint-angles) 5))
 
+(define (tool-yaw hole)
+  "The tool's yaw about the hole's axis in the estimate's frame (degrees, -180 to 180), from the arm's pose: a turn
+about the tool's +z adds to it."
+  (let ((X (pose* (pose-inverse hole) (tool-pose))))
+    (rad->deg (atan (vector-ref (vector-ref X 1) 0) (vector-ref (vector-ref X 0) 0)))))
+
+(define (yaw-difference a b)
+  "A - B in degrees, wrapped into -180 to 180."
+  (let ((d (- a b))) (- d (* 360 (round (/ d 360))))))
+
 (define (stage name ok why completions . extra)
   "A stage's result: its name, self-check, why it ended, its commands' time and peak force (N), EXTRA, and the wrench
 (in C, N and N·mm) of the sample that ended its last command (an EXTRA `wrench` comes first: confirm-lock's is the
@@ -223,11 +233,22 @@ press: the light press, force-controlled and compliant in yaw, in steps of the p
 on z: it sank) down to just above the foot; first stiff in tilt, and where a step stalls (the watchdog) short of
 the foot again compliant in tilt. Then the push again (compliant in tilt after the second press), twice at most.
 Self-check: the push stopped on force with the arm's depth at foot-tip-depth within 1 mm; `short-of-foot`
-otherwise."
+otherwise. Its result's `entry-yaw` is the tool's yaw (tool-yaw, from the arm's pose) where a command of it last
+ended with the pins in the entries, above the turn's slot (#f if none did): the yaw turn-to-stop counts from."
   (set-stage! 'push-to-foot)
   (let* ((gy (plan-ref plan 'gain-yaw-pins)) (gz (plan-ref plan 'gain-z)) (foot (plan-ref plan 'foot-tip-depth))
          (drop (plan-ref plan 'drop))
-         (at-foot? (lambda () (< (abs (- (depth hole) foot)) 1))))
+         (at-foot? (lambda () (< (abs (- (depth hole) foot)) 1)))
+         ;; The pins' centres below the top face and their tops 0.5 mm (the arm's depth against the truth's, a tilted
+         ;; peg's) above the turn's ceiling (foot-tip-depth less the turn's play, slot - pin): the entries' walls
+         ;; hold the yaw to the entry's, within the pins' play (stop-play). Deeper the pins may turn into the turn:
+         ;; the press, compliant in yaw and seconds long at the foot, turned them 3.8 degrees on before the turn
+         ;; began (grasp trial 27, whose turn then stopped 27.6 degrees after its own start).
+         (channel (cons (+ (plan-ref plan 'face-tip-depth) drop)
+                        (- foot (- (plan-ref plan 'slot-width) (plan-ref plan 'pin-diameter)) 0.5)))
+         (entry-yaw #f)
+         (note-entry! (lambda () (let ((d (depth hole)))
+                                  (when (and (> d (car channel)) (< d (cdr channel))) (set! entry-yaw (tool-yaw hole)))))))
     ;; The push at v-insert stops on seat-force wherever the bore's friction reaches it (a peg held tilted in the
     ;; gripper, --grasp-error, rubs the wall: the grasp campaign's pushes stopped within 0.1 to 0.4 mm, 10 to 20 ms),
     ;; while the light press, force-controlled, sinks on: step by step to 0.3 mm above the foot, each step ending on
@@ -243,10 +264,12 @@ otherwise."
               (values #t (reverse cs))
               (let ((d (mcomply (gains plan gy #:tilt tilt) (vector 0 0 (* gz press) 0 0 0) (vector 0 0 stop-force 0 0 0)
                                 (vector 0 0 travel 0 0 segment) #:timeout (watchdog (/ travel (* gz press))))))
+                (note-entry!)
                 (if (and (eq? (completion-reason d) 'constraint) (eqv? (completion-ref d 'axis) 2))
                     (step (cons d cs))
                     (values #f (reverse (cons d cs)))))))))
     (let loop ((c (descend plan hole #:yaw gy)) (tries 0) (cs '()))
+      (note-entry!)
       (if (and (eq? (completion-reason c) 'force) (not (at-foot?)) (< tries 2))
           (call-with-values (lambda () (press-down (= tries 1)))
             (lambda (sank ds)
@@ -255,7 +278,7 @@ otherwise."
                  (cond ((not (eq? (completion-reason c) 'force)) (completion-reason c))
                        ((at-foot?) 'force)
                        (else 'short-of-foot))
-                 (reverse (cons c cs)) (cons 'tip-depth (depth hole)) (cons 'dwells tries))))))
+                 (reverse (cons c cs)) (cons 'tip-depth (depth hole)) (cons 'dwells tries) (cons 'entry-yaw entry-yaw))))))
 
 (define* (turn-once plan sign #:key (limit (+ (plan-ref plan 'turn) 10)))
   "Turn SIGN (+1: the locking way) under the light press, stiff in yaw, until the torque stop or LIMIT degrees (turn +
@@ -274,15 +297,17 @@ otherwise."
                   ((eq? (completion-reason c) 'constraint) (loop (+ turned moved) (cons c cs)))
                   (else (values #f (+ turned moved) (reverse (cons c cs))))))))))
 
-(define (turn-to-stop plan hole)
+(define* (turn-to-stop plan hole #:key (entry-yaw #f))
   "Turn the locking way until the torque stop (a force stop on rz). Self-check: the stop came at the nominal turn
-plus the pins' play (stop-play), within stop-tolerance. It starts by letting the yaw go (a pin pressed on an
+plus the pins' play (stop-play), within stop-tolerance, counted from ENTRY-YAW (the tool's yaw, tool-yaw, with the
+pins last known in the entries: push-to-foot's `entry-yaw`) when given, else from the turn's start. It starts by letting the yaw go (a pin pressed on an
 entry's wall by the search holds a torque that would read as the stop). A stop short of the lock is let go again
 and the turn goes on the same way, once (pins bound in the turn's play); a stop still far short (under half the
 turn) is turning the wrong way (an entry's side): let go, the turn is tried the other way once, and reported
 (`reversed`). No stop by turn + 10
 degrees (`no-torque-stop`), a stop at another angle, or a turn ended by the force along z (`axial-force-stop`) is a
-failure; so is a wrist with no room (joint 6)."
+failure; so is a wrist with no room (joint 6). The result's `from-entry` is how far the pins had turned from
+ENTRY-YAW the locking way before the turn began (#f without it)."
   (set-stage! 'turn-to-stop)
   ;; First let the yaw go, compliant in it for 10 delays (the dashpot's time constant is 2): a pin left pressed
   ;; against an entry's wall by the search holds a torque that would read as the stop at once. No force stop on z
@@ -292,18 +317,26 @@ failure; so is a wrist with no room (joint 6)."
     (mcomply (gains plan (plan-ref plan 'gain-yaw-pins) #:tilt #t) (vector 0 0 (* (plan-ref plan 'gain-z) press) 0 0 0)
              (vector 0 0 0 0 0 0) (vector 0 0 0 0 0 segment) #:timeout (* 10 (plan-ref plan 'delay))))
   (let-go)
+  ;; Turned already, counted from the entry's yaw: a press at the foot, compliant in yaw, may have turned the pins
+  ;; part of the way (grasp trial 27: 3.8 degrees).
+  (define (turned-from-entry sign) (and entry-yaw (* sign (yaw-difference (tool-yaw hole) entry-yaw))))
+  (define from-entry (turned-from-entry 1))
   (let* ((turn (plan-ref plan 'turn)) (expected (+ turn (plan-ref plan 'stop-play)))
          (tolerance (plan-ref plan 'stop-tolerance))
          (room (- (plan-ref plan 'wrist-limit) (plan-ref plan 'wrist-margin))))
-    ;; BASE degrees already turned the way SIGN, RESUMED once a stop short of the lock was let go and the turn went on.
+    ;; BASE degrees already turned the way SIGN (from the entry's yaw when known, else from this turn's start),
+    ;; RESUMED once a stop short of the lock was let go and the turn went on.
     (define* (try sign reversed earlier #:key (base 0) (resumed #f))
-      (if (> (abs (+ (q6) (* sign (- (+ turn 10) base)))) room)
-          (stage 'turn-to-stop #f 'wrist-limit earlier (cons 'joint-6 (q6)) (cons 'reversed reversed))
-          (call-with-values (lambda () (turn-once plan sign #:limit (- (+ turn 10) base)))
+      (define base* (or (turned-from-entry sign) base))
+      (define (stage* ok why cs . extra)
+        (apply stage 'turn-to-stop ok why cs (append extra (list (cons 'reversed reversed) (cons 'from-entry from-entry)))))
+      (if (> (abs (+ (q6) (* sign (- (+ turn 10) base*)))) room)
+          (stage* #f 'wrist-limit earlier (cons 'joint-6 (q6)))
+          (call-with-values (lambda () (turn-once plan sign #:limit (- (+ turn 10) base*)))
             (lambda (stopped turned cs)
-              (let ((all (append earlier cs)) (angle (+ base turned)))
+              (let ((all (append earlier cs)) (angle (+ base* turned)))
                 (cond ((and stopped (< (abs (- angle expected)) tolerance))
-                       (stage 'turn-to-stop #t 'torque-stop all (cons 'turned (* sign angle)) (cons 'reversed reversed)))
+                       (stage* #t 'torque-stop all (cons 'turned (* sign angle))))
                       ;; A stop short of the lock: let go (compliant in yaw and tilt: a peg held tilted in the gripper,
                       ;; --grasp-error, binds its pins in the turn's 0.5 mm of play, and the stiff turn holds the torque
                       ;; that reads as the stop) and go on the same way, once (grasp trial 80: a stop 6.9 degrees in,
@@ -314,14 +347,11 @@ failure; so is a wrist with no room (joint 6)."
                       ((and stopped (< angle (/ turn 2)) (not reversed))
                        (let-go)
                        (try (- sign) #t all))
-                      (stopped (stage 'turn-to-stop #f 'stop-at-wrong-angle all (cons 'turned (* sign angle))
-                                      (cons 'reversed reversed)))
+                      (stopped (stage* #f 'stop-at-wrong-angle all (cons 'turned (* sign angle))))
                       ((let ((c (car (last-pair cs))))
                          (and (eq? (completion-reason c) 'force) (eqv? (completion-ref c 'axis) 2)))
-                       (stage 'turn-to-stop #f 'axial-force-stop all (cons 'turned (* sign angle))
-                              (cons 'reversed reversed)))
-                      (else (stage 'turn-to-stop #f 'no-torque-stop all (cons 'turned (* sign angle))
-                                   (cons 'reversed reversed)))))))))
+                       (stage* #f 'axial-force-stop all (cons 'turned (* sign angle))))
+                      (else (stage* #f 'no-torque-stop all (cons 'turned (* sign angle))))))))))
     (try 1 #f '())))
 
 (define (confirm-lock plan hole)
@@ -392,7 +422,13 @@ sensor read in any stage) and stages (each result)."
       (if (null? steps)
           (finish 'locked #f #f done)
           (let* ((h (if (memq (car steps) (list orient-1 orient-2)) (pose* hole (make-pose 0 0 0 0 0 turn)) hole))
-                 (r (note ((car steps) plan h))) (name (assq-ref r 'stage)))
+                 ;; The turn counts from the yaw push-to-foot last saw the pins in the entries at.
+                 (entry (let ((p (assq 'push-to-foot (map (lambda (s) (cons (assq-ref s 'stage) s)) done))))
+                          (and p (assq-ref (cdr p) 'entry-yaw))))
+                 (r (note (if (eq? (car steps) turn-to-stop)
+                              (turn-to-stop plan h #:entry-yaw entry)
+                              ((car steps) plan h))))
+                 (name (assq-ref r 'stage)))
             (cond ((not (assq-ref r 'ok)) (finish 'failed name (or (assq-ref r 'why) (assq-ref r 'reason)) (cons r done)))
                   ;; The pins fell into the entries as the peg came down: nothing to find.
                   ((and (eq? name 'seat-pins) (assq-ref r 'in-entries))
