@@ -239,12 +239,13 @@ ended with the pins in the entries, above the turn's slot (#f if none did): the 
   (let* ((gy (plan-ref plan 'gain-yaw-pins)) (gz (plan-ref plan 'gain-z)) (foot (plan-ref plan 'foot-tip-depth))
          (drop (plan-ref plan 'drop))
          (at-foot? (lambda () (< (abs (- (depth hole) foot)) 1)))
-         ;; The pins' centres below the top face and their tops 0.5 mm (the arm's depth against the truth's, a tilted
-         ;; peg's) above the turn's ceiling (foot-tip-depth less the turn's play, slot - pin): the entries' walls
-         ;; hold the yaw to the entry's, within the pins' play (stop-play). Deeper the pins may turn into the turn:
-         ;; the press, compliant in yaw and seconds long at the foot, turned them 3.8 degrees on before the turn
-         ;; began (grasp trial 27, whose turn then stopped 27.6 degrees after its own start).
-         (channel (cons (+ (plan-ref plan 'face-tip-depth) drop)
+         ;; The pins in the entries (deeper than an edge, as seat-verdict's `part-way`: the pins' diameter and 1 mm
+         ;; below the face) and their tops 0.5 mm (the arm's depth against the truth's, a tilted peg's) above the
+         ;; turn's ceiling (foot-tip-depth less the turn's play, slot - pin): the entries' walls hold the yaw to the
+         ;; entry's, within the pins' play (stop-play). Deeper the pins may turn into the turn: the press, compliant
+         ;; in yaw and seconds long at the foot, turned them 3.8 degrees on before the turn began (grasp trial 27,
+         ;; whose turn then stopped 27.6 degrees after its own start).
+         (channel (cons (+ (plan-ref plan 'face-tip-depth) (plan-ref plan 'pin-diameter) 1)
                         (- foot (- (plan-ref plan 'slot-width) (plan-ref plan 'pin-diameter)) 0.5)))
          (entry-yaw #f)
          (note-entry! (lambda () (let ((d (depth hole)))
