@@ -26,7 +26,8 @@
 (define-module (armmon thread)
   #:use-module (armmon core)
   #:use-module (armmon strategy-support)
-  #:use-module ((armmon strategy) #:select (strategy-plan plan-ref approach orient-1 orient-2 spiral-search))
+  #:use-module ((armmon strategy) #:select (strategy-plan plan-ref approach/turning orient-1 orient-2
+                                                   spiral-search))
   #:use-module (ice-9 optargs)
   #:export (thread-plan thread-insert thread-stages wind find-start turn-in back-out engage wind-target
             regrasp grasp-yaw reset-grasp-yaw! tool-psi peg-psi tip-depth))
@@ -544,21 +545,36 @@ failed-stage (#f or its name), reason, time (s), cross-threads (detected), recov
         (cross-threads . ,crosses) (recovered . ,(and (eq? outcome 'seated) (> crosses 0)))
         (regrasps . ,%regrasps)
         (stages . ,(reverse stages))))
-    (let round-peg ((steps (list approach orient-1 orient-2)) (done '()) (hole hole) (searched #f))
+    ;; Two estimates of the one hole. The round tip's stages (approach, orientation, search) take HOLE turned by
+    ;; `turn`: 0, or a quarter turn when the approach's moves were refused as singular ((armmon strategy)'s
+    ;; approach/turning: the tip face's circle is the same hole either way, the arm's tilted pose another one). The
+    ;; thread's stages keep HOLE unturned: the click's and the seat's angles are in its frame (the hole's thread is
+    ;; cut at a fixed angle to the block), and they read the tool's yaw from the arm's pose, whatever the
+    ;; orientation left.
+    (define turn 0)
+    (define (turned h) (if (eqv? turn 0) h (pose* h (make-pose 0 0 0 0 0 turn))))
+    (define (unturned h) (if (eqv? turn 0) h (pose* h (make-pose 0 0 0 0 0 (- turn)))))
+    (define (approach/turned plan h)
+      (let ((r (approach/turning plan h)))
+        (set! turn (cdr r))
+        (car r)))
+    (let round-peg ((steps (list approach/turned orient-1 orient-2)) (done '()) (hole hole) (searched #f))
       (if (pair? steps)
-          (let* ((r (note (mouth-check plan ((car steps) plan hole)))) (name (assq-ref r 'stage)))
+          (let* ((r (note (mouth-check plan ((car steps) plan (if (eq? (car steps) approach/turned) hole (turned hole))))))
+                 (name (assq-ref r 'stage)))
             (cond
              ((assq-ref r 'ok) (round-peg (cdr steps) (cons r done) hole searched))
              ;; A missed hole (the approach's target point on the top face): the strategy's spiral search, once, and
-             ;; on from where it found the hole with orient-1, as oriented-insert does.
+             ;; on from where it found the hole with orient-1, as oriented-insert does. Its offset is in the
+             ;; estimate it searched from (the turned one); the hole it found is kept in both.
              ((and (eq? name 'approach) (not searched) (not (memq (assq-ref r 'reason) '(protective-stop abort))))
-              (let* ((sr (spiral-search plan hole)) (o (assq-ref sr 'offset))
+              (let* ((sr (spiral-search plan (turned hole))) (o (assq-ref sr 'offset))
                      (found (assq-ref sr 'found))
                      (rs (note (stage 'search found (if found 'found 'not-found) (assq-ref sr 'completions)
                                       (cons 'offset o) (cons 'path (assq-ref sr 'path))))))
                 (if found
                     (round-peg (cdr steps) (cons* rs r done)
-                               (pose* hole (make-pose (vector-ref o 0) (vector-ref o 1) 0 0 0 0)) #t)
+                               (unturned (pose* (turned hole) (make-pose (vector-ref o 0) (vector-ref o 1) 0 0 0 0))) #t)
                     (finish 'failed 'search 'not-found (cons* rs r done) 0))))
              (else (finish 'failed name (or (assq-ref r 'why) (assq-ref r 'reason)) (cons r done) 0))))
           (let try ((tries 0) (done done) (crosses 0) (plan plan))

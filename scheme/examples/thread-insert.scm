@@ -52,6 +52,10 @@
         (if engaged "yes" "no") (assq-ref result 'cross-threads) (if (assq-ref result 'recovered) "yes" "no")
         (assq-ref result 'regrasps) (fmt (vector-ref (joint-angles) 5))
         (string-join (map (lambda (s) (format #f "~a:~a" (assq-ref s 'stage) (if (assq-ref s 'ok) "ok" "no"))) stages) ","))
+;; The turn the approach took when the arm's moves were refused as singular ((armmon strategy)'s approach/turning);
+;; only then, so that other trials' lines stay as they were.
+(let ((turns (filter identity (map (lambda (s) (assq-ref s 'turned-for-singularity)) stages))))
+  (when (pair? turns) (format #t " approach_turned_deg=~a" (fmt (car turns)))))
 ;; The world the trial drew (ground truth, after the strategy returned), as oriented-insert.scm prints it.
 (format #t " lateral_mm=~a~a" (fmt (assq-ref truth 'lateral)) (drawn-world-fields))
 ;; Each stage as STAGE=END/TIME/YAW/DWELLS/CHECK (no yaw, no dwells: `-` and 0); a stage that ran twice (a retry)
