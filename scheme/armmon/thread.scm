@@ -519,14 +519,18 @@ skipped when wind found the tip already engaged). Returns the stages' results, n
                 (else (loop (cdr steps) (cons r done))))))))
 
 (define (mouth-check plan r)
-  "The approach's self-check for the threaded hole: (armmon strategy)'s asks the target point below the plain hole's
-chamfer (cell-info's hole-chamfer, 2 mm); the threaded hole's mouth is its countersink (1 mm), under which the
-thread's first crest holds the target point (1.85 mm seen, seed 7 of the campaigns' world). A contact stop with the
-target point below the countersink's depth passes (`mouth`). Other stages' results are as they came."
-  (if (and (eq? (assq-ref r 'stage) 'approach) (not (assq-ref r 'ok)) (eq? (assq-ref r 'reason) 'force)
-           (assq-ref r 'target-depth) (>= (assq-ref r 'target-depth) (plan-ref plan 'countersink)))
-      (append `((ok . #t) (mouth . #t)) r)
-      r))
+  "The approach's and orient-1's self-checks for the threaded hole: (armmon strategy)'s ask the target point below
+the plain hole's chamfer (cell-info's hole-chamfer, 2 mm); the threaded hole's mouth is its countersink (1 mm), under
+which the thread's first crest holds the target point (1.85 mm seen, seed 7 of the campaigns' world; 1.41 mm after
+orient-1's push-back in trial 67 of the drawn ideal campaign, which then seated). The approach's contact stop, or
+orient-1's push-back (its force stop along the travel, axis 0 of the corner frame), with the target point below the
+countersink's depth passes (`mouth`). Other stages' results are as they came."
+  (let ((stage (assq-ref r 'stage)))
+    (if (and (memq stage '(approach orient-1)) (not (assq-ref r 'ok)) (eq? (assq-ref r 'reason) 'force)
+             (or (eq? stage 'approach) (eqv? (assq-ref r 'axis) 0))
+             (assq-ref r 'target-depth) (>= (assq-ref r 'target-depth) (plan-ref plan 'countersink)))
+        (append `((ok . #t) (mouth . #t)) r)
+        r)))
 
 (define* (thread-insert hole #:key (vision-error '(6.35 5)) (observe #f))
   "(thread-insert HOLE-ESTIMATE [#:vision-error (MM DEG)] [#:observe PROC]): the threaded insertion into the hole

@@ -324,12 +324,14 @@ set_tests_properties(insert/thread-regrasp PROPERTIES LABELS sim
 # docs/thread.md, "The singular transfer": trial 67 of insert-ideal-regrasp.jsonl (seed 2344876396510781241), whose
 # tilted approach pose for that block puts the wrist near its singularity; it ended on `error (singularity)` in a
 # straight move. The approach now runs again against the estimate turned a quarter turn ((armmon strategy)'s
-# approach/turning), the thread's stages keeping the unturned one; the trial goes on and is judged by both.
+# approach/turning), the thread's stages keeping the unturned one. Its orient-1 then stopped on the push-back with the
+# target point 1.41 mm down, past the countersink but short of the plain hole's chamfer (judged `missed`, failed);
+# the threaded hole's mouth check takes it, and the thread seats.
 add_test(NAME insert/thread-singular-transfer COMMAND ${ARMMON} run --contact exact --thread default
          --seed 2344876396510781241 --timing ideal --vision-model gaussian --perturb nominal --start home --block drawn
          ${CMAKE_SOURCE_DIR}/scheme/examples/thread-insert.scm)
 set_tests_properties(insert/thread-singular-transfer PROPERTIES LABELS sim
-                     PASS_REGULAR_EXPRESSION "outcome=failed self_judged=failed failed_stage=orient-1 .* stages=approach:ok,orient-1:no approach_turned_deg=90"
+                     PASS_REGULAR_EXPRESSION "outcome=seated self_judged=seated .* stages=approach:ok,orient-1:ok,.*turn-in:ok approach_turned_deg=90"
                      ENVIRONMENT "GUILE_AUTO_COMPILE=0" TIMEOUT 600)
 # The gripper's refusals at the Scheme face, one line each (the cell's own checks: tests/sim/test_gripper.cc).
 armmon_usage_test(gripper-open-in-free-air 1 "^armmon: error \\(gripper\\) in gripper-open!: the peg would drop: its tip is not 2 mm into the hole"
