@@ -231,8 +231,8 @@ yaw, its tip HEIGHT mm above the top face."
 laterally at 5 mm/s until the tip is out or the pull meets land-force (the orientation may leave the tip's thread under the hole's first crest: a straight pull
 then met 105 N, seed 5 of the campaigns' world); then unscrewing, turning backwards in turn-segment commands while
 pulling with the preload, until the tip is above the top face (two turns at most, within the wrist's stroke).
-Unscrewing stops early once joint 6 has room to turn in from there (engaged-fits?): wind then lets turn-in take
-the engaged tip on. Last, when the tip is out, upright over XY (or where the tip stood before the pull) 1 mm above
+Unscrewing stops early once joint 6 has room to turn in from there (engaged-fits?), or at the stroke's end: wind
+then lets turn-in take the engaged tip on (with its regrasps, unscrew-spent?). Last, when the tip is out, upright over XY (or where the tip stood before the pull) 1 mm above
 the face. Returns the completions; the last one is the upright
 move's (`reached`) or the command that ended the unscrewing."
   (let* ((xy (or xy (tip-xy hole)))  ; where the tip stands now: the pull's lateral compliance may move it
@@ -267,12 +267,22 @@ move's (`reached`) or the command that ended the unscrewing."
         (append before (list (move-straight (upright-over hole 1 xy))))
         before)))
 
+(define (engaged-turn plan hole)
+  "The turn (degrees) that takes the tip on the helix from its depth now to the seat: a turn per pitch, 60 degrees
+more for the starts' ramps (ridden at half the advance over 120 degrees) and 15 for the seat's overshoot."
+  (+ (* 360 (/ (- (plan-ref plan 'seated-depth-nominal) (tip-depth hole)) (plan-ref plan 'pitch))) 60 15))
+
 (define (engaged-fits? plan hole)
-  "Has joint 6 room, within the stroke, to turn the tip on the helix from its depth now to the seat: a turn per
-pitch, 60 degrees more for the starts' ramps (ridden at half the advance over 120 degrees) and 15 for the seat's
-overshoot? (On the helix the seat's joint-6 angle is fixed: unscrewing does not make room.)"
-  (let ((needed (+ (* 360 (/ (- (plan-ref plan 'seated-depth-nominal) (tip-depth hole)) (plan-ref plan 'pitch))) 60 15)))
-    (<= (+ (q6) needed) (- (plan-ref plan 'wrist-limit) (plan-ref plan 'wrist-margin)))))
+  "Has joint 6 room, within the stroke, for engaged-turn? (On the helix the seat's joint-6 angle is fixed:
+unscrewing does not make room.)"
+  (<= (+ (q6) (engaged-turn plan hole)) (- (plan-ref plan 'wrist-limit) (plan-ref plan 'wrist-margin))))
+
+(define (unscrew-spent? plan)
+  "Has the unscrewing run joint 6 to the stroke's lower end (the next command would pass it), with regrasps
+allowed? The tip did not come out within the stroke and cannot be turned in within it either (not engaged-fits?):
+turn-in's regrasps take it on."
+  (and (> (plan-ref plan 'regrasp-max) 0)
+       (< (- (q6) turn-segment) (- (- (plan-ref plan 'wrist-limit) (plan-ref plan 'wrist-margin))))))
 
 (define (land plan hole)
   "Down the hole's axis from where the tip is, compliant laterally (the countersink centres the tip), until the
@@ -300,9 +310,15 @@ thread's start; on the top face it reads 0). Fails `wrist-stroke` when no whole 
      ;; turn it in; a pull met 10 N and the unscrewing moved it up the helix, 0.6 mm in 128 degrees, paper timing).
      ;; It is on the helix already: with room on joint 6 for the engagement, turn-in goes on from here
      ;; (`engaged`; find-start is skipped, and turn-in's own check still judges the advance).
-     ((and (not (eq? (completion-reason up) 'reached)) (> (tip-depth hole) 0) (engaged-fits? plan hole))
+     ;; Where the unscrewing ran joint 6 to the stroke's end with the tip still in (it rose on the helix, 2.4 mm a
+     ;; turn, but started within a turn of the end: 10 of 30 paper-timing trials, drawn block), no stroke holds the
+     ;; turn-in either: turn-in takes it on with its regrasps (`spent`; `turn-limit`, its no-seat limit, allows for
+     ;; the whole engaged turn).
+     ((and (not (eq? (completion-reason up) 'reached)) (> (tip-depth hole) 0)
+           (or (engaged-fits? plan hole) (unscrew-spent? plan)))
       (stage 'wind #t 'engaged ups (cons 'tip-depth (tip-depth hole)) (cons 'joint-6 (q6)) (cons 'psi (tool-psi hole))
-             (cons 'landing-xy (tip-xy hole))))
+             (cons 'landing-xy (tip-xy hole)) (cons 'spent (not (engaged-fits? plan hole)))
+             (cons 'turn-limit (+ (engaged-turn plan hole) 60))))
      ((not target)
         (stage 'wind #f (if (eq? (completion-reason up) 'reached) 'wrist-stroke 'stuck-in-thread) ups
                (cons 'joint-6 (q6)) (cons 'psi (tool-psi hole))))
@@ -404,13 +420,15 @@ command would pass the wrist's stroke, a regrasp (open, joint 6 back to the stro
 regrasp-max times at most, with the arm's depth past regrasp-depth; the result has `regrasps`, `regrasp-turn` (the
 degrees joint 6 turned back with the jaws open) and `regrasp-stages` (each regrasp's result). Failures otherwise: the
 wrist's stroke with no regrasp left (`wrist-limit`), a regrasp's (`regrasp-slip`, `regrasp-refused`), no seat by
-seat-turn + 60 degrees (`no-seat`), a command's reason."
+seat-turn + 60 degrees, or the plan's turn-limit where larger (`no-seat`; engage sets it from an engaged wind), a
+command's reason."
   (set-stage! 'turn-in)
   (let* ((gz (plan-ref plan 'gain-z)) (rate (plan-ref plan 'turn-rate)) (pitch (plan-ref plan 'pitch))
          (room (- (plan-ref plan 'wrist-limit) (plan-ref plan 'wrist-margin)))
          (seat (plan-ref plan 'seated-depth-nominal)) (tol (plan-ref plan 'seat-tolerance))
          (ramp (plan-ref plan 'ramp-turn)) (window (plan-ref plan 'advance-window))
-         (limit (+ (plan-ref plan 'seat-turn) 60))
+         ;; An engaged start (wind's `engaged`) may need more than a turn from a click: its turn-limit, where larger.
+         (limit (max (+ (plan-ref plan 'seat-turn) 60) (or (assq-ref plan 'turn-limit) 0)))
          (d0 (tip-depth hole)))
     ;; samples: (turned depth torque) after each command, newest first.
     (define (result turned cs ok why cross . extra)
@@ -509,14 +527,15 @@ regrasp-depth; otherwise the turn stops there. Self-check: the tip out of the th
 (define (engage plan hole)
   "One try of the thread: wind, find-start and turn-in, stopping at the first that fails its self-check (find-start
 skipped when wind found the tip already engaged). Returns the stages' results, newest first."
-  (let loop ((steps thread-stages) (done '()))
+  (let loop ((steps thread-stages) (done '()) (plan plan))
     (if (null? steps)
         done
         (let ((r ((car steps) plan hole)))
           (cond ((not (assq-ref r 'ok)) (cons r done))
-                ;; Already on the helix (wind's `engaged`): no start to find.
-                ((eq? (assq-ref r 'why) 'engaged) (loop (cddr steps) (cons r done)))
-                (else (loop (cdr steps) (cons r done))))))))
+                ;; Already on the helix (wind's `engaged`): no start to find; turn-in allows for the engaged turn.
+                ((eq? (assq-ref r 'why) 'engaged)
+                 (loop (cddr steps) (cons r done) (cons (cons 'turn-limit (assq-ref r 'turn-limit)) plan)))
+                (else (loop (cdr steps) (cons r done) plan)))))))
 
 (define (mouth-check plan r)
   "The approach's and orient-1's self-checks for the threaded hole: (armmon strategy)'s ask the target point below

@@ -333,6 +333,16 @@ add_test(NAME insert/thread-singular-transfer COMMAND ${ARMMON} run --contact ex
 set_tests_properties(insert/thread-singular-transfer PROPERTIES LABELS sim
                      PASS_REGULAR_EXPRESSION "outcome=seated self_judged=seated .* stages=approach:ok,orient-1:ok,.*turn-in:ok approach_turned_deg=90"
                      ENVIRONMENT "GUILE_AUTO_COMPILE=0" TIMEOUT 600)
+# docs/thread.md, "Regrasps under paper timing": trial 0 of the drawn paper campaign (seed 6791897765849424158), whose
+# orientation left the tip on the helix with joint 6 at -106 degrees: the wind's unscrewing rose 2.4 mm a turn but ran
+# to the stroke's end with the tip 1.4 mm in, and the trial failed `stuck-in-thread`. With regrasps allowed the wind
+# now takes it as engaged (no stroke holds the unscrewing or the turn-in) and turn-in seats it.
+add_test(NAME insert/thread-unscrew-spent COMMAND ${ARMMON} run --contact exact --thread default
+         --seed 6791897765849424158 --timing paper --vision-model gaussian --perturb nominal --start home --block drawn
+         ${CMAKE_SOURCE_DIR}/scheme/examples/thread-insert.scm)
+set_tests_properties(insert/thread-unscrew-spent PROPERTIES LABELS sim
+                     PASS_REGULAR_EXPRESSION "outcome=seated self_judged=seated .* engaged=yes .* stages=approach:ok,orient-1:ok,orient-2:ok,wind:ok,turn-in:ok "
+                     ENVIRONMENT "GUILE_AUTO_COMPILE=0" TIMEOUT 600)
 # The gripper's refusals at the Scheme face, one line each (the cell's own checks: tests/sim/test_gripper.cc).
 armmon_usage_test(gripper-open-in-free-air 1 "^armmon: error \\(gripper\\) in gripper-open!: the peg would drop: its tip is not 2 mm into the hole"
   eval "(gripper-open!)")
