@@ -333,6 +333,14 @@ add_test(NAME insert/thread-singular-transfer COMMAND ${ARMMON} run --contact ex
 set_tests_properties(insert/thread-singular-transfer PROPERTIES LABELS sim
                      PASS_REGULAR_EXPRESSION "outcome=seated self_judged=seated .* stages=approach:ok,orient-1:ok,.*turn-in:ok approach_turned_deg=90"
                      ENVIRONMENT "GUILE_AUTO_COMPILE=0" TIMEOUT 600)
+# docs/thread.md, "Regrasps under paper timing": trial 10 of the drawn paper campaign (seed 14077953017310334265), a
+# regrasp in turn-in under the paper's loop (the open jaws' sensor check, the press check after closing) and the seat.
+add_test(NAME insert/thread-regrasp-paper COMMAND ${ARMMON} run --contact exact --thread default
+         --seed 14077953017310334265 --timing paper --vision-model gaussian --perturb nominal --start home --block drawn
+         ${CMAKE_SOURCE_DIR}/scheme/examples/thread-insert.scm)
+set_tests_properties(insert/thread-regrasp-paper PROPERTIES LABELS sim
+                     PASS_REGULAR_EXPRESSION "outcome=seated self_judged=seated .* regrasps=[1-9] .*turn-in:ok"
+                     ENVIRONMENT "GUILE_AUTO_COMPILE=0" TIMEOUT 600)
 # docs/thread.md, "Regrasps under paper timing": trial 0 of the drawn paper campaign (seed 6791897765849424158), whose
 # orientation left the tip on the helix with joint 6 at -106 degrees: the wind's unscrewing rose 2.4 mm a turn but ran
 # to the stroke's end with the tip 1.4 mm in, and the trial failed `stuck-in-thread`. With regrasps allowed the wind
