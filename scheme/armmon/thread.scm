@@ -236,36 +236,54 @@ then lets turn-in take the engaged tip on (with its regrasps, unscrew-spent?). L
 the face. Returns the completions; the last one is the upright
 move's (`reached`) or the command that ended the unscrewing."
   (let* ((xy (or xy (tip-xy hole)))  ; where the tip stands now: the pull's lateral compliance may move it
-         (g (plan-ref plan 'gain-lateral)) (gz (plan-ref plan 'gain-z)) (v 5.0)
-         (room (- (plan-ref plan 'wrist-limit) (plan-ref plan 'wrist-margin)))
-         (rate (plan-ref plan 'turn-rate))
-         ;; First let go of what the orientation's stop left, 10 loop delays compliant along z and laterally with no
-         ;; bias: it may leave more than the pull's 10 N along z (12 N in trial 6 of the campaigns, seed
-         ;; 3503661584745080818, ideal timing; more under paper timing), which ended the pull at once.
-         (relax (mcomply (vector g g gz 0 0 0) (vector 0 0 0 0 0 0) (vector 0 0 stop-force 0 0 0) (vector 1 1 1 0 0 0)
-                         #:timeout (* 10 (plan-ref plan 'delay))))
+         (g (plan-ref plan 'gain-lateral)) (v 5.0)
+         ;; First let go of what the orientation's stop left: it may leave more than the pull's 10 N along z (12 N in
+         ;; trial 6 of the campaigns, seed 3503661584745080818, ideal timing; more under paper timing), which ended
+         ;; the pull at once.
+         (relax (let-go plan))
          (travel (+ (tip-depth hole) 1))
          (pull (and (> travel 0)
                     (mcomply (vector g g 0 0 0 0) (vector 0 0 (- v) 0 0 0) (vector 0 0 (plan-ref plan 'land-force) 0 0 0)
                              (vector 0 0 travel 0 0 0) #:timeout (watchdog (/ travel v)))))
-         (unscrew
-          (if (and pull (eq? (completion-reason pull) 'force))
-              (let loop ((turned 0) (cs '()))
-                (if (or (< (tip-depth hole) 0) (>= turned 720) (< (- (q6) turn-segment) (- room))
-                        ;; Engaged, with the wrist's room to turn in from here to the seat: turn-in takes it on.
-                        (engaged-fits? plan hole))
-                    (reverse cs)
-                    (let ((c (mcomply (gains plan) (vector 0 0 (- (* gz preload)) 0 0 (- rate))
-                                      (vector 0 0 stop-force 0 0 (plan-ref plan 'torque-limit))
-                                      (vector 0 0 0 0 0 turn-segment) #:timeout (watchdog (/ turn-segment rate)))))
-                      (if (eq? (completion-reason c) 'constraint)
-                          (loop (+ turned (abs (vector-ref (completion-ref c 'moved) 5))) (cons c cs))
-                          (reverse (cons c cs))))))
-              '()))
-         (before (append (list relax) (if pull (list pull) '()) unscrew)))
+         (unscrewed (if (and pull (eq? (completion-reason pull) 'force)) (unscrew plan hole) '()))
+         (before (append (list relax) (if pull (list pull) '()) unscrewed)))
     (if (or (not (and pull (eq? (completion-reason pull) 'force))) (< (tip-depth hole) 0.5))
         (append before (list (move-straight (upright-over hole 1 xy))))
         before)))
+
+(define (let-go plan)
+  "Let go of an axial force: 10 loop delays compliant along z and laterally with no bias (the dashpot's time constant
+is 2 delays)."
+  (let ((g (plan-ref plan 'gain-lateral)))
+    (mcomply (vector g g (plan-ref plan 'gain-z) 0 0 0) (vector 0 0 0 0 0 0) (vector 0 0 stop-force 0 0 0)
+             (vector 1 1 1 0 0 0) #:timeout (* 10 (plan-ref plan 'delay)))))
+
+(define (unscrew plan hole)
+  "Unscrewing: backwards in turn-segment commands while pulling with the preload, until the tip is above the top face,
+two turns, the stroke's lower end, joint 6 has room to turn in from here (engaged-fits?), or a command that does not
+end on its turn (a torque stop). Returns the completions."
+  (let ((gz (plan-ref plan 'gain-z)) (rate (plan-ref plan 'turn-rate))
+        (room (- (plan-ref plan 'wrist-limit) (plan-ref plan 'wrist-margin))))
+    (let loop ((turned 0) (cs '()))
+      (if (or (< (tip-depth hole) 0) (>= turned 720) (< (- (q6) turn-segment) (- room))
+              ;; Engaged, with the wrist's room to turn in from here to the seat: turn-in takes it on.
+              (engaged-fits? plan hole))
+          (reverse cs)
+          (let ((c (mcomply (gains plan) (vector 0 0 (- (* gz preload)) 0 0 (- rate))
+                            (vector 0 0 stop-force 0 0 (plan-ref plan 'torque-limit))
+                            (vector 0 0 0 0 0 turn-segment) #:timeout (watchdog (/ turn-segment rate)))))
+            (if (eq? (completion-reason c) 'constraint)
+                (loop (+ turned (abs (vector-ref (completion-ref c 'moved) 5))) (cons c cs))
+                (reverse (cons c cs))))))))
+
+
+(define (unscrew-again plan hole xy)
+  "After an unscrewing whose command stopped on a force: the pull's stop left the tip's flank clamped under the
+hole's crest (its 10 N stop overshot to 35 N under paper timing, and the unscrewing's pull took it past the 40 N
+stop along z at once: trial 29 of the drawn paper campaign), so let go of it and unscrew from there; upright over
+XY 1 mm above the face once the tip is out (as lift-out). Returns the completions."
+  (let* ((relax (let-go plan)) (cs (cons relax (unscrew plan hole))))
+    (if (< (tip-depth hole) 0.5) (append cs (list (move-straight (upright-over hole 1 xy)))) cs)))
 
 (define (engaged-turn plan hole)
   "The turn (degrees) that takes the tip on the helix from its depth now to the seat: a turn per pitch, 60 degrees
@@ -301,8 +319,15 @@ land compliant laterally. Self-check: the landing stopped on its force with the 
 thread's start; on the top face it reads 0). Fails `wrist-stroke` when no whole turn fits (before touching)."
   (set-stage! 'wind)
   (set-speed! 20)
-  (let* ((xy (assq-ref plan 'wound-xy))
+  (let* ((xy (or (assq-ref plan 'wound-xy) (tip-xy hole)))
          (ups (lift-out plan hole xy))
+         ;; An unscrewing stopped on a force (the axial stop or the torque), the tip still in where no turn-in would
+         ;; take it: once more, after letting go of the pull's clamp.
+         (ups (let ((up (car (last-pair ups))))
+                (if (and (eq? (completion-reason up) 'force) (> (tip-depth hole) 0) (not (engaged-fits? plan hole))
+                         (not (unscrew-spent? plan)))
+                    (append ups (unscrew-again plan hole xy))
+                    ups)))
          (up (car (last-pair ups)))
          (target (and (eq? (completion-reason up) 'reached) (wind-target plan (q6) (peg-psi hole)))))
     (cond

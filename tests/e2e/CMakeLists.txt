@@ -351,6 +351,16 @@ add_test(NAME insert/thread-unscrew-spent COMMAND ${ARMMON} run --contact exact 
 set_tests_properties(insert/thread-unscrew-spent PROPERTIES LABELS sim
                      PASS_REGULAR_EXPRESSION "outcome=seated self_judged=seated .* engaged=yes .* stages=approach:ok,orient-1:ok,orient-2:ok,wind:ok,turn-in:ok "
                      ENVIRONMENT "GUILE_AUTO_COMPILE=0" TIMEOUT 600)
+# docs/thread.md, "Regrasps under paper timing": trial 29 of the drawn paper campaign (seed 2793117216776941401), whose
+# wind's pull stopped 25 N past its 10 N with the tip's flank under the hole's crest, and whose first unscrewing
+# command then stopped on the 40 N axial stop (`stuck-in-thread`). The wind lets go and unscrews once more
+# (unscrew-again); the tip is taken as engaged and turn-in seats it.
+add_test(NAME insert/thread-unscrew-again COMMAND ${ARMMON} run --contact exact --thread default
+         --seed 2793117216776941401 --timing paper --vision-model gaussian --perturb nominal --start home --block drawn
+         ${CMAKE_SOURCE_DIR}/scheme/examples/thread-insert.scm)
+set_tests_properties(insert/thread-unscrew-again PROPERTIES LABELS sim
+                     PASS_REGULAR_EXPRESSION "outcome=seated self_judged=seated .* stages=approach:ok,orient-1:ok,orient-2:ok,wind:ok,turn-in:ok "
+                     ENVIRONMENT "GUILE_AUTO_COMPILE=0" TIMEOUT 600)
 # The gripper's refusals at the Scheme face, one line each (the cell's own checks: tests/sim/test_gripper.cc).
 armmon_usage_test(gripper-open-in-free-air 1 "^armmon: error \\(gripper\\) in gripper-open!: the peg would drop: its tip is not 2 mm into the hole"
   eval "(gripper-open!)")
