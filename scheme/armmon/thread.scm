@@ -232,8 +232,8 @@ laterally at 5 mm/s until the tip is out or the pull meets land-force (the orien
 then met 105 N, seed 5 of the campaigns' world); then unscrewing, turning backwards in turn-segment commands while
 pulling with the preload, until the tip is above the top face (two turns at most, within the wrist's stroke).
 Unscrewing stops early once joint 6 has room to turn in from there (engaged-fits?), or at the stroke's end: wind
-then lets turn-in take the engaged tip on (with its regrasps, unscrew-spent?). Last, when the tip is out, upright over XY (or where the tip stood before the pull) 1 mm above
-the face. Returns the completions; the last one is the upright
+then lets turn-in take the engaged tip on (with its regrasps, unscrew-spent?). Last, when the tip is out, upright
+over XY (or where the tip stood before the pull) 1 mm above the face. Returns the completions; the last one is the upright
 move's (`reached`) or the command that ended the unscrewing."
   (let* ((xy (or xy (tip-xy hole)))  ; where the tip stands now: the pull's lateral compliance may move it
          (g (plan-ref plan 'gain-lateral)) (v 5.0)
@@ -261,7 +261,7 @@ is 2 delays)."
 (define (unscrew plan hole)
   "Unscrewing: backwards in turn-segment commands while pulling with the preload, until the tip is above the top face,
 two turns, the stroke's lower end, joint 6 has room to turn in from here (engaged-fits?), or a command that does not
-end on its turn (a torque stop). Returns the completions."
+end on its turn (a force stop: the torque or the axial stop). Returns the completions."
   (let ((gz (plan-ref plan 'gain-z)) (rate (plan-ref plan 'turn-rate))
         (room (- (plan-ref plan 'wrist-limit) (plan-ref plan 'wrist-margin))))
     (let loop ((turned 0) (cs '()))
@@ -275,7 +275,6 @@ end on its turn (a torque stop). Returns the completions."
             (if (eq? (completion-reason c) 'constraint)
                 (loop (+ turned (abs (vector-ref (completion-ref c 'moved) 5))) (cons c cs))
                 (reverse (cons c cs))))))))
-
 
 (define (unscrew-again plan hole xy)
   "After an unscrewing whose command stopped on a force: the pull's stop left the tip's flank clamped under the
