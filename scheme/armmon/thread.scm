@@ -26,7 +26,8 @@
 (define-module (armmon thread)
   #:use-module (armmon core)
   #:use-module (armmon strategy-support)
-  #:use-module ((armmon strategy) #:select (strategy-plan plan-ref approach orient-1 orient-2 spiral-search))
+  #:use-module ((armmon strategy) #:select (strategy-plan plan-ref approach/turning orient-1 orient-2
+                                                   spiral-search))
   #:use-module (ice-9 optargs)
   #:export (thread-plan thread-insert thread-stages wind find-start turn-in back-out engage wind-target
             regrasp grasp-yaw reset-grasp-yaw! tool-psi peg-psi tip-depth))
@@ -230,48 +231,75 @@ yaw, its tip HEIGHT mm above the top face."
 laterally at 5 mm/s until the tip is out or the pull meets land-force (the orientation may leave the tip's thread under the hole's first crest: a straight pull
 then met 105 N, seed 5 of the campaigns' world); then unscrewing, turning backwards in turn-segment commands while
 pulling with the preload, until the tip is above the top face (two turns at most, within the wrist's stroke).
-Unscrewing stops early once joint 6 has room to turn in from there (engaged-fits?): wind then lets turn-in take
-the engaged tip on. Last, when the tip is out, upright over XY (or where the tip stood before the pull) 1 mm above
-the face. Returns the completions; the last one is the upright
+Unscrewing stops early once joint 6 has room to turn in from there (engaged-fits?), or at the stroke's end: wind
+then lets turn-in take the engaged tip on (with its regrasps, unscrew-spent?). Last, when the tip is out, upright
+over XY (or where the tip stood before the pull) 1 mm above the face. Returns the completions; the last one is the upright
 move's (`reached`) or the command that ended the unscrewing."
   (let* ((xy (or xy (tip-xy hole)))  ; where the tip stands now: the pull's lateral compliance may move it
-         (g (plan-ref plan 'gain-lateral)) (gz (plan-ref plan 'gain-z)) (v 5.0)
-         (room (- (plan-ref plan 'wrist-limit) (plan-ref plan 'wrist-margin)))
-         (rate (plan-ref plan 'turn-rate))
-         ;; First let go of what the orientation's stop left, 10 loop delays compliant along z and laterally with no
-         ;; bias: it may leave more than the pull's 10 N along z (12 N in trial 6 of the campaigns, seed
-         ;; 3503661584745080818, ideal timing; more under paper timing), which ended the pull at once.
-         (relax (mcomply (vector g g gz 0 0 0) (vector 0 0 0 0 0 0) (vector 0 0 stop-force 0 0 0) (vector 1 1 1 0 0 0)
-                         #:timeout (* 10 (plan-ref plan 'delay))))
+         (g (plan-ref plan 'gain-lateral)) (v 5.0)
+         ;; First let go of what the orientation's stop left: it may leave more than the pull's 10 N along z (12 N in
+         ;; trial 6 of the campaigns, seed 3503661584745080818, ideal timing; more under paper timing), which ended
+         ;; the pull at once.
+         (relax (let-go plan))
          (travel (+ (tip-depth hole) 1))
          (pull (and (> travel 0)
                     (mcomply (vector g g 0 0 0 0) (vector 0 0 (- v) 0 0 0) (vector 0 0 (plan-ref plan 'land-force) 0 0 0)
                              (vector 0 0 travel 0 0 0) #:timeout (watchdog (/ travel v)))))
-         (unscrew
-          (if (and pull (eq? (completion-reason pull) 'force))
-              (let loop ((turned 0) (cs '()))
-                (if (or (< (tip-depth hole) 0) (>= turned 720) (< (- (q6) turn-segment) (- room))
-                        ;; Engaged, with the wrist's room to turn in from here to the seat: turn-in takes it on.
-                        (engaged-fits? plan hole))
-                    (reverse cs)
-                    (let ((c (mcomply (gains plan) (vector 0 0 (- (* gz preload)) 0 0 (- rate))
-                                      (vector 0 0 stop-force 0 0 (plan-ref plan 'torque-limit))
-                                      (vector 0 0 0 0 0 turn-segment) #:timeout (watchdog (/ turn-segment rate)))))
-                      (if (eq? (completion-reason c) 'constraint)
-                          (loop (+ turned (abs (vector-ref (completion-ref c 'moved) 5))) (cons c cs))
-                          (reverse (cons c cs))))))
-              '()))
-         (before (append (list relax) (if pull (list pull) '()) unscrew)))
+         (unscrewed (if (and pull (eq? (completion-reason pull) 'force)) (unscrew plan hole) '()))
+         (before (append (list relax) (if pull (list pull) '()) unscrewed)))
     (if (or (not (and pull (eq? (completion-reason pull) 'force))) (< (tip-depth hole) 0.5))
         (append before (list (move-straight (upright-over hole 1 xy))))
         before)))
 
+(define (let-go plan)
+  "Let go of an axial force: 10 loop delays compliant along z and laterally with no bias (the dashpot's time constant
+is 2 delays)."
+  (let ((g (plan-ref plan 'gain-lateral)))
+    (mcomply (vector g g (plan-ref plan 'gain-z) 0 0 0) (vector 0 0 0 0 0 0) (vector 0 0 stop-force 0 0 0)
+             (vector 1 1 1 0 0 0) #:timeout (* 10 (plan-ref plan 'delay)))))
+
+(define (unscrew plan hole)
+  "Unscrewing: backwards in turn-segment commands while pulling with the preload, until the tip is above the top face,
+two turns, the stroke's lower end, joint 6 has room to turn in from here (engaged-fits?), or a command that does not
+end on its turn (a force stop: the torque or the axial stop). Returns the completions."
+  (let ((gz (plan-ref plan 'gain-z)) (rate (plan-ref plan 'turn-rate))
+        (room (- (plan-ref plan 'wrist-limit) (plan-ref plan 'wrist-margin))))
+    (let loop ((turned 0) (cs '()))
+      (if (or (< (tip-depth hole) 0) (>= turned 720) (< (- (q6) turn-segment) (- room))
+              ;; Engaged, with the wrist's room to turn in from here to the seat: turn-in takes it on.
+              (engaged-fits? plan hole))
+          (reverse cs)
+          (let ((c (mcomply (gains plan) (vector 0 0 (- (* gz preload)) 0 0 (- rate))
+                            (vector 0 0 stop-force 0 0 (plan-ref plan 'torque-limit))
+                            (vector 0 0 0 0 0 turn-segment) #:timeout (watchdog (/ turn-segment rate)))))
+            (if (eq? (completion-reason c) 'constraint)
+                (loop (+ turned (abs (vector-ref (completion-ref c 'moved) 5))) (cons c cs))
+                (reverse (cons c cs))))))))
+
+(define (unscrew-again plan hole xy)
+  "After an unscrewing whose command stopped on a force: the pull's stop left the tip's flank clamped under the
+hole's crest (its 10 N stop overshot to 35 N under paper timing, and the unscrewing's pull took it past the 40 N
+stop along z at once: trial 29 of the drawn paper campaign), so let go of it and unscrew from there; upright over
+XY 1 mm above the face once the tip is out (as lift-out). Returns the completions."
+  (let* ((relax (let-go plan)) (cs (cons relax (unscrew plan hole))))
+    (if (< (tip-depth hole) 0.5) (append cs (list (move-straight (upright-over hole 1 xy)))) cs)))
+
+(define (engaged-turn plan hole)
+  "The turn (degrees) that takes the tip on the helix from its depth now to the seat: a turn per pitch, 60 degrees
+more for the starts' ramps (ridden at half the advance over 120 degrees) and 15 for the seat's overshoot."
+  (+ (* 360 (/ (- (plan-ref plan 'seated-depth-nominal) (tip-depth hole)) (plan-ref plan 'pitch))) 60 15))
+
 (define (engaged-fits? plan hole)
-  "Has joint 6 room, within the stroke, to turn the tip on the helix from its depth now to the seat: a turn per
-pitch, 60 degrees more for the starts' ramps (ridden at half the advance over 120 degrees) and 15 for the seat's
-overshoot? (On the helix the seat's joint-6 angle is fixed: unscrewing does not make room.)"
-  (let ((needed (+ (* 360 (/ (- (plan-ref plan 'seated-depth-nominal) (tip-depth hole)) (plan-ref plan 'pitch))) 60 15)))
-    (<= (+ (q6) needed) (- (plan-ref plan 'wrist-limit) (plan-ref plan 'wrist-margin)))))
+  "Has joint 6 room, within the stroke, for engaged-turn? (On the helix the seat's joint-6 angle is fixed:
+unscrewing does not make room.)"
+  (<= (+ (q6) (engaged-turn plan hole)) (- (plan-ref plan 'wrist-limit) (plan-ref plan 'wrist-margin))))
+
+(define (unscrew-spent? plan)
+  "Has the unscrewing run joint 6 to the stroke's lower end (the next command would pass it), with regrasps
+allowed? The tip did not come out within the stroke and cannot be turned in within it either (not engaged-fits?):
+turn-in's regrasps take it on."
+  (and (> (plan-ref plan 'regrasp-max) 0)
+       (< (- (q6) turn-segment) (- (- (plan-ref plan 'wrist-limit) (plan-ref plan 'wrist-margin))))))
 
 (define (land plan hole)
   "Down the hole's axis from where the tip is, compliant laterally (the countersink centres the tip), until the
@@ -290,8 +318,15 @@ land compliant laterally. Self-check: the landing stopped on its force with the 
 thread's start; on the top face it reads 0). Fails `wrist-stroke` when no whole turn fits (before touching)."
   (set-stage! 'wind)
   (set-speed! 20)
-  (let* ((xy (assq-ref plan 'wound-xy))
+  (let* ((xy (or (assq-ref plan 'wound-xy) (tip-xy hole)))
          (ups (lift-out plan hole xy))
+         ;; An unscrewing stopped on a force (the axial stop or the torque), the tip still in where no turn-in would
+         ;; take it: once more, after letting go of the pull's clamp.
+         (ups (let ((up (car (last-pair ups))))
+                (if (and (eq? (completion-reason up) 'force) (> (tip-depth hole) 0) (not (engaged-fits? plan hole))
+                         (not (unscrew-spent? plan)))
+                    (append ups (unscrew-again plan hole xy))
+                    ups)))
          (up (car (last-pair ups)))
          (target (and (eq? (completion-reason up) 'reached) (wind-target plan (q6) (peg-psi hole)))))
     (cond
@@ -299,9 +334,15 @@ thread's start; on the top face it reads 0). Fails `wrist-stroke` when no whole 
      ;; turn it in; a pull met 10 N and the unscrewing moved it up the helix, 0.6 mm in 128 degrees, paper timing).
      ;; It is on the helix already: with room on joint 6 for the engagement, turn-in goes on from here
      ;; (`engaged`; find-start is skipped, and turn-in's own check still judges the advance).
-     ((and (not (eq? (completion-reason up) 'reached)) (> (tip-depth hole) 0) (engaged-fits? plan hole))
+     ;; Where the unscrewing ran joint 6 to the stroke's end with the tip still in (it rose on the helix, 2.4 mm a
+     ;; turn, but started within a turn of the end: 10 of 30 paper-timing trials, drawn block), no stroke holds the
+     ;; turn-in either: turn-in takes it on with its regrasps (`spent`; `turn-limit`, its no-seat limit, allows for
+     ;; the whole engaged turn).
+     ((and (not (eq? (completion-reason up) 'reached)) (> (tip-depth hole) 0)
+           (or (engaged-fits? plan hole) (unscrew-spent? plan)))
       (stage 'wind #t 'engaged ups (cons 'tip-depth (tip-depth hole)) (cons 'joint-6 (q6)) (cons 'psi (tool-psi hole))
-             (cons 'landing-xy (tip-xy hole))))
+             (cons 'landing-xy (tip-xy hole)) (cons 'spent (not (engaged-fits? plan hole)))
+             (cons 'turn-limit (+ (engaged-turn plan hole) 60))))
      ((not target)
         (stage 'wind #f (if (eq? (completion-reason up) 'reached) 'wrist-stroke 'stuck-in-thread) ups
                (cons 'joint-6 (q6)) (cons 'psi (tool-psi hole))))
@@ -403,13 +444,15 @@ command would pass the wrist's stroke, a regrasp (open, joint 6 back to the stro
 regrasp-max times at most, with the arm's depth past regrasp-depth; the result has `regrasps`, `regrasp-turn` (the
 degrees joint 6 turned back with the jaws open) and `regrasp-stages` (each regrasp's result). Failures otherwise: the
 wrist's stroke with no regrasp left (`wrist-limit`), a regrasp's (`regrasp-slip`, `regrasp-refused`), no seat by
-seat-turn + 60 degrees (`no-seat`), a command's reason."
+seat-turn + 60 degrees, or the plan's turn-limit where larger (`no-seat`; engage sets it from an engaged wind), a
+command's reason."
   (set-stage! 'turn-in)
   (let* ((gz (plan-ref plan 'gain-z)) (rate (plan-ref plan 'turn-rate)) (pitch (plan-ref plan 'pitch))
          (room (- (plan-ref plan 'wrist-limit) (plan-ref plan 'wrist-margin)))
          (seat (plan-ref plan 'seated-depth-nominal)) (tol (plan-ref plan 'seat-tolerance))
          (ramp (plan-ref plan 'ramp-turn)) (window (plan-ref plan 'advance-window))
-         (limit (+ (plan-ref plan 'seat-turn) 60))
+         ;; An engaged start (wind's `engaged`) may need more than a turn from a click: its turn-limit, where larger.
+         (limit (max (+ (plan-ref plan 'seat-turn) 60) (or (assq-ref plan 'turn-limit) 0)))
          (d0 (tip-depth hole)))
     ;; samples: (turned depth torque) after each command, newest first.
     (define (result turned cs ok why cross . extra)
@@ -508,24 +551,29 @@ regrasp-depth; otherwise the turn stops there. Self-check: the tip out of the th
 (define (engage plan hole)
   "One try of the thread: wind, find-start and turn-in, stopping at the first that fails its self-check (find-start
 skipped when wind found the tip already engaged). Returns the stages' results, newest first."
-  (let loop ((steps thread-stages) (done '()))
+  (let loop ((steps thread-stages) (done '()) (plan plan))
     (if (null? steps)
         done
         (let ((r ((car steps) plan hole)))
           (cond ((not (assq-ref r 'ok)) (cons r done))
-                ;; Already on the helix (wind's `engaged`): no start to find.
-                ((eq? (assq-ref r 'why) 'engaged) (loop (cddr steps) (cons r done)))
-                (else (loop (cdr steps) (cons r done))))))))
+                ;; Already on the helix (wind's `engaged`): no start to find; turn-in allows for the engaged turn.
+                ((eq? (assq-ref r 'why) 'engaged)
+                 (loop (cddr steps) (cons r done) (cons (cons 'turn-limit (assq-ref r 'turn-limit)) plan)))
+                (else (loop (cdr steps) (cons r done) plan)))))))
 
 (define (mouth-check plan r)
-  "The approach's self-check for the threaded hole: (armmon strategy)'s asks the target point below the plain hole's
-chamfer (cell-info's hole-chamfer, 2 mm); the threaded hole's mouth is its countersink (1 mm), under which the
-thread's first crest holds the target point (1.85 mm seen, seed 7 of the campaigns' world). A contact stop with the
-target point below the countersink's depth passes (`mouth`). Other stages' results are as they came."
-  (if (and (eq? (assq-ref r 'stage) 'approach) (not (assq-ref r 'ok)) (eq? (assq-ref r 'reason) 'force)
-           (assq-ref r 'target-depth) (>= (assq-ref r 'target-depth) (plan-ref plan 'countersink)))
-      (append `((ok . #t) (mouth . #t)) r)
-      r))
+  "The approach's and orient-1's self-checks for the threaded hole: (armmon strategy)'s ask the target point below
+the plain hole's chamfer (cell-info's hole-chamfer, 2 mm); the threaded hole's mouth is its countersink (1 mm), under
+which the thread's first crest holds the target point (1.85 mm seen, seed 7 of the campaigns' world; 1.41 mm after
+orient-1's push-back in trial 67 of the drawn ideal campaign, which then seated). The approach's contact stop, or
+orient-1's push-back (its force stop along the travel, axis 0 of the corner frame), with the target point below the
+countersink's depth passes (`mouth`). Other stages' results are as they came."
+  (let ((stage (assq-ref r 'stage)))
+    (if (and (memq stage '(approach orient-1)) (not (assq-ref r 'ok)) (eq? (assq-ref r 'reason) 'force)
+             (or (eq? stage 'approach) (eqv? (assq-ref r 'axis) 0))
+             (assq-ref r 'target-depth) (>= (assq-ref r 'target-depth) (plan-ref plan 'countersink)))
+        (append `((ok . #t) (mouth . #t)) r)
+        r)))
 
 (define* (thread-insert hole #:key (vision-error '(6.35 5)) (observe #f))
   "(thread-insert HOLE-ESTIMATE [#:vision-error (MM DEG)] [#:observe PROC]): the threaded insertion into the hole
@@ -544,21 +592,36 @@ failed-stage (#f or its name), reason, time (s), cross-threads (detected), recov
         (cross-threads . ,crosses) (recovered . ,(and (eq? outcome 'seated) (> crosses 0)))
         (regrasps . ,%regrasps)
         (stages . ,(reverse stages))))
-    (let round-peg ((steps (list approach orient-1 orient-2)) (done '()) (hole hole) (searched #f))
+    ;; Two estimates of the one hole. The round tip's stages (approach, orientation, search) take HOLE turned by
+    ;; `turn`: 0, or a quarter turn when the approach's moves were refused as singular ((armmon strategy)'s
+    ;; approach/turning: the tip face's circle is the same hole either way, the arm's tilted pose another one). The
+    ;; thread's stages keep HOLE unturned: the click's and the seat's angles are in its frame (the hole's thread is
+    ;; cut at a fixed angle to the block), and they read the tool's yaw from the arm's pose, whatever the
+    ;; orientation left.
+    (define turn 0)
+    (define (turned h) (if (eqv? turn 0) h (pose* h (make-pose 0 0 0 0 0 turn))))
+    (define (unturned h) (if (eqv? turn 0) h (pose* h (make-pose 0 0 0 0 0 (- turn)))))
+    (define (approach/turned plan h)
+      (let ((r (approach/turning plan h)))
+        (set! turn (cdr r))
+        (car r)))
+    (let round-peg ((steps (list approach/turned orient-1 orient-2)) (done '()) (hole hole) (searched #f))
       (if (pair? steps)
-          (let* ((r (note (mouth-check plan ((car steps) plan hole)))) (name (assq-ref r 'stage)))
+          (let* ((r (note (mouth-check plan ((car steps) plan (if (eq? (car steps) approach/turned) hole (turned hole))))))
+                 (name (assq-ref r 'stage)))
             (cond
              ((assq-ref r 'ok) (round-peg (cdr steps) (cons r done) hole searched))
              ;; A missed hole (the approach's target point on the top face): the strategy's spiral search, once, and
-             ;; on from where it found the hole with orient-1, as oriented-insert does.
+             ;; on from where it found the hole with orient-1, as oriented-insert does. Its offset is in the
+             ;; estimate it searched from (the turned one); the hole it found is kept in both.
              ((and (eq? name 'approach) (not searched) (not (memq (assq-ref r 'reason) '(protective-stop abort))))
-              (let* ((sr (spiral-search plan hole)) (o (assq-ref sr 'offset))
+              (let* ((sr (spiral-search plan (turned hole))) (o (assq-ref sr 'offset))
                      (found (assq-ref sr 'found))
                      (rs (note (stage 'search found (if found 'found 'not-found) (assq-ref sr 'completions)
                                       (cons 'offset o) (cons 'path (assq-ref sr 'path))))))
                 (if found
                     (round-peg (cdr steps) (cons* rs r done)
-                               (pose* hole (make-pose (vector-ref o 0) (vector-ref o 1) 0 0 0 0)) #t)
+                               (unturned (pose* (turned hole) (make-pose (vector-ref o 0) (vector-ref o 1) 0 0 0 0))) #t)
                     (finish 'failed 'search 'not-found (cons* rs r done) 0))))
              (else (finish 'failed name (or (assq-ref r 'why) (assq-ref r 'reason)) (cons r done) 0))))
           (let try ((tries 0) (done done) (crosses 0) (plan plan))

@@ -338,6 +338,46 @@ add_test(NAME insert/thread-regrasp COMMAND ${ARMMON} run --contact exact --thre
 set_tests_properties(insert/thread-regrasp PROPERTIES LABELS sim
                      PASS_REGULAR_EXPRESSION "outcome=seated self_judged=seated .* regrasps=[1-9] .*turn-in:ok"
                      ENVIRONMENT "GUILE_AUTO_COMPILE=0" TIMEOUT 600)
+# docs/thread.md, "The singular transfer": trial 67 of insert-ideal-regrasp.jsonl (seed 2344876396510781241), whose
+# tilted approach pose for that block puts the wrist near its singularity; it ended on `error (singularity)` in a
+# straight move. The approach now runs again against the estimate turned a quarter turn ((armmon strategy)'s
+# approach/turning), the thread's stages keeping the unturned one. Its orient-1 then stopped on the push-back with the
+# target point 1.41 mm down, past the countersink but short of the plain hole's chamfer (judged `missed`, failed);
+# the threaded hole's mouth check takes it, and the thread seats.
+add_test(NAME insert/thread-singular-transfer COMMAND ${ARMMON} run --contact exact --thread default
+         --seed 2344876396510781241 --timing ideal --vision-model gaussian --perturb nominal --start home --block drawn
+         ${CMAKE_SOURCE_DIR}/scheme/examples/thread-insert.scm)
+set_tests_properties(insert/thread-singular-transfer PROPERTIES LABELS sim
+                     PASS_REGULAR_EXPRESSION "outcome=seated self_judged=seated .* stages=approach:ok,orient-1:ok,.*turn-in:ok approach_turned_deg=90"
+                     ENVIRONMENT "GUILE_AUTO_COMPILE=0" TIMEOUT 600)
+# docs/thread.md, "Regrasps under paper timing": trial 10 of the drawn paper campaign (seed 14077953017310334265), a
+# regrasp in turn-in under the paper's loop (the open jaws' sensor check, the press check after closing) and the seat.
+add_test(NAME insert/thread-regrasp-paper COMMAND ${ARMMON} run --contact exact --thread default
+         --seed 14077953017310334265 --timing paper --vision-model gaussian --perturb nominal --start home --block drawn
+         ${CMAKE_SOURCE_DIR}/scheme/examples/thread-insert.scm)
+set_tests_properties(insert/thread-regrasp-paper PROPERTIES LABELS sim
+                     PASS_REGULAR_EXPRESSION "outcome=seated self_judged=seated .* regrasps=[1-9] .*turn-in:ok"
+                     ENVIRONMENT "GUILE_AUTO_COMPILE=0" TIMEOUT 600)
+# docs/thread.md, "Regrasps under paper timing": trial 0 of the drawn paper campaign (seed 6791897765849424158), whose
+# orientation left the tip on the helix with joint 6 at -106 degrees: the wind's unscrewing rose 2.4 mm a turn but ran
+# to the stroke's end with the tip 1.4 mm in, and the trial failed `stuck-in-thread`. With regrasps allowed the wind
+# now takes it as engaged (no stroke holds the unscrewing or the turn-in) and turn-in seats it.
+add_test(NAME insert/thread-unscrew-spent COMMAND ${ARMMON} run --contact exact --thread default
+         --seed 6791897765849424158 --timing paper --vision-model gaussian --perturb nominal --start home --block drawn
+         ${CMAKE_SOURCE_DIR}/scheme/examples/thread-insert.scm)
+set_tests_properties(insert/thread-unscrew-spent PROPERTIES LABELS sim
+                     PASS_REGULAR_EXPRESSION "outcome=seated self_judged=seated .* engaged=yes .* stages=approach:ok,orient-1:ok,orient-2:ok,wind:ok,turn-in:ok "
+                     ENVIRONMENT "GUILE_AUTO_COMPILE=0" TIMEOUT 600)
+# docs/thread.md, "Regrasps under paper timing": trial 29 of the drawn paper campaign (seed 2793117216776941401), whose
+# wind's pull stopped 25 N past its 10 N with the tip's flank under the hole's crest, and whose first unscrewing
+# command then stopped on the 40 N axial stop (`stuck-in-thread`). The wind lets go and unscrews once more
+# (unscrew-again); the tip is taken as engaged and turn-in seats it.
+add_test(NAME insert/thread-unscrew-again COMMAND ${ARMMON} run --contact exact --thread default
+         --seed 2793117216776941401 --timing paper --vision-model gaussian --perturb nominal --start home --block drawn
+         ${CMAKE_SOURCE_DIR}/scheme/examples/thread-insert.scm)
+set_tests_properties(insert/thread-unscrew-again PROPERTIES LABELS sim
+                     PASS_REGULAR_EXPRESSION "outcome=seated self_judged=seated .* stages=approach:ok,orient-1:ok,orient-2:ok,wind:ok,turn-in:ok "
+                     ENVIRONMENT "GUILE_AUTO_COMPILE=0" TIMEOUT 600)
 # The gripper's refusals at the Scheme face, one line each (the cell's own checks: tests/sim/test_gripper.cc).
 armmon_usage_test(gripper-open-in-free-air 1 "^armmon: error \\(gripper\\) in gripper-open!: the peg would drop: its tip is not 2 mm into the hole"
   eval "(gripper-open!)")
