@@ -242,7 +242,7 @@ Cell::Cell(const CellSettings& given)
 }
 
 Cell::~Cell() {
-  if (coupling_) world_->removeMultiBodyConstraint(coupling_.get());
+  if (coupling_ && !gripper_open_) world_->removeMultiBodyConstraint(coupling_.get());
   arm_.reset();
   if (world_) {
     world_->removeRigidBody(peg_body_.get());
@@ -466,8 +466,6 @@ void Cell::set_body_frame(const Pose& X_ON, double mass, const Eigen::Vector3d& 
 }
 
 void Cell::open_gripper() {
-  if (coupling_)
-    throw std::logic_error("gripper: the servo arm's grasp (its implicit coupling) does not open yet; --arm rigid has the gripper");
   if (gripper_open_) throw std::logic_error("gripper: already open");
   if (!(gripper_mass() > 0))
     throw std::logic_error("gripper: the peg (" + std::to_string(peg_mass_) + " kg of steel) outweighs the payload");
@@ -479,6 +477,8 @@ void Cell::open_gripper() {
     throw std::logic_error("gripper: the peg would drop: its tip is not " + millimetres(kGripperOpenDepth) +
                            " into the hole (nothing but the hole holds it)");
   set_body_frame(X_BP_, peg_mass_, peg_inertia_P_);
+  // The servo arm's grasp lets go: its coupling's rows leave the solver (the rigid arm's spring is simply not applied).
+  if (coupling_) world_->removeMultiBodyConstraint(coupling_.get());
   gripper_open_ = true;
   compute_compliance();
 }
@@ -525,6 +525,8 @@ void Cell::close_gripper() {
   X_WE_payload.translation() += R_WE * (R_WE.transpose() * weight_W).cwiseQuotient(stiffness_.head<3>());
   X_BE_ = X_WB.inverse() * X_WE_payload;
   X_FT_peg_ = X_FE_ * X_BE_.inverse() * X_BT_;
+  // The servo arm's coupling takes the peg again, at rest about the new X_BE_ (compute_compliance sets its state).
+  if (coupling_) world_->addMultiBodyConstraint(coupling_.get());
   gripper_open_ = false;
   ++regrasps_;
   compute_compliance();
@@ -537,11 +539,11 @@ Vector6 Cell::peg_twist_W() const {
 }
 
 void Cell::step() {
-  if (coupling_) {
-    // The servo's torques; the coupling's state was set from the present state at the end of the last step.
-    arm_->apply_servo(settings_.physics_step);
-  } else {
-    // The spring's wrench was computed for the present state at the end of the last step.
+  // The servo's torques; the coupling's state was set from the present state at the end of the last step.
+  if (coupling_) arm_->apply_servo(settings_.physics_step);
+  if (!coupling_ || gripper_open_) {
+    // The spring's wrench was computed for the present state at the end of the last step (open: none on the peg,
+    // the gripper's weight on the flange, on either arm).
     peg_body_->applyCentralForce(to_bt(spring_force_W_));
     peg_body_->applyTorque(to_bt(spring_torque_at_com_W_));
     arm_->apply_flange_wrench(spring_reaction_W_);

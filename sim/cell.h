@@ -283,7 +283,7 @@ class Cell {
   /// The gripper (docs/cell.md "The gripper"). Open: the peg is a free body of its own mass and inertia, held only
   /// by its contacts with the block; the gripper rides rigidly on the flange and the sensor carries its weight
   /// alone. Closed: gripper and peg are one body on the wrist spring again, the grasp re-made where the peg is
-  /// (X_FT_peg() follows it). open_gripper throws std::logic_error when already open, or when the peg would drop
+  /// (X_FT_peg() follows it). Both arms; on the servo arm the coupling's rows leave the solver while open. open_gripper throws std::logic_error when already open, or when the peg would drop
   /// (its tip not in the hole: nothing but the hole can hold it); close_gripper when already closed, or when the
   /// peg has left the jaws' reach (kJaws*Reach). Neither steps the world.
   void open_gripper();

@@ -2,7 +2,7 @@
 // The gripper (sim::Cell::open_gripper / close_gripper, docs/cell.md "The gripper") in the cell with the thread: the
 // peg screwed a little way in, let go, the wrist turned back, taken again and screwed on. While open the thread
 // alone holds the peg and the sensor reads the gripper alone; closed again, the grasp holds and the truth's tip
-// frame follows it. And the refusals: a peg that would drop, a peg out of the jaws' reach.
+// frame follows it. And the refusals: a peg that would drop, a peg out of the jaws' reach. On both arms.
 #include <catch2/catch.hpp>
 
 #include <cmath>
@@ -17,8 +17,9 @@ using namespace armmon::daemon;
 
 namespace {
 
-RobotSettings thread_settings() {
+RobotSettings thread_settings(sim::ArmModel arm) {
   RobotSettings settings;
+  settings.cell.arm.model = arm;
   settings.timing = ideal_timing();
   settings.cell.contact = sim::ContactBackend::exact;
   settings.cell.thread = sim::ThreadSpec{};
@@ -71,7 +72,10 @@ double wrap(double a) { return std::remainder(a, 2 * M_PI); }
 TEST_CASE("gripper: the peg in the thread stays while open, the sensor reads the gripper alone, the re-made grasp "
           "screws on",
           "[sim][gripper]") {
-  World world(thread_settings());
+  // Both arms: the rigid arm's spring is simply not applied while open, the servo arm's coupling leaves the solver.
+  const sim::ArmModel arm = GENERATE(sim::ArmModel::rigid, sim::ArmModel::servo);
+  INFO("arm " << (arm == sim::ArmModel::servo ? "servo" : "rigid"));
+  World world(thread_settings(arm));
   sim::Cell& cell = world.cell;
   // The payload split: a 25 mm steel peg 80 mm long, the gripper the rest of 1.5 kg.
   CHECK(cell.peg_mass() == Approx(7850 * M_PI * 0.0125 * 0.0125 * 0.080).epsilon(1e-9));
@@ -147,7 +151,10 @@ TEST_CASE("gripper: the peg in the thread stays while open, the sensor reads the
 TEST_CASE("gripper: let go in a plain hole the peg falls to the bottom, out of the jaws' reach, and the monitor holds "
           "the arm",
           "[sim][gripper]") {
+  const sim::ArmModel arm = GENERATE(sim::ArmModel::rigid, sim::ArmModel::servo);
+  INFO("arm " << (arm == sim::ArmModel::servo ? "servo" : "rigid"));
   RobotSettings settings;
+  settings.cell.arm.model = arm;
   settings.timing = ideal_timing();
   settings.cell.contact = sim::ContactBackend::exact;
   World world(settings);

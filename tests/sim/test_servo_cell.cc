@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // The servo arm's cell (ArmModel::servo, docs/cell.md): the sensor against the contacts through the servo, the
-// grasp and the sensor in series, the implicit coupling's stick without drift, its gripper refused, and what
+// grasp and the sensor in series, the implicit coupling's stick without drift, its gripper let go and re-made, and what
 // cell-info's sources report for it against the rigid arm's.
 #include <catch2/catch.hpp>
 
@@ -116,21 +116,37 @@ TEST_CASE("servo arm: a press pushed sideways below the friction limit sticks, w
   CHECK(spread < 1e-6);
 }
 
-TEST_CASE("servo arm: the gripper refuses to open, in one line, where the rigid arm's opens", "[sim][cell][servo]") {
-  // Only with the peg in the hole may the gripper open; there the servo arm refuses, the rigid arm does not.
-  for (const sim::ArmModel model : {sim::ArmModel::rigid, sim::ArmModel::servo}) {
-    RobotSettings settings;
-    settings.cell.arm.model = model;
-    World world(settings);
-    world.controller.settings().linear_speed = 0.02;
-    move_by(world, {0, 0, -0.033}, (Vector6() << 0, 0, 20, 0, 0, 0).finished());
-    REQUIRE(world.cell.peg_in_hole().depth > 0.002);
-    if (model == sim::ArmModel::servo) {
-      CHECK_THROWS_WITH(world.cell.open_gripper(), Catch::Contains("servo arm") && Catch::Contains("--arm rigid"));
-    } else {
-      CHECK_NOTHROW(world.cell.open_gripper());
-    }
-  }
+TEST_CASE("servo arm: the gripper lets the peg go and takes it again where it is, its coupling re-made there",
+          "[sim][cell][servo]") {
+  RobotSettings settings;
+  settings.cell.arm.model = sim::ArmModel::servo;
+  World world(settings);
+  sim::Cell& cell = world.cell;
+  world.controller.settings().linear_speed = 0.02;
+  move_by(world, {0, 0, -0.033}, (Vector6() << 0, 0, 20, 0, 0, 0).finished());
+  REQUIRE(cell.peg_in_hole().depth > 0.002);
+  const Pose X_FT_before = cell.X_FT_peg();
+  const double depth_open = cell.peg_in_hole().depth;
+  cell.open_gripper();
+  REQUIRE(cell.gripper_open());
+  // The coupling's rows are out of the solver: the peg slides down the plain hole's clearance, the flange held.
+  test::hold(world, 0.02);
+  const double fallen = cell.peg_in_hole().depth - depth_open;
+  INFO("fell " << fallen * 1e3 << " mm");
+  CHECK(fallen > 0.5e-3);
+  const Eigen::Vector3d weight_E =
+      (cell.arm().X_WF() * cell.X_FE()).rotation().transpose() * (cell.gripper_mass() * cell.settings().sensor.gravity_W);
+  CHECK((cell.true_wrench_E().head<3>() - weight_E).norm() < 1e-9);
+  // Closed: the grasp is re-made that much further along the jaws, and the coupling holds the peg there again.
+  cell.close_gripper();
+  CHECK_FALSE(cell.gripper_open());
+  CHECK(cell.X_FT_peg().translation().z() - X_FT_before.translation().z() == Approx(fallen).margin(0.05e-3));
+  CHECK((cell.true_wrench_E().head<3>() - weight_E).norm() < 0.05);
+  const double depth_closed = cell.peg_in_hole().depth;
+  test::hold(world, 0.3);
+  CHECK(std::abs(cell.peg_in_hole().depth - depth_closed) < 0.05e-3);
+  const Pose X_TT = cell.X_WT_arm().inverse() * cell.X_WT_peg();
+  CHECK((X_TT.translation() - (X_FT_before.inverse() * cell.X_FT_peg()).translation()).norm() < 0.05e-3);
 }
 
 TEST_CASE("servo arm: the tip's nominal stiffness, the spring and the servo lag, and the rigid arm's flange spring",
