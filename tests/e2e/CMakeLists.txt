@@ -215,8 +215,9 @@ armmon_usage_test(arm-servo-in-cell-info 0 "^$" eval --arm servo
 armmon_usage_test(arm-bogus 2 "^armmon run: --arm: expected rigid or servo, got 'bogus' \\(armmon run --help\\)\n$"
   run --arm bogus ${EXAMPLES}/round-peg.scm)
 armmon_usage_test(arm-bogus-insert 2 "^armmon: --arm: expected rigid or servo, got 'bogus'" insert --peg round --arm bogus)
-armmon_usage_test(arm-servo-gripper-refused 1 "^armmon: error \\(gripper\\) in gripper-open!: the servo arm's grasp"
-  eval --arm servo --start over-hole "(begin (guarded-move (pose* (tool-pose) (make-pose 0 0 33 0 0 0)) #(20 20 20 0 0 0)) (gripper-open!))")
+# The servo arm's gripper opens and closes at the Scheme face (its coupling let go and re-made: docs/cell.md).
+armmon_usage_test(arm-servo-gripper 0 "^$"
+  eval --arm servo --start over-hole "(begin (guarded-move (pose* (tool-pose) (make-pose 0 0 33 0 0 0)) #(20 20 20 0 0 0)) (gripper-open!) (unless (gripper-open?) (exit 1)) (dwell 0.01) (gripper-close!) (when (gripper-open?) (exit 1)) (dwell 0.1))")
 armmon_usage_test(bayonet-example-needs-a-bayonet 2 "bayonet-insert.scm: the cell has no bayonet" run ${EXAMPLES}/bayonet-insert.scm)
 armmon_usage_test(bayonet-example-arguments 2 "bayonet-insert.scm: expected no arguments, MM DEG or MM DEG check; got 1"
   run --contact exact --bayonet default ${EXAMPLES}/bayonet-insert.scm 3)
