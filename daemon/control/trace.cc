@@ -26,7 +26,8 @@ const char* trace_columns() {
          "moved_x_mm,moved_y_mm,moved_z_mm,moved_rx_deg,moved_ry_deg,moved_rz_deg,"
          "tool_x_mm,tool_y_mm,tool_z_mm,tool_rx_deg,tool_ry_deg,tool_rz_deg,"
          "depth_mm,lateral_mm,tilt_deg,yaw_deg,contacts,penetration_mm,normal_x,normal_y,normal_z,"
-         "true_fx_N,true_fy_N,true_fz_N,true_tx_Nmm,true_ty_Nmm,true_tz_Nmm,in_motion,on_bottom";
+         "true_fx_N,true_fy_N,true_fz_N,true_tx_Nmm,true_ty_Nmm,true_tz_Nmm,in_motion,on_bottom,"
+         "tau1_Nmm,tau2_Nmm,tau3_Nmm,tau4_Nmm,tau5_Nmm,tau6_Nmm";
 }
 
 std::string describe_settings(const RobotSettings& s, const sim::Cell& cell, const ValController& controller) {
@@ -140,6 +141,7 @@ void TraceWriter::record(const sim::Cell& cell, const ValController& controller)
   r.true_wrench_T = contact.wrench_T;
   r.in_motion = report.in_motion ? 1 : 0;
   r.bottom = contact.bottom ? 1 : 0;
+  r.joint_torques = cell.arm().motor_torques(cell.physics_step());
   buffer_.push_back(r);
 }
 
@@ -164,18 +166,19 @@ void TraceWriter::stage(double time, std::string_view name) {
 void TraceWriter::flush() {
   for (const TraceRecord& r : buffer_) {
     const Vector6 f = to_paper_wrench(r.sample_C), m = to_paper_offset(r.moved_C), x = to_paper_offset(r.tool_W),
-                  w = to_paper_wrench(r.true_wrench_T);
+                  w = to_paper_wrench(r.true_wrench_T), tau = joint_torques_to_paper(r.joint_torques);
     std::fprintf(file_,
                  "%.4f,%lld,%.4f,%.4f,%.4f,%.3f,%.3f,%.3f,%.3f,"
                  "%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,"
                  "%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,"
                  "%.5f,%.5f,%.5f,%.5f,%d,%.6f,%.4f,%.4f,%.4f,"
-                 "%.4f,%.4f,%.4f,%.3f,%.3f,%.3f,%d,%d\n",
+                 "%.4f,%.4f,%.4f,%.3f,%.3f,%.3f,%d,%d,"
+                 "%.1f,%.1f,%.1f,%.1f,%.1f,%.1f\n",
                  r.time, static_cast<long long>(r.cycle), f[0], f[1], f[2], f[3], f[4], f[5],
                  to_ms(r.sample_age), m[0], m[1], m[2], m[3], m[4], m[5], x[0], x[1], x[2], x[3], x[4], x[5],
                  to_mm(r.depth), to_mm(r.lateral), to_deg(r.tilt), to_deg(r.yaw), r.contacts,
                  to_mm(r.penetration), r.normal_W.x(), r.normal_W.y(), r.normal_W.z(), w[0], w[1], w[2], w[3], w[4],
-                 w[5], r.in_motion, r.bottom);
+                 w[5], r.in_motion, r.bottom, tau[0], tau[1], tau[2], tau[3], tau[4], tau[5]);
   }
   buffer_.clear();
   std::fflush(file_);

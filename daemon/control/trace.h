@@ -25,6 +25,7 @@ struct TraceRecord {
   int contacts, in_motion, bottom;
   double penetration;
   Eigen::Vector3d normal_W;
+  Vector6 joint_torques;  // N·m, the motors' in the last physics step (the servo arm's after saturation)
 };
 
 class TraceWriter {

@@ -41,6 +41,8 @@ inline double to_mm2(double m2) { return m2 * 1e6; }
 /// Joint angles in degrees (the Scheme face) -> rad, and back; each joint by the same factor as motion_unit()'s.
 inline JointVector joints_from_deg(const Vector6& q_deg) { return q_deg * (M_PI / 180.0); }
 inline Vector6 joints_to_deg(const JointVector& q) { return q * (180.0 / M_PI); }
+/// Joint torques from N·m to N·mm, the Scheme face's unit of torque.
+inline Vector6 joint_torques_to_paper(const JointVector& tau) { return tau * 1e3; }
 /// A pose whose translation is in mm (the Scheme face) to SI, and back.
 Pose pose_from_mm(const Pose& X_mm);
 Pose pose_to_mm(const Pose& X_m);

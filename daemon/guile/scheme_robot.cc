@@ -151,6 +151,14 @@ ARMMON_DEFINE(scm_armmon_joint_angles, "joint-angles", kCell | kSandbox, 0, 0, 0
   return vector6_to_scm(joints_to_deg(q));
 }
 
+ARMMON_DEFINE(scm_armmon_joint_torques, "joint-torques", kCell | kSandbox, 0, 0, 0, (), "",
+              "the torques the joint motors applied in the last physics step, a 6-vector in N·mm at the joints: "
+              "the servo arm's PD torques with gravity feed-forward after the motors' limits (--arm servo), or "
+              "the rigid arm's joint-motor impulses over the step.") {
+  const JointVector tau = on_control_thread([](World& w) { return w.cell.arm().motor_torques(w.cell.physics_step()); });
+  return vector6_to_scm(joint_torques_to_paper(tau));
+}
+
 ARMMON_DEFINE(scm_armmon_tool_pose, "tool-pose", kCell | kSandbox, 0, 0, 0, (), "",
               "the tool frame T (centre of the peg's tip) in the world W, as the arm knows it (joint encoders "
               "and a rigid tool): a 4x4 pose, translation in mm.") {

@@ -39,6 +39,8 @@ std::string sample_alist(const TelemetrySample& s) {
          vector_text(s.wrench.data(), 6) + ") (joints . " + vector_text(s.q_deg.data(), 6) + "))";
 }
 
+std::string torques_text(const TelemetrySample& s) { return vector_text(s.tau.data(), 6); }
+
 std::string lateness_alist(const LatenessStats& s) {
   return "((count . " + std::to_string(s.count) + ") (p50 . " + format_number(s.p50) + ") (p99 . " +
          format_number(s.p99) + ") (max . " + format_number(s.max) + "))";

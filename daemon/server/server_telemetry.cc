@@ -49,6 +49,7 @@ void TelemetryHub::pack(const TelemetrySample& s, double* f) noexcept {
   std::copy(s.wrench.begin(), s.wrench.end(), f + 15);
   std::copy(s.q_deg.begin(), s.q_deg.end(), f + 21);
   f[27] = s.latched_cause;
+  std::copy(s.tau.begin(), s.tau.end(), f + 28);
 }
 
 void TelemetryHub::unpack(const double* f, TelemetrySample& s) noexcept {
@@ -59,6 +60,7 @@ void TelemetryHub::unpack(const double* f, TelemetrySample& s) noexcept {
   std::copy(f + 15, f + 21, s.wrench.begin());
   std::copy(f + 21, f + 27, s.q_deg.begin());
   s.latched_cause = static_cast<int>(f[27]);
+  std::copy(f + 28, f + 34, s.tau.begin());
 }
 
 void TelemetryHub::after_step(const World& world, const std::chrono::steady_clock::time_point* due) noexcept {
@@ -89,6 +91,8 @@ void TelemetryHub::after_step(const World& world, const std::chrono::steady_cloc
   }
   const Vector6 q_deg = joints_to_deg(world.cell.arm().joint_positions());
   for (int i = 0; i < 6; ++i) s.q_deg[static_cast<std::size_t>(i)] = q_deg[i];
+  const Vector6 tau = joint_torques_to_paper(world.cell.arm().motor_torques(world.cell.physics_step()));
+  for (int i = 0; i < 6; ++i) s.tau[static_cast<std::size_t>(i)] = tau[i];
 
   double fields[kFields];
   pack(s, fields);

@@ -28,6 +28,7 @@ struct TelemetrySample {
   std::array<double, 12> X_WT{};    ///< tool pose in W as the arm knows it: rows 0..2 of the 4x4, translation in mm
   std::array<double, 6> wrench{};   ///< latest sensor sample, N and N·mm, in S (environment on the peg)
   std::array<double, 6> q_deg{};    ///< joint angles, degrees
+  std::array<double, 6> tau{};      ///< the motors' joint torques in the last step (motor_torques), N·mm
   int latched_cause = 0;            ///< the latched protective stop's ProtectiveCause (0: none)
 };
 
@@ -85,7 +86,7 @@ class TelemetryHub final : public StepObserver {
   static constexpr std::size_t kRing = 8192;
   static constexpr std::size_t kBins = 20000;   // 10 µs bins up to 200 ms; the last bin takes the rest
   static constexpr double kBinWidth = 10e-6;    // s
-  static constexpr std::size_t kFields = 3 + 12 + 6 + 6 + 1;
+  static constexpr std::size_t kFields = 3 + 12 + 6 + 6 + 1 + 6;
 
   struct Histogram {
     std::unique_ptr<std::atomic<std::uint32_t>[]> bins{new std::atomic<std::uint32_t>[kBins]};

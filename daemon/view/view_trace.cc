@@ -21,7 +21,7 @@
 namespace armmon::daemon::view {
 namespace {
 
-constexpr std::size_t kColumns = 38;  // trace_columns()
+constexpr std::size_t kColumns = 44;  // trace_columns(): the last six (joint torques) are not drawn
 enum Column : std::size_t { kTime = 0, kFx = 2, kMoved = 9, kTool = 15, kDepth = 21, kContacts = 25, kNormal = 27, kInMotion = 36 };
 
 std::string trim(const std::string& s) {

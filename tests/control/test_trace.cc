@@ -3,6 +3,7 @@
 // each row carrying that cycle's sample (dwells and joint moves included).
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -34,7 +35,7 @@ std::vector<std::string> split(const std::string& line) {
 struct Expected {
   double time, sample_age;
   std::int64_t cycle;
-  Vector6 sample_C, moved_C, tool_W;
+  Vector6 sample_C, moved_C, tool_W, tau;  // tau: the motors' joint torques, N·m
   int in_motion;
   char motion;  // 'j' joint move, 'd' dwell, 'm' mcomply
 };
@@ -48,7 +49,8 @@ void run(World& world, TraceWriter& trace, std::unique_ptr<Motion> motion, char 
     trace.record(world.cell, world.controller);
     const CycleReport& r = world.controller.report();
     out.push_back(Expected{r.time, r.sample_age, r.cycle, r.sample_C, r.moved_C,
-                           sim::offset_from_pose(world.cell.X_WT_arm()), r.in_motion ? 1 : 0, kind});
+                           sim::offset_from_pose(world.cell.X_WT_arm()),
+                           world.cell.arm().motor_torques(world.cell.physics_step()), r.in_motion ? 1 : 0, kind});
   }
   trace.end_command(world.controller.last_completion());
 }
@@ -57,7 +59,7 @@ void run(World& world, TraceWriter& trace, std::unique_ptr<Motion> motion, char 
 
 TEST_CASE("trace: the columns name their units", "[quick][trace]") {
   const std::vector<std::string> columns = split(trace_columns());
-  REQUIRE(columns.size() == 38);
+  REQUIRE(columns.size() == 44);
   CHECK(columns[0] == "time_s");
   CHECK(columns[1] == "cycle");
   for (int i = 2; i < 5; ++i) CHECK(columns[i].substr(columns[i].size() - 2) == "_N");
@@ -70,6 +72,7 @@ TEST_CASE("trace: the columns name their units", "[quick][trace]") {
   CHECK(columns[21] == "depth_mm");
   CHECK(columns[36] == "in_motion");
   CHECK(columns[37] == "on_bottom");
+  for (int i = 38; i < 44; ++i) CHECK(columns[i] == "tau" + std::to_string(i - 37) + "_Nmm");
 }
 
 TEST_CASE("trace: one row per cycle, in the paper's units, each with its own cycle's sample",
@@ -116,7 +119,7 @@ TEST_CASE("trace: one row per cycle, in the paper's units, each with its own cyc
     const auto& row = rows[i];
     const Expected& e = expected[i];
     INFO("row " << i << " (" << e.motion << "), cycle " << e.cycle);
-    REQUIRE(row.size() == 38);
+    REQUIRE(row.size() == 44);
     if (i > 0) CHECK(std::stoll(row[1]) == std::stoll(rows[i - 1][1]) + 1);  // no cycle missed or repeated
     CHECK(std::stoll(row[1]) == e.cycle);
     CHECK(std::stod(row[0]) == Approx(e.time).margin(0.6e-4));
@@ -128,6 +131,9 @@ TEST_CASE("trace: one row per cycle, in the paper's units, each with its own cyc
       CHECK(std::stod(row[15 + k]) == Approx(e.tool_W[k] * 1e3).margin(0.6e-4));      // mm
     }
     CHECK(std::stod(row[8]) == Approx(e.sample_age * 1e3).margin(0.6e-3));  // ms
+    for (int k = 0; k < 6; ++k) CHECK(std::stod(row[38 + k]) == Approx(e.tau[k] * 1e3).margin(0.06));  // N·mm
+    // The shoulder and elbow carry the arm's weight in every row: the torques are the motors', not zeros.
+    CHECK(std::max(std::abs(std::stod(row[39])), std::abs(std::stod(row[40]))) > 1e3);
     CHECK(std::stoi(row[36]) == e.in_motion);
     if (e.motion == 'd') {
       dwell_ages.insert(row[8]);

@@ -105,7 +105,7 @@
                         (procedure-documentation (module-ref (resolve-interface '(armmon core)) name))))
           '(mcomply guarded-move puma-fk puma-ik make-pose pose* move-joints move-to move-straight move-relative
             set-speed! set-stage! read-force zero-sensor! set-sensor-frame! locate-hole sim-time tool-pose
-            joint-angles with-trace))
+            joint-angles joint-torques with-trace))
 (check-true "peg-in-hole (in (armmon truth)) has a docstring"
             (procedure-documentation (module-ref (resolve-interface '(armmon truth)) 'peg-in-hole)))
 
@@ -138,5 +138,12 @@
             (primitive-names 'truth)))
 ;; make-session-module remembers the last session's scoring for sandbox-names: put it back.
 ((@ (armmon sandbox) make-session-module) #f)
+
+;; The motors' joint torques (N·mm): after a motion that holds the arm, the shoulder and elbow carry its weight.
+(move-joints (joint-angles))
+(let ((tau (joint-torques)))
+  (check-equal "joint-torques is a 6-vector" 6 (vector-length tau))
+  (check-true "joint-torques: the shoulder or elbow holds the arm's weight, in N·mm (not N·m), within the limit"
+              (< 1000 (max (abs (vref tau 1)) (abs (vref tau 2))) 186400)))
 
 (check-summary)

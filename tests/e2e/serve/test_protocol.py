@@ -3,6 +3,7 @@
 request split across many packets, status while a motion runs, session definitions, telemetry at the asked rate
 in simulated time. Usage: test_protocol.py ARMMON"""
 
+import math
 import sys
 import threading
 import time
@@ -104,6 +105,10 @@ with Server(ARMMON) as server:
     check("the motion ends with a completion", motion[0] == "ok" and alist(motion[1])["reason"] == "reached", motion)
     after = alist(c.value("(status)"))
     check("simulated time advanced", after["time"] > start + 1, after["time"])
+    # The motors' joint torques (N·mm, motor_torques): holding the pose, the shoulder and elbow carry the arm's weight.
+    tau = after["torques"]
+    check("status: six finite joint torques, the shoulder or elbow holding the arm's weight",
+          len(tau) == 6 and all(math.isfinite(t) for t in tau) and max(abs(tau[1]), abs(tau[2])) > 1e3, tau)
 
     # Telemetry at the asked rate in simulated time, during a motion.
     c.events.clear()

@@ -63,7 +63,7 @@ def main(armmon, trace):
     row = next(i for i, l in enumerate(lines) if l and l[0].isdigit())
     with open(bad, "w") as f:
         f.write("\n".join(lines[:row + 2] + ["1.25,44,0.5"] + lines[row + 2:]) + "\n")
-    one_line_error(armmon, ["view", bad], r"bad\.csv:%d: expected 38 comma-separated numbers, got 3" % (row + 3),
+    one_line_error(armmon, ["view", bad], r"bad\.csv:%d: expected 44 comma-separated numbers, got 3" % (row + 3),
                    "a malformed row")
     notes = os.path.join(tmp, "notes.csv")
     with open(notes, "w") as f:
