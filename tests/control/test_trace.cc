@@ -76,7 +76,7 @@ TEST_CASE("trace: the columns name their units", "[quick][trace]") {
 }
 
 TEST_CASE("trace: one row per cycle, in the paper's units, each with its own cycle's sample",
-          "[trace][controller]") {
+          "[quick][trace][controller]") {
   RobotSettings settings;
   settings.cell.start_height = 0.060;  // well clear of the block
   World world(settings);
