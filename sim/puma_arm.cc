@@ -128,6 +128,9 @@ PumaArm::PumaArm(btMultiBodyDynamicsWorld& world, const PumaArmSettings& setting
       motors_[i] = std::make_unique<btMultiBodyJointMotor>(body_.get(), i, 0.0, 1.0);
       motors_[i]->setPositionTarget(q_initial[i], settings.servo_position_gain);
       motors_[i]->setVelocityTarget(0, settings.servo_velocity_gain);
+      // Bullet sizes a motor's rows (its applied impulse) on the first step; sized now, motor_torques() reads
+      // zeros before it (the daemon's first snapshot) instead of an empty array.
+      motors_[i]->finalizeMultiDof();
       world_.addMultiBodyConstraint(motors_[i].get());
     }
     return;
