@@ -2,12 +2,16 @@
 // Drives a World without the control thread, for tests that need to look inside every step.
 #pragma once
 
+#include <algorithm>
+#include <cstdint>
 #include <functional>
 #include <memory>
 
 #include "daemon/control/control_loop.h"
 #include "daemon/control/mcomply_law.h"
 #include "daemon/control/units.h"
+#include "daemon/control/val_motions.h"
+#include "sim/wrist_sensor.h"
 
 namespace armmon::test {
 
@@ -43,6 +47,32 @@ inline void hold(daemon::World& world, double seconds) {
     world.controller.before_physics_step(false);
     world.cell.step();
   }
+}
+
+/// The mean of the sensor's samples that become available over the next `seconds` of simulated time, holding still.
+inline Vector6 mean_of_samples(daemon::World& world, double seconds) {
+  Vector6 sum = Vector6::Zero();
+  int n = 0;
+  std::uint64_t last = 0;
+  const double t_end = world.cell.time() + seconds;
+  while (world.cell.time() < t_end) {
+    world.controller.before_physics_step(false);
+    world.cell.step();
+    const sim::SensorSample* s = world.cell.sensor().latest_available(world.cell.time());
+    if (s && s->sequence != last) {
+      last = s->sequence;
+      sum += s->wrench_S;
+      ++n;
+    }
+  }
+  return sum / std::max(n, 1);
+}
+
+/// A straight move of the tool by d_W (m, in W) from where it is commanded, stopping on the given thresholds.
+inline daemon::Completion move_by(daemon::World& world, const Eigen::Vector3d& d_W,
+                                  const Vector6& thresholds = Vector6::Zero()) {
+  const Pose target = Pose(Eigen::Translation3d(d_W)) * world.controller.X_WT_command();
+  return run_motion(world, std::make_unique<daemon::StraightMove>(target, thresholds, Pose::Identity()));
 }
 
 }  // namespace armmon::test

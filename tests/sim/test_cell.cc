@@ -9,33 +9,8 @@
 
 using namespace armmon;
 using namespace armmon::daemon;
-
-namespace {
-
-Vector6 mean_of_samples(World& world, double seconds) {
-  Vector6 sum = Vector6::Zero();
-  int n = 0;
-  std::uint64_t last = 0;
-  const double t_end = world.cell.time() + seconds;
-  while (world.cell.time() < t_end) {
-    world.controller.before_physics_step(false);
-    world.cell.step();
-    const sim::SensorSample* s = world.cell.sensor().latest_available(world.cell.time());
-    if (s && s->sequence != last) {
-      last = s->sequence;
-      sum += s->wrench_S;
-      ++n;
-    }
-  }
-  return sum / std::max(n, 1);
-}
-
-Completion move_by(World& world, const Eigen::Vector3d& d_W, const Vector6& thresholds = Vector6::Zero()) {
-  const Pose target = Pose(Eigen::Translation3d(d_W)) * world.controller.X_WT_command();
-  return test::run_motion(world, std::make_unique<StraightMove>(target, thresholds, Pose::Identity()));
-}
-
-}  // namespace
+using armmon::test::mean_of_samples;
+using armmon::test::move_by;
 
 TEST_CASE("static press: the sensor reads the contact force within 2% after tare", "[sim][cell]") {
   RobotSettings settings;
